@@ -55,7 +55,11 @@ mod tests {
 
     #[test]
     fn unit_distance_and_rest_at_ends() {
-        let p = Trapezoidal { move_time: 3.0, accel_time: 0.5, decel_time: 0.7 };
+        let p = Trapezoidal {
+            move_time: 3.0,
+            accel_time: 0.5,
+            decel_time: 0.7,
+        };
         assert_eq!(p.unit_state(0.0).0, 0.0);
         assert!((p.unit_state(3.0 - 1e-12).0 - 1.0).abs() < 1e-12);
         assert!(p.unit_state(3.0 - 1e-12).1.abs() < 1e-10);
@@ -69,7 +73,11 @@ mod tests {
 
     #[test]
     fn constant_speed_is_linear() {
-        let p = Trapezoidal { move_time: 3.0, accel_time: 0.0, decel_time: 0.0 };
+        let p = Trapezoidal {
+            move_time: 3.0,
+            accel_time: 0.0,
+            decel_time: 0.0,
+        };
         let (u, v, a) = p.unit_state(1.5);
         assert!((u - 0.5).abs() < 1e-15 && (v - 1.0 / 3.0).abs() < 1e-15 && a == 0.0);
     }

@@ -1,0 +1,235 @@
+//! Reductions of a run: vibration levels by region, extremes, and the full time series.
+
+use serde::Serialize;
+
+use crate::error::Result;
+use crate::integrate::{self, Observer, RunInfo, Sample};
+use crate::model::{Model, Scheme, TimeStepBasis};
+
+/// Time-weighted rms over one region, √(∫x² dt / T), accumulated by the trapezoidal rule.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+struct RmsAccumulator {
+    integral: f64,
+    duration: f64,
+}
+
+impl RmsAccumulator {
+    fn add(&mut self, x0: f64, x1: f64, dt: f64) {
+        self.integral += 0.5 * (x0 * x0 + x1 * x1) * dt;
+        self.duration += dt;
+    }
+
+    fn value(&self) -> Option<f64> {
+        (self.duration > 0.0).then(|| (self.integral / self.duration).sqrt())
+    }
+}
+
+/// Vibration levels of one region.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct RegionLevels {
+    /// rms of the dynamic deflection, m (None if the region is empty).
+    pub dynamic_deflection_m: Option<f64>,
+    /// rms of the acceleration, m/s².
+    pub acceleration_m_s2: Option<f64>,
+}
+
+/// rms levels in Region-1 (0 ≤ t ≤ t_m, the mass moving) and Region-2 (t_m ≤ t ≤ t_m + t_r).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct Levels {
+    /// Region-1.
+    pub motion: RegionLevels,
+    /// Region-2.
+    pub residual: RegionLevels,
+}
+
+/// Largest magnitudes by region.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct Peaks {
+    /// max |dynamic deflection| over Region-2, m.
+    pub residual_dynamic_deflection_m: Option<f64>,
+    /// max |acceleration| over Region-2, m/s².
+    pub residual_acceleration_m_s2: Option<f64>,
+    /// max |dynamic deflection| over Region-1, m.
+    pub motion_dynamic_deflection_m: f64,
+}
+
+/// The summary of a run (the `summary.json` of the command line tool).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Summary {
+    /// Sensor position, m from A.
+    pub sensor_position_m: f64,
+    /// Number of time steps.
+    pub steps: usize,
+    /// `"nodal"` or `"continuous"`.
+    pub scheme: &'static str,
+    /// `"mass"`, `"mass-no-convective"` or `"force"`.
+    pub load_model: &'static str,
+    /// The continuous scheme's Δt, s (None for nodal).
+    pub time_step_s: Option<f64>,
+    /// How Δt was chosen.
+    pub time_step_basis: Option<String>,
+    /// t_m, s.
+    pub move_time_s: f64,
+    /// Last instant simulated, s.
+    pub end_time_s: f64,
+    /// Deflection at the sensor at t = 0, m.
+    pub initial_deflection_m: f64,
+    /// Most negative deflection at the sensor, m.
+    pub min_deflection_m: f64,
+    /// When it happened, s.
+    pub min_deflection_time_s: f64,
+    /// Time-weighted rms levels by region.
+    pub rms: Levels,
+    /// Peaks by region.
+    pub peak: Peaks,
+    /// f_1 with the mass at the stop, Hz (filled in by modal analysis when available).
+    pub f1_stop_hz: Option<f64>,
+    /// T_1m = 1/f_1m, s.
+    pub t1_stop_s: Option<f64>,
+}
+
+/// Accumulates a [`Summary`] from the samples of a run, without storing them.
+#[derive(Clone, Debug)]
+pub struct SummaryObserver {
+    stop_index: usize,
+    last: Option<Sample>,
+    r1: (RmsAccumulator, RmsAccumulator),
+    r2: (RmsAccumulator, RmsAccumulator),
+    initial: f64,
+    min: (f64, f64),
+    peak1: f64,
+    peak2: (f64, f64),
+}
+
+impl SummaryObserver {
+    /// An observer for a grid whose t_m is at `stop_index`.
+    pub fn new(stop_index: usize) -> Self {
+        Self {
+            stop_index,
+            last: None,
+            r1: Default::default(),
+            r2: Default::default(),
+            initial: 0.0,
+            min: (f64::INFINITY, 0.0),
+            peak1: 0.0,
+            peak2: (0.0, 0.0),
+        }
+    }
+
+    /// The summary of what was observed.
+    pub fn finish(&self, model: &Model, info: &RunInfo) -> Summary {
+        let (time_step_s, time_step_basis) = match model.scheme {
+            Scheme::Nodal { .. } => (None, None),
+            Scheme::Continuous { time_step, basis } => (
+                Some(time_step),
+                Some(match basis {
+                    TimeStepBasis::User => "solver.time_step, rounded to divide t_m".to_string(),
+                    TimeStepBasis::Automatic { frequency_hz } => format!(
+                        "T/20 of the bare beam's 4th bending mode ({frequency_hz:.4} Hz), at most t_m/100, rounded to divide t_m"
+                    ),
+                }),
+            ),
+        };
+        let has_r2 = self.r2.0.duration > 0.0;
+        Summary {
+            sensor_position_m: model.sensor,
+            steps: info.steps,
+            scheme: match model.scheme {
+                Scheme::Nodal { .. } => "nodal",
+                Scheme::Continuous { .. } => "continuous",
+            },
+            load_model: model.load.model.name(),
+            time_step_s,
+            time_step_basis,
+            move_time_s: model.move_time(),
+            end_time_s: info.end_time,
+            initial_deflection_m: self.initial,
+            min_deflection_m: self.min.0,
+            min_deflection_time_s: self.min.1,
+            rms: Levels {
+                motion: RegionLevels {
+                    dynamic_deflection_m: self.r1.0.value(),
+                    acceleration_m_s2: self.r1.1.value(),
+                },
+                residual: RegionLevels {
+                    dynamic_deflection_m: self.r2.0.value(),
+                    acceleration_m_s2: self.r2.1.value(),
+                },
+            },
+            peak: Peaks {
+                residual_dynamic_deflection_m: has_r2.then_some(self.peak2.0),
+                residual_acceleration_m_s2: has_r2.then_some(self.peak2.1),
+                motion_dynamic_deflection_m: self.peak1,
+            },
+            f1_stop_hz: None,
+            t1_stop_s: None,
+        }
+    }
+}
+
+impl Observer for SummaryObserver {
+    fn observe(&mut self, s: &Sample) {
+        let (w, a) = (s.dynamic_deflection(), s.acceleration);
+        if s.index == 0 {
+            self.initial = s.deflection;
+        }
+        if s.deflection < self.min.0 {
+            self.min = (s.deflection, s.time);
+        }
+        if s.index <= self.stop_index {
+            self.peak1 = self.peak1.max(w.abs());
+        }
+        if s.index >= self.stop_index {
+            self.peak2 = (self.peak2.0.max(w.abs()), self.peak2.1.max(a.abs()));
+        }
+        if let Some(p) = self.last {
+            let dt = s.time - p.time;
+            let (pw, pa) = (p.dynamic_deflection(), p.acceleration);
+            if s.index <= self.stop_index {
+                self.r1.0.add(pw, w, dt);
+                self.r1.1.add(pa, a, dt);
+            } else {
+                self.r2.0.add(pw, w, dt);
+                self.r2.1.add(pa, a, dt);
+            }
+        }
+        self.last = Some(*s);
+    }
+}
+
+/// A whole run: every sample and the summary.
+#[derive(Clone, Debug)]
+pub struct Simulation {
+    /// One sample per instant of the grid.
+    pub samples: Vec<Sample>,
+    /// The reductions.
+    pub summary: Summary,
+    /// Index of t_m in `samples`.
+    pub stop_index: usize,
+}
+
+/// Runs a model and keeps every sample.
+pub fn simulate(model: &Model) -> Result<Simulation> {
+    let grid = integrate::TimeGrid::of(model);
+    let mut samples = Vec::with_capacity(grid.times.len());
+    let mut summary = SummaryObserver::new(grid.stop_index);
+    let matrices = crate::assembly::BeamMatrices::assemble(&model.beam, model.load.gravity);
+    let info = integrate::run_on(model, &matrices, &grid, &mut |s: &Sample| {
+        summary.observe(s);
+        samples.push(*s);
+    })?;
+    Ok(Simulation {
+        samples,
+        summary: summary.finish(model, &info),
+        stop_index: info.stop_index,
+    })
+}
+
+/// Runs a model and keeps only the summary (for sweeps: no time series in memory).
+pub fn summarize(model: &Model) -> Result<Summary> {
+    let grid = integrate::TimeGrid::of(model);
+    let mut summary = SummaryObserver::new(grid.stop_index);
+    let matrices = crate::assembly::BeamMatrices::assemble(&model.beam, model.load.gravity);
+    let info = integrate::run_on(model, &matrices, &grid, &mut summary)?;
+    Ok(summary.finish(model, &info))
+}

@@ -1,0 +1,423 @@
+//! Global assembly of the beam's band matrices and the coupling of the moving mass.
+//!
+//! The beam is straight, so its axial DOFs (u) and its bending DOFs (v, r) do not couple: the
+//! model is two independent band systems that are assembled, stepped and solved apart.
+//! - bending: DOFs (v_0, r_0, v_1, r_1, …, v_n, r_n), index 2i and 2i+1 for node i, half-bandwidth
+//!   3; the pin and the roller fix v_0 and v_n;
+//! - axial: DOFs (u_0, …, u_n), half-bandwidth 1; the pin fixes u_0.
+//!
+//! A fixed DOF keeps its place: its row and column are zeroed, with 1 on the diagonal of K and
+//! 0 on the diagonal of M, so it carries no mass and no eigenvalue and its solution is 0.
+
+use crate::banded::BandMatrix;
+use crate::element::{self, Hermite};
+use crate::model::{Beam, LoadModel};
+use crate::profile::Kinematics;
+
+/// The mesh: n_fe equal elements of length h over [0, L].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Mesh {
+    /// n_fe.
+    pub elements: usize,
+    /// h, m.
+    pub h: f64,
+    /// L, m.
+    pub length: f64,
+}
+
+impl Mesh {
+    /// The mesh of a beam.
+    pub fn of(beam: &Beam) -> Self {
+        Self {
+            elements: beam.elements,
+            h: beam.element_length(),
+            length: beam.length,
+        }
+    }
+
+    /// Number of nodes, n_fe + 1.
+    pub fn nodes(&self) -> usize {
+        self.elements + 1
+    }
+
+    /// The element holding x (m) and the local coordinate ξ ∈ [0, 1] there; x = L falls in the
+    /// last element at ξ = 1.
+    pub fn locate(&self, x: f64) -> (usize, f64) {
+        let k = (x / self.h).clamp(0.0, self.elements as f64);
+        let e = (k.floor() as usize).min(self.elements - 1);
+        (e, (k - e as f64).clamp(0.0, 1.0))
+    }
+
+    /// The node nearest to x (m).
+    pub fn nearest_node(&self, x: f64) -> usize {
+        ((x / self.h).round() as usize).min(self.elements)
+    }
+}
+
+/// One of the two decoupled band systems: constant beam mass M₀ and stiffness K₀ (fixed DOFs
+/// applied as described in the module docs) and the constant self-weight load.
+#[derive(Clone, Debug)]
+pub struct Subsystem {
+    /// M₀, kg (kg·m² on rotations).
+    pub mass: BandMatrix,
+    /// K₀, N/m (N·m/rad on rotations).
+    pub stiffness: BandMatrix,
+    /// Indices of the fixed DOFs.
+    pub fixed: Vec<usize>,
+    /// Consistent self-weight load, N (N·m on rotations).
+    pub load: Vec<f64>,
+    /// DOFs per node in this system (1 axial, 2 bending).
+    pub dofs_per_node: usize,
+}
+
+impl Subsystem {
+    /// Number of DOFs (fixed ones included).
+    pub fn n(&self) -> usize {
+        self.load.len()
+    }
+
+    /// Size of an element block: 2 (axial) or 4 (bending).
+    pub fn block_size(&self) -> usize {
+        2 * self.dofs_per_node
+    }
+
+    /// Index of the first DOF of element e's block.
+    pub fn block_start(&self, e: usize) -> usize {
+        self.dofs_per_node * e
+    }
+
+    /// Whether DOF i is fixed.
+    pub fn is_fixed(&self, i: usize) -> bool {
+        self.fixed.contains(&i)
+    }
+}
+
+/// The assembled beam: bending and axial systems over one mesh.
+#[derive(Clone, Debug)]
+pub struct BeamMatrices {
+    /// The mesh.
+    pub mesh: Mesh,
+    /// v, r DOFs.
+    pub bending: Subsystem,
+    /// u DOFs.
+    pub axial: Subsystem,
+}
+
+impl BeamMatrices {
+    /// Assembles M₀, K₀ and the self-weight load q = −ρ A g (N/m) of the bare beam.
+    pub fn assemble(beam: &Beam, gravity: f64) -> Self {
+        let mesh = Mesh::of(beam);
+        let (n, h) = (mesh.elements, mesh.h);
+        let nb = 2 * (n + 1);
+        let mut mb = BandMatrix::zeros(nb, 3);
+        let mut kb = BandMatrix::zeros(nb, 3);
+        let mut fb = vec![0.0; nb];
+        let ke = element::bending_stiffness(beam.ei(), h);
+        let me = element::bending_mass(beam.rho_a(), h);
+        let fe = element::uniform_load(-beam.rho_a() * gravity, h);
+        let na = n + 1;
+        let mut ma = BandMatrix::zeros(na, 1);
+        let mut ka = BandMatrix::zeros(na, 1);
+        let kae = element::axial_stiffness(beam.ea(), h);
+        let mae = element::axial_mass(beam.rho_a(), h);
+        for e in 0..n {
+            let p = 2 * e;
+            for i in 0..4 {
+                for j in 0..4 {
+                    mb.add(p + i, p + j, me[i][j]);
+                    kb.add(p + i, p + j, ke[i][j]);
+                }
+                fb[p + i] += fe[i];
+            }
+            for i in 0..2 {
+                for j in 0..2 {
+                    ma.add(e + i, e + j, mae[i][j]);
+                    ka.add(e + i, e + j, kae[i][j]);
+                }
+            }
+        }
+        let bending = Self::fix(mb, kb, fb, vec![0, 2 * n], 2);
+        let axial = Self::fix(ma, ka, vec![0.0; na], vec![0], 1);
+        Self {
+            mesh,
+            bending,
+            axial,
+        }
+    }
+
+    fn fix(
+        mut m: BandMatrix,
+        mut k: BandMatrix,
+        mut f: Vec<f64>,
+        fixed: Vec<usize>,
+        dofs_per_node: usize,
+    ) -> Subsystem {
+        for &i in &fixed {
+            m.constrain(i);
+            m.set(i, i, 0.0);
+            k.constrain(i);
+            f[i] = 0.0;
+        }
+        Subsystem {
+            mass: m,
+            stiffness: k,
+            fixed,
+            load: f,
+            dofs_per_node,
+        }
+    }
+
+    /// The bending DOF vector g with w(x) = g·d at position x (m): the Hermite shape functions
+    /// of the element holding x, placed at that element's DOFs. Returns (block start, N).
+    pub fn sensor_shape(&self, x: f64) -> (usize, [f64; 4]) {
+        let (e, xi) = self.mesh.locate(x);
+        let mut n = Hermite::at(xi, self.mesh.h).n;
+        for (i, v) in n.iter_mut().enumerate() {
+            if self.bending.is_fixed(2 * e + i) {
+                *v = 0.0;
+            }
+        }
+        (2 * e, n)
+    }
+}
+
+/// Contribution of the moving mass to one subsystem at one instant: dense blocks at DOFs
+/// `start .. start + size` (row-major, `size` ≤ 4), zero on fixed DOFs.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct BlockTerms {
+    /// First DOF of the block.
+    pub start: usize,
+    /// Block size (2 or 4).
+    pub size: usize,
+    /// ΔM, row-major.
+    pub mass: [f64; 16],
+    /// ΔC (Coriolis), row-major.
+    pub damping: [f64; 16],
+    /// ΔK (centripetal and tangential), row-major.
+    pub stiffness: [f64; 16],
+    /// Load of the mass, N: the weight part (used for the static split).
+    pub weight: [f64; 4],
+    /// Load of the mass, N: the inertia part −m a (axial).
+    pub inertia: [f64; 4],
+}
+
+/// The moving mass on both subsystems.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Coupling {
+    /// Element under the mass.
+    pub element: usize,
+    /// Bending terms.
+    pub bending: BlockTerms,
+    /// Axial terms.
+    pub axial: BlockTerms,
+}
+
+/// Where the mass sits on the mesh.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Placement {
+    /// The paper's nodal scheme: lumped on the nearest node.
+    Nodal,
+    /// Shape-function coupling at the exact position.
+    Continuous,
+}
+
+impl Coupling {
+    /// The coupling of a mass `mass` (kg) under gravity g (m/s²) with kinematics `kin`.
+    ///
+    /// Continuous placement, with N, N′, N″ the Hermite functions of the element under the mass
+    /// and N_a the linear axial ones: ΔM = m N Nᵀ, ΔC = 2 m v N N′ᵀ, ΔK = m (v² N N″ᵀ + a N N′ᵀ)
+    /// (the last two for [`LoadModel::Mass`] only), weight −m g N; axially ΔM_a = m N_a N_aᵀ and
+    /// the inertia force −m a N_a. [`LoadModel::Force`] keeps the weight only.
+    ///
+    /// Nodal placement (the paper): m on the node's u and v, −m g on v and −m a on u.
+    pub fn at(
+        matrices: &BeamMatrices,
+        model: LoadModel,
+        placement: Placement,
+        mass: f64,
+        gravity: f64,
+        kin: Kinematics,
+    ) -> Self {
+        let mesh = &matrices.mesh;
+        let (e, xi) = match placement {
+            Placement::Continuous => mesh.locate(kin.position),
+            Placement::Nodal => {
+                let j = mesh.nearest_node(kin.position);
+                let e = j.min(mesh.elements - 1);
+                (e, (j - e) as f64)
+            }
+        };
+        let (nb, na) = match placement {
+            Placement::Continuous => (Hermite::at(xi, mesh.h), element::linear(xi)),
+            Placement::Nodal => {
+                let k = xi as usize; // 0 or 1: the node is the element's first or second
+                let mut h = Hermite {
+                    n: [0.0; 4],
+                    dn: [0.0; 4],
+                    ddn: [0.0; 4],
+                };
+                h.n[2 * k] = 1.0;
+                let mut a = [0.0; 2];
+                a[k] = 1.0;
+                (h, a)
+            }
+        };
+        let inertial = model != LoadModel::Force;
+        let convective = model == LoadModel::Mass && placement == Placement::Continuous;
+        let (v, a) = (kin.velocity, kin.acceleration);
+
+        let mut bending = BlockTerms {
+            start: 2 * e,
+            size: 4,
+            ..Default::default()
+        };
+        for i in 0..4 {
+            bending.weight[i] = -mass * gravity * nb.n[i];
+            for j in 0..4 {
+                if inertial {
+                    bending.mass[4 * i + j] = mass * nb.n[i] * nb.n[j];
+                }
+                if convective {
+                    bending.damping[4 * i + j] = 2.0 * mass * v * nb.n[i] * nb.dn[j];
+                    bending.stiffness[4 * i + j] =
+                        mass * (v * v * nb.n[i] * nb.ddn[j] + a * nb.n[i] * nb.dn[j]);
+                }
+            }
+        }
+        let mut axial = BlockTerms {
+            start: e,
+            size: 2,
+            ..Default::default()
+        };
+        if inertial {
+            for i in 0..2 {
+                axial.inertia[i] = -mass * a * na[i];
+                for j in 0..2 {
+                    axial.mass[2 * i + j] = mass * na[i] * na[j];
+                }
+            }
+        }
+        bending.clear_fixed(&matrices.bending);
+        axial.clear_fixed(&matrices.axial);
+        Self {
+            element: e,
+            bending,
+            axial,
+        }
+    }
+}
+
+impl BlockTerms {
+    /// Zeroes the rows and columns of fixed DOFs.
+    fn clear_fixed(&mut self, sys: &Subsystem) {
+        let s = self.size;
+        for i in 0..s {
+            if sys.is_fixed(self.start + i) {
+                for j in 0..s {
+                    for m in [&mut self.mass, &mut self.damping, &mut self.stiffness] {
+                        m[s * i + j] = 0.0;
+                        m[s * j + i] = 0.0;
+                    }
+                }
+                self.weight[i] = 0.0;
+                self.inertia[i] = 0.0;
+            }
+        }
+    }
+
+    /// y[start..] += B x[start..] for a row-major block B of this size.
+    pub fn apply(block: &[f64; 16], size: usize, start: usize, x: &[f64], y: &mut [f64]) {
+        for i in 0..size {
+            let mut acc = 0.0;
+            for j in 0..size {
+                acc += block[size * i + j] * x[start + j];
+            }
+            y[start + i] += acc;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::banded::TwistedFactor;
+
+    fn example1_beam(elements: usize) -> Beam {
+        Beam {
+            length: 10.0,
+            elements,
+            youngs_modulus: 206.8e9,
+            density: 7820.0,
+            area: 0.007646 * 0.11774,
+            second_moment: 1.04e-6,
+        }
+    }
+
+    /// 5 q L⁴ / (384 EI) at mid-span: FE with consistent loads is exact at the nodes.
+    #[test]
+    fn self_weight_midspan_deflection_is_exact() {
+        let beam = example1_beam(200);
+        let m = BeamMatrices::assemble(&beam, 9.81);
+        let f = TwistedFactor::new(&m.bending.stiffness).unwrap();
+        let mut d = m.bending.load.clone();
+        f.solve_in_place(&mut d);
+        let q = beam.rho_a() * 9.81;
+        let exact = -5.0 * q * beam.length.powi(4) / (384.0 * beam.ei());
+        let mid = d[2 * 100];
+        assert!(((mid - exact) / exact).abs() < 1e-9, "{mid} vs {exact}");
+        assert!((exact + 0.041811).abs() < 5e-7);
+    }
+
+    #[test]
+    fn total_translational_mass_is_rho_a_l() {
+        let beam = example1_beam(10);
+        let m = BeamMatrices::assemble(&beam, 9.81);
+        // The axial system keeps every node but u_0, whose row and column were removed: add
+        // back what it held.
+        let n = m.axial.n();
+        let ones = vec![1.0; n];
+        let mut y = vec![0.0; n];
+        m.axial.mass.mul_vec(&ones, &mut y);
+        let h = beam.element_length();
+        let removed = beam.rho_a() * h / 6.0 * (2.0 + 2.0 * 1.0); // M00 + 2 M01
+        let total: f64 = y.iter().sum::<f64>() + removed;
+        assert!((total - beam.rho_a() * beam.length).abs() < 1e-10);
+    }
+
+    #[test]
+    fn continuous_coupling_at_a_node_matches_nodal() {
+        let beam = example1_beam(20);
+        let m = BeamMatrices::assemble(&beam, 9.81);
+        let kin = Kinematics {
+            position: 3.5,
+            velocity: 0.0,
+            acceleration: 0.4,
+        };
+        let c = Coupling::at(&m, LoadModel::Mass, Placement::Continuous, 70.0, 9.81, kin);
+        let n = Coupling::at(&m, LoadModel::Mass, Placement::Nodal, 70.0, 9.81, kin);
+        let (bc, bn) = (c.bending.start, n.bending.start);
+        // both put the same mass and weight on v of node 7, whatever element they index
+        let at =
+            |t: &BlockTerms, dof: usize| (t.mass[5 * (dof - t.start)], t.weight[dof - t.start]);
+        let (mc, wc) = at(&c.bending, 14);
+        let (mn, wn) = at(&n.bending, 14);
+        assert!(bc <= 14 && bn <= 14);
+        assert!((mc - 70.0).abs() < 1e-12 && (mn - 70.0).abs() < 1e-12);
+        assert!((wc - wn).abs() < 1e-12);
+    }
+
+    #[test]
+    fn coupling_vanishes_on_fixed_dofs() {
+        let beam = example1_beam(10);
+        let m = BeamMatrices::assemble(&beam, 9.81);
+        let kin = Kinematics {
+            position: 0.0,
+            velocity: 1.0,
+            acceleration: 0.0,
+        };
+        let c = Coupling::at(&m, LoadModel::Mass, Placement::Continuous, 70.0, 9.81, kin);
+        assert_eq!(c.bending.mass[0], 0.0);
+        assert_eq!(c.bending.weight[0], 0.0);
+        assert_eq!(c.axial.mass[0], 0.0);
+    }
+}

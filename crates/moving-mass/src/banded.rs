@@ -1,0 +1,1126 @@
+//! Band matrices and a "twisted" factorization for solving `(A0 + E) x = b` cheaply.
+//!
+//! # Why this exists
+//!
+//! Every time step of the moving-mass simulation solves `(A0 + E) x = b`, where `A0`
+//! (`a0·M + a1·C + K` of the bare beam, constrained DOFs replaced by identity rows/columns)
+//! is a constant band matrix and `E` is a small dense block — the contribution of the mass —
+//! that sits on the element currently under the mass and so moves and changes at every step.
+//! `A0 + E` is in general non-symmetric (Coriolis terms).
+//!
+//! A general sparse LU (for example faer's) would refactor the whole matrix at every step.
+//! [`TwistedFactor`] instead factors the constant part once, from the top *and* from the
+//! bottom, and then solves each step exactly (no approximation) in `O(n·bw)` operations with
+//! no allocation. (Measured elsewhere in this project, a plain banded factorization is about
+//! 3× faster than faer's sparse Cholesky at these sizes, before even counting the reuse.)
+//!
+//! # Method
+//!
+//! Let `m = bw + 1` and split the indices into `T = [0, p)`, `B = [p, p + m)`,
+//! `R = [p + m, n)`. Because the half-bandwidth is `bw < m`, `T` and `R` are not coupled, so
+//! `A = A0 + E` is block tridiagonal in `(T, B, R)` and `E` only touches `A_BB`. Then
+//!
+//! ```text
+//! S   = A0_BB + E − A_BT A_TT⁻¹ A_TB − A_BR A_RR⁻¹ A_RB              (dense m×m)
+//! x_B = S⁻¹ (b_B − A_BT A_TT⁻¹ b_T − A_BR A_RR⁻¹ b_R)
+//! x_T = A_TT⁻¹ (b_T − A_TB x_B),   x_R = A_RR⁻¹ (b_R − A_RB x_B).
+//! ```
+//!
+//! `A_TT` is a leading and `A_RR` a trailing principal submatrix of `A0`, so both are
+//! handled by factorizations of `A0` computed once:
+//!
+//! * top-down, `A0 = L U` (no pivoting, `L` unit lower, `U` upper), which gives
+//!   `A_TT = L_TT U_TT`, `A_BT A_TT⁻¹ A_TB = L_BT U_TB` and `A_BT A_TT⁻¹ b_T = L_BT (L_TT⁻¹ b_T)`;
+//! * bottom-up, `A0 = Ũ L̃` (no pivoting, `Ũ` unit upper, `L̃` lower, eliminating from the last
+//!   row upwards), which gives `A_RR = Ũ_RR L̃_RR`, `A_BR A_RR⁻¹ A_RB = Ũ_BR L̃_RB` and
+//!   `A_BR A_RR⁻¹ b_R = Ũ_BR (Ũ_RR⁻¹ b_R)`.
+//!
+//! The "Schur contributions" `−L_BT U_TB` (non-zero only on rows/columns `p..p+bw`) and
+//! `−Ũ_BR L̃_RB` (non-zero only on rows/columns `p+1..p+bw+1`) are precomputed for every
+//! admissible `p`, `O(n·bw²)` storage.
+
+use thiserror::Error;
+
+/// Largest supported dense block size `bw + 1` of [`TwistedFactor`] (so `bw ≤ 7`).
+///
+/// The block is handled in fixed-size stack arrays so that solving allocates nothing.
+pub const MAX_BLOCK: usize = 8;
+
+/// A pivot `|u_kk| < PIVOT_RTOL · max_j |a_kj|` is treated as zero.
+const PIVOT_RTOL: f64 = 1e-13;
+
+/// Square `n×n` band matrix with equal lower and upper half-bandwidth `bw`:
+/// `a_ij = 0` whenever `|i − j| > bw`.
+///
+/// Storage is row-major band layout: `a_ij` lives at `data[i·(2bw+1) + (j + bw − i)]`.
+/// Slots that would fall outside the matrix (`j < 0` or `j ≥ n`) are kept at zero.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BandMatrix {
+    n: usize,
+    bw: usize,
+    data: Vec<f64>,
+}
+
+impl BandMatrix {
+    /// The `n×n` zero matrix with half-bandwidth `bw`.
+    pub fn zeros(n: usize, bw: usize) -> Self {
+        Self {
+            n,
+            bw,
+            data: vec![0.0; n * (2 * bw + 1)],
+        }
+    }
+
+    /// Number of rows (= number of columns).
+    pub fn n(&self) -> usize {
+        self.n
+    }
+
+    /// Half-bandwidth: `a_ij = 0` for `|i − j| > bw`.
+    pub fn bw(&self) -> usize {
+        self.bw
+    }
+
+    #[inline]
+    fn width(&self) -> usize {
+        2 * self.bw + 1
+    }
+
+    /// Storage index of `(i, j)`, or `None` if it is outside the matrix or the band.
+    #[inline]
+    fn index(&self, i: usize, j: usize) -> Option<usize> {
+        if i < self.n && j < self.n && i.abs_diff(j) <= self.bw {
+            Some(i * self.width() + j + self.bw - i)
+        } else {
+            None
+        }
+    }
+
+    #[inline]
+    fn index_or_panic(&self, i: usize, j: usize) -> usize {
+        match self.index(i, j) {
+            Some(k) => k,
+            None => panic!(
+                "entry ({i}, {j}) is outside the {n}×{n} band matrix with half-bandwidth {bw}",
+                n = self.n,
+                bw = self.bw
+            ),
+        }
+    }
+
+    /// Entry `a_ij`; `0.0` outside the band. Panics if `i ≥ n` or `j ≥ n`.
+    pub fn get(&self, i: usize, j: usize) -> f64 {
+        assert!(
+            i < self.n && j < self.n,
+            "index ({i}, {j}) out of bounds for n = {}",
+            self.n
+        );
+        self.index(i, j).map_or(0.0, |k| self.data[k])
+    }
+
+    /// `a_ij += v`. Panics if `(i, j)` is outside the matrix or the band (a programming error).
+    pub fn add(&mut self, i: usize, j: usize, v: f64) {
+        let k = self.index_or_panic(i, j);
+        self.data[k] += v;
+    }
+
+    /// `a_ij = v`. Panics if `(i, j)` is outside the matrix or the band.
+    pub fn set(&mut self, i: usize, j: usize, v: f64) {
+        let k = self.index_or_panic(i, j);
+        self.data[k] = v;
+    }
+
+    /// `a_{p+r, p+c} += block[r·m + c]` for `r, c < m`: adds a dense row-major `m×m` block
+    /// at `(p, p)` (for example an element matrix).
+    ///
+    /// Panics unless `block.len() == m²`, `p + m ≤ n` and `m ≤ bw + 1` (so the block lies
+    /// inside the band).
+    pub fn add_block(&mut self, p: usize, m: usize, block: &[f64]) {
+        assert_eq!(block.len(), m * m, "block must hold m² = {} entries", m * m);
+        assert!(
+            p + m <= self.n,
+            "block {p}..{} exceeds n = {}",
+            p + m,
+            self.n
+        );
+        assert!(
+            m <= self.bw + 1,
+            "block size {m} exceeds bw + 1 = {}",
+            self.bw + 1
+        );
+        let w = self.width();
+        for r in 0..m {
+            let i = p + r;
+            // Column p lives at offset (p + bw − i) = bw − r in row i.
+            let start = i * w + self.bw - r;
+            let row = &mut self.data[start..start + m];
+            for (a, &v) in row.iter_mut().zip(&block[r * m..(r + 1) * m]) {
+                *a += v;
+            }
+        }
+    }
+
+    /// `self += alpha · other`. Panics unless both have the same `n` and `bw`.
+    pub fn scaled_add(&mut self, alpha: f64, other: &BandMatrix) {
+        assert!(
+            self.n == other.n && self.bw == other.bw,
+            "shape mismatch: ({}, bw {}) vs ({}, bw {})",
+            self.n,
+            self.bw,
+            other.n,
+            other.bw
+        );
+        for (a, &b) in self.data.iter_mut().zip(&other.data) {
+            *a += alpha * b;
+        }
+    }
+
+    /// Half-open column range `[lo, hi)` of the band in row `i`, and the storage index of
+    /// `(i, lo)`.
+    #[inline]
+    fn row_range(&self, i: usize) -> (usize, usize, usize) {
+        let lo = i.saturating_sub(self.bw);
+        let hi = (i + self.bw + 1).min(self.n);
+        (lo, hi, i * self.width() + lo + self.bw - i)
+    }
+
+    /// `y = A x`. Panics unless `x.len() == y.len() == n`.
+    pub fn mul_vec(&self, x: &[f64], y: &mut [f64]) {
+        y.fill(0.0);
+        self.mul_vec_add(1.0, x, y);
+    }
+
+    /// `y += alpha · A x`. Panics unless `x.len() == y.len() == n`.
+    pub fn mul_vec_add(&self, alpha: f64, x: &[f64], y: &mut [f64]) {
+        assert_eq!(x.len(), self.n, "x must have length n");
+        assert_eq!(y.len(), self.n, "y must have length n");
+        for (i, yi) in y.iter_mut().enumerate() {
+            let (lo, hi, s) = self.row_range(i);
+            *yi += alpha * dot(&self.data[s..s + hi - lo], &x[lo..hi]);
+        }
+    }
+
+    /// Imposes a homogeneous Dirichlet condition on DOF `k`: zeroes row `k` and column `k`
+    /// and puts `1.0` on the diagonal. Panics if `k ≥ n`.
+    pub fn constrain(&mut self, k: usize) {
+        assert!(k < self.n, "DOF {k} out of bounds for n = {}", self.n);
+        let lo = k.saturating_sub(self.bw);
+        let hi = (k + self.bw + 1).min(self.n);
+        for j in lo..hi {
+            let a = self.index_or_panic(k, j);
+            let b = self.index_or_panic(j, k);
+            self.data[a] = 0.0;
+            self.data[b] = 0.0;
+        }
+        let d = self.index_or_panic(k, k);
+        self.data[d] = 1.0;
+    }
+
+    /// The matrix as a dense row-major `n×n` array (for tests and debugging).
+    pub fn to_dense(&self) -> Vec<f64> {
+        let n = self.n;
+        let mut out = vec![0.0; n * n];
+        for i in 0..n {
+            let (lo, hi, s) = self.row_range(i);
+            out[i * n + lo..i * n + hi].copy_from_slice(&self.data[s..s + hi - lo]);
+        }
+        out
+    }
+}
+
+/// Error from [`TwistedFactor`] factorization or solve.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum BandError {
+    /// A pivot was zero, non-finite, or tiny relative to its row
+    /// (`|pivot| < 1e-13 · max_j |a_row,j|`), so the matrix is (numerically) singular — or,
+    /// since no pivoting is done in the band factorizations, needs pivoting.
+    #[error("zero, tiny or non-finite pivot at row {row}")]
+    Singular {
+        /// Row (in the full matrix) where elimination broke down.
+        row: usize,
+    },
+    /// The dense block `bw + 1` would exceed [`MAX_BLOCK`].
+    #[error("half-bandwidth {bw} too large: block size bw + 1 must be at most {max}")]
+    BandTooWide {
+        /// Half-bandwidth of the matrix.
+        bw: usize,
+        /// [`MAX_BLOCK`].
+        max: usize,
+    },
+    /// The matrix is smaller than one block (`n < bw + 1`).
+    #[error("matrix of size {n} is smaller than the block size {block}")]
+    TooSmall {
+        /// Matrix size.
+        n: usize,
+        /// Block size `bw + 1`.
+        block: usize,
+    },
+    /// The block position does not satisfy `p + block ≤ n`.
+    #[error("block at {p} of size {block} does not fit in a matrix of size {n}")]
+    BlockOutOfRange {
+        /// Requested block position.
+        p: usize,
+        /// Block size `bw + 1`.
+        block: usize,
+        /// Matrix size.
+        n: usize,
+    },
+}
+
+/// Factorization of a constant band matrix `A0` enabling `O(n·bw)` solves of
+/// `(A0 + E) x = b` for a dense `(bw+1)×(bw+1)` block `E` at rows/columns `p..p+bw+1`.
+///
+/// Holds the top-down factorization `A0 = L U`, the bottom-up factorization `A0 = Ũ L̃`
+/// (both without pivoting, stored in band layout), and for every block position
+/// `p ∈ [0, n − bw − 1]` the `bw×bw` Schur contributions `−L_BT U_TB` (on rows/columns
+/// `p..p+bw`) and `−Ũ_BR L̃_RB` (on rows/columns `p+1..p+bw+1`); see the [module
+/// documentation](self). Memory is `O(n·bw²)`.
+///
+/// Because no pivoting is done, `A0` must admit both factorizations (true for symmetric
+/// positive definite or diagonally dominant matrices, including identity rows of
+/// constrained DOFs); `A0 + E` only needs its `m×m` Schur complement `S` to be
+/// nonsingular, which is solved with partial pivoting.
+#[derive(Clone, Debug)]
+pub struct TwistedFactor {
+    n: usize,
+    bw: usize,
+    /// Original `A0` (band layout), for `A0_BB`.
+    a0: Vec<f64>,
+    /// `L` strictly below the diagonal, `U` on and above (band layout).
+    lu: Vec<f64>,
+    /// `1 / u_ii`.
+    inv_u: Vec<f64>,
+    /// `Ũ` strictly above the diagonal, `L̃` on and below (band layout).
+    ul: Vec<f64>,
+    /// `1 / l̃_ii`.
+    inv_l: Vec<f64>,
+    /// `top[p·bw² + r·bw + c] = −(L_BT U_TB)_{p+r, p+c}`.
+    top: Vec<f64>,
+    /// `bot[p·bw² + r·bw + c] = −(Ũ_BR L̃_RB)_{p+1+r, p+1+c}`.
+    bot: Vec<f64>,
+}
+
+impl TwistedFactor {
+    /// Factors `A0` from the top and from the bottom and precomputes the Schur contributions
+    /// for all block positions. Cost `O(n·bw³)`.
+    ///
+    /// # Errors
+    /// [`BandError::BandTooWide`] if `bw + 1 > MAX_BLOCK`, [`BandError::TooSmall`] if
+    /// `n < bw + 1` (no block fits), [`BandError::Singular`] if a pivot of either
+    /// factorization is zero, non-finite or tiny relative to its row of `A0`.
+    pub fn new(a0: &BandMatrix) -> Result<Self, BandError> {
+        let (n, bw) = (a0.n, a0.bw);
+        let m = bw + 1;
+        if m > MAX_BLOCK {
+            return Err(BandError::BandTooWide { bw, max: MAX_BLOCK });
+        }
+        if n < m {
+            return Err(BandError::TooSmall { n, block: m });
+        }
+        let w = 2 * bw + 1;
+        let row_scale: Vec<f64> = a0
+            .data
+            .chunks_exact(w)
+            .map(|r| r.iter().fold(0.0_f64, |s, v| s.max(v.abs())))
+            .collect();
+
+        // Top-down: A0 = L U.
+        let mut lu = a0.data.clone();
+        let inv_u = band_lu_in_place(n, bw, &mut lu, |r| row_scale[r])
+            .map_err(|r| BandError::Singular { row: r })?;
+
+        // Bottom-up: the reversal J A0 J of a band matrix is the reversal of its band storage;
+        // J A0 J = Lr Ur gives A0 = (J Lr J)(J Ur J) = Ũ L̃.
+        let mut ul = a0.data.clone();
+        ul.reverse();
+        let mut inv_l = band_lu_in_place(n, bw, &mut ul, |r| row_scale[n - 1 - r])
+            .map_err(|r| BandError::Singular { row: n - 1 - r })?;
+        ul.reverse();
+        inv_l.reverse();
+
+        // Schur contributions for p = 0..=n−m.
+        let np = n - m + 1;
+        let bw2 = bw * bw;
+        let mut top = vec![0.0; np * bw2];
+        let mut bot = vec![0.0; np * bw2];
+        let at = |f: &[f64], i: usize, j: usize| f[i * w + j + bw - i];
+        for p in 0..np {
+            for r in 0..bw {
+                for c in 0..bw {
+                    // −Σ_{k<p} L(i,k) U(k,j), i = p+r, j = p+c; non-zero for k ≥ max(i,j) − bw.
+                    let (i, j) = (p + r, p + c);
+                    let k0 = (i.max(j)).saturating_sub(bw);
+                    let s: f64 = (k0..p).map(|k| at(&lu, i, k) * at(&lu, k, j)).sum();
+                    top[p * bw2 + r * bw + c] = -s;
+                    // −Σ_{k≥p+m} Ũ(i,k) L̃(k,j), i = p+1+r, j = p+1+c; non-zero for k ≤ min(i,j) + bw.
+                    let (i, j) = (p + 1 + r, p + 1 + c);
+                    let k1 = (i.min(j) + bw + 1).min(n);
+                    let s: f64 = (p + m..k1).map(|k| at(&ul, i, k) * at(&ul, k, j)).sum();
+                    bot[p * bw2 + r * bw + c] = -s;
+                }
+            }
+        }
+
+        Ok(Self {
+            n,
+            bw,
+            a0: a0.data.clone(),
+            lu,
+            inv_u,
+            ul,
+            inv_l,
+            top,
+            bot,
+        })
+    }
+
+    /// Matrix size `n`.
+    pub fn n(&self) -> usize {
+        self.n
+    }
+
+    /// Size `m = bw + 1` of the dense block `E` accepted by
+    /// [`solve_with_block_in_place`](Self::solve_with_block_in_place).
+    pub fn block_size(&self) -> usize {
+        self.bw + 1
+    }
+
+    /// Solves `A0 x = b` in place (`b` is overwritten with `x`) using `A0 = L U`.
+    /// Cost `O(n·bw)`. Panics unless `b.len() == n`.
+    pub fn solve_in_place(&self, b: &mut [f64]) {
+        assert_eq!(b.len(), self.n, "b must have length n");
+        self.forward_top(self.n, b);
+        self.backward_top(self.n, b);
+    }
+
+    /// Solves `(A0 + E) x = b` in place (`b` is overwritten with `x`), where `E` is the dense
+    /// row-major `m×m` block (`m = bw + 1`, `e.len() == m²`) added at rows/columns
+    /// `p..p+m`, i.e. `(A0 + E)_{p+r, p+c} = a0_{p+r, p+c} + e[r·m + c]`.
+    ///
+    /// With `T = [0, p)`, `B = [p, p+m)`, `R = [p+m, n)`:
+    ///
+    /// 1. `y_T = L_TT⁻¹ b_T`, `b_B −= L_BT y_T`;  `y_R = Ũ_RR⁻¹ b_R`, `b_B −= Ũ_BR y_R`;
+    /// 2. `S = A0_BB + E − L_BT U_TB − Ũ_BR L̃_RB`, `x_B = S⁻¹ b_B` (Gaussian elimination
+    ///    with partial pivoting);
+    /// 3. `x_T = U_TT⁻¹ (y_T − U_TB x_B)`, `x_R = L̃_RR⁻¹ (y_R − L̃_RB x_B)`.
+    ///
+    /// Cost `O(n·bw + bw³)`, no allocation.
+    ///
+    /// # Errors
+    /// [`BandError::BlockOutOfRange`] if `p + m > n`; [`BandError::Singular`] if a pivot of
+    /// `S` is zero, non-finite or below `1e-13` times the largest magnitude of the terms
+    /// summed into `S` (entries of `A0_BB`, `E` and the Schur contributions; `b` is then left partially
+    /// transformed).
+    ///
+    /// # Panics
+    /// If `e.len() != m²` or `b.len() != n`.
+    pub fn solve_with_block_in_place(
+        &self,
+        p: usize,
+        e: &[f64],
+        b: &mut [f64],
+    ) -> Result<(), BandError> {
+        let (n, bw) = (self.n, self.bw);
+        let m = bw + 1;
+        assert_eq!(e.len(), m * m, "e must hold m² = {} entries", m * m);
+        assert_eq!(b.len(), n, "b must have length n");
+        if p + m > n {
+            return Err(BandError::BlockOutOfRange { p, block: m, n });
+        }
+        let w = 2 * bw + 1;
+
+        // 1. Eliminate T (top-down) and R (bottom-up) from the right-hand side.
+        self.forward_top(p, b);
+        self.forward_bottom(p + m, b);
+
+        // 2. Assemble and solve the dense Schur complement S.
+        let mut s = [0.0_f64; MAX_BLOCK * MAX_BLOCK];
+        let mut rhs = [0.0_f64; MAX_BLOCK];
+        // Magnitude of the terms summed into S, so that cancellation shows up as a tiny pivot.
+        let mut scale = 0.0_f64;
+        for r in 0..m {
+            let i = p + r;
+            // Column p lives at offset bw − r in row i of the band.
+            let a = &self.a0[i * w + bw - r..i * w + bw - r + m];
+            let srow = &mut s[r * MAX_BLOCK..r * MAX_BLOCK + m];
+            for ((sv, &av), &ev) in srow.iter_mut().zip(a).zip(&e[r * m..(r + 1) * m]) {
+                *sv = av + ev;
+                scale = scale.max(av.abs()).max(ev.abs());
+            }
+            rhs[r] = b[i];
+        }
+        let bw2 = bw * bw;
+        let top = &self.top[p * bw2..(p + 1) * bw2];
+        let bot = &self.bot[p * bw2..(p + 1) * bw2];
+        for r in 0..bw {
+            let t = &top[r * bw..(r + 1) * bw];
+            let u = &bot[r * bw..(r + 1) * bw];
+            for c in 0..bw {
+                s[r * MAX_BLOCK + c] += t[c];
+                s[(r + 1) * MAX_BLOCK + c + 1] += u[c];
+                scale = scale.max(t[c].abs()).max(u[c].abs());
+            }
+        }
+        dense_solve(m, &mut s, &mut rhs, scale).map_err(|k| BandError::Singular { row: p + k })?;
+        b[p..p + m].copy_from_slice(&rhs[..m]);
+
+        // 3. Back-substitute through T (upwards) and R (downwards).
+        self.backward_top(p, b);
+        self.backward_bottom(p + m, b);
+        Ok(())
+    }
+
+    /// Forward substitution with `L` over columns `0..q`: rows `0..q` become
+    /// `y = L_{[0,q)}⁻¹ b`, and rows `q..q+bw` get `b_i −= Σ_{k<q} l_ik y_k`.
+    #[inline]
+    fn forward_top(&self, q: usize, b: &mut [f64]) {
+        let (n, bw) = (self.n, self.bw);
+        let w = 2 * bw + 1;
+        for i in 0..(q + bw).min(n) {
+            let lo = i.saturating_sub(bw);
+            let hi = i.min(q);
+            if lo < hi {
+                let s0 = i * w + lo + bw - i;
+                let s = dot(&self.lu[s0..s0 + hi - lo], &b[lo..hi]);
+                b[i] -= s;
+            }
+        }
+    }
+
+    /// Back substitution with `U` over rows `q−1` down to `0`, using the already known
+    /// `x_j` for `j ≥ q`: `x_i = (y_i − Σ_{j>i} u_ij x_j) / u_ii`.
+    #[inline]
+    fn backward_top(&self, q: usize, b: &mut [f64]) {
+        let (n, bw) = (self.n, self.bw);
+        let w = 2 * bw + 1;
+        for i in (0..q).rev() {
+            let hi = (i + bw + 1).min(n);
+            let s0 = i * w + bw + 1;
+            let s = dot(&self.lu[s0..s0 + hi - i - 1], &b[i + 1..hi]);
+            b[i] = (b[i] - s) * self.inv_u[i];
+        }
+    }
+
+    /// Forward substitution with `Ũ` over columns `n−1` down to `q`: rows `q..n` become
+    /// `y = Ũ_{[q,n)}⁻¹ b`, and rows `q−bw..q` get `b_i −= Σ_{k≥q} ũ_ik y_k`.
+    #[inline]
+    fn forward_bottom(&self, q: usize, b: &mut [f64]) {
+        let (n, bw) = (self.n, self.bw);
+        let w = 2 * bw + 1;
+        for i in (q.saturating_sub(bw)..n).rev() {
+            let lo = (i + 1).max(q);
+            let hi = (i + bw + 1).min(n);
+            if lo < hi {
+                let s0 = i * w + lo + bw - i;
+                let s = dot(&self.ul[s0..s0 + hi - lo], &b[lo..hi]);
+                b[i] -= s;
+            }
+        }
+    }
+
+    /// Back substitution with `L̃` over rows `q..n`, using the already known `x_j` for
+    /// `j < q`: `x_i = (y_i − Σ_{j<i} l̃_ij x_j) / l̃_ii`.
+    #[inline]
+    fn backward_bottom(&self, q: usize, b: &mut [f64]) {
+        let bw = self.bw;
+        let w = 2 * bw + 1;
+        for i in q..self.n {
+            let lo = i.saturating_sub(bw);
+            let s0 = i * w + lo + bw - i;
+            let s = dot(&self.ul[s0..s0 + i - lo], &b[lo..i]);
+            b[i] = (b[i] - s) * self.inv_l[i];
+        }
+    }
+}
+
+#[inline]
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+/// `true` if `pivot` is unusable relative to `scale`.
+#[inline]
+fn bad_pivot(pivot: f64, scale: f64) -> bool {
+    !pivot.is_finite() || !scale.is_finite() || pivot == 0.0 || pivot.abs() < PIVOT_RTOL * scale
+}
+
+/// In-place band LU without pivoting of the `n×n` matrix with half-bandwidth `bw` in band
+/// layout: afterwards `L` (unit diagonal implied) is strictly below the diagonal and `U` on and
+/// above. Returns `1/u_ii`, or the row of the first bad pivot (judged against `row_scale`).
+fn band_lu_in_place(
+    n: usize,
+    bw: usize,
+    a: &mut [f64],
+    row_scale: impl Fn(usize) -> f64,
+) -> Result<Vec<f64>, usize> {
+    let w = 2 * bw + 1;
+    let mut inv = vec![0.0; n];
+    for k in 0..n {
+        let piv = a[k * w + bw];
+        if bad_pivot(piv, row_scale(k)) {
+            return Err(k);
+        }
+        let ip = 1.0 / piv;
+        inv[k] = ip;
+        let hi = (k + bw + 1).min(n);
+        let (head, tail) = a.split_at_mut((k + 1) * w);
+        // U row k, columns k+1..hi.
+        let urow = &head[k * w + bw + 1..k * w + bw + hi - k];
+        for i in k + 1..hi {
+            let ri = &mut tail[(i - k - 1) * w..(i - k) * w];
+            let off = k + bw - i; // offset of column k in row i
+            let l = ri[off] * ip;
+            ri[off] = l;
+            for (x, &u) in ri[off + 1..off + hi - k].iter_mut().zip(urow) {
+                *x -= l * u;
+            }
+        }
+    }
+    Ok(inv)
+}
+
+/// Solves the dense `m×m` system stored row-major with row stride [`MAX_BLOCK`] in `s`, right
+/// side `x` (overwritten with the solution), by Gaussian elimination with partial pivoting.
+/// Returns the elimination step of the first bad pivot (judged against `scale`, the magnitude
+/// of the terms that were summed into `s`).
+fn dense_solve(
+    m: usize,
+    s: &mut [f64; MAX_BLOCK * MAX_BLOCK],
+    x: &mut [f64; MAX_BLOCK],
+    scale: f64,
+) -> Result<(), usize> {
+    const W: usize = MAX_BLOCK;
+    for k in 0..m {
+        let mut piv_row = k;
+        let mut best = s[k * W + k].abs();
+        for r in k + 1..m {
+            let v = s[r * W + k].abs();
+            if v > best {
+                best = v;
+                piv_row = r;
+            }
+        }
+        if piv_row != k {
+            for c in 0..m {
+                s.swap(k * W + c, piv_row * W + c);
+            }
+            x.swap(k, piv_row);
+        }
+        let piv = s[k * W + k];
+        if bad_pivot(piv, scale) {
+            return Err(k);
+        }
+        let ip = 1.0 / piv;
+        for r in k + 1..m {
+            let l = s[r * W + k] * ip;
+            if l != 0.0 {
+                for c in k + 1..m {
+                    s[r * W + c] -= l * s[k * W + c];
+                }
+                x[r] -= l * x[k];
+            }
+        }
+    }
+    for k in (0..m).rev() {
+        let mut v = x[k];
+        for c in k + 1..m {
+            v -= s[k * W + c] * x[c];
+        }
+        x[k] = v / s[k * W + k];
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use faer::Mat;
+    use faer::prelude::*;
+    use proptest::prelude::*;
+
+    /// xorshift64* PRNG.
+    struct Rng(u64);
+    impl Rng {
+        fn new(seed: u64) -> Self {
+            Self(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1)
+        }
+        fn next_u64(&mut self) -> u64 {
+            let mut x = self.0;
+            x ^= x >> 12;
+            x ^= x << 25;
+            x ^= x >> 27;
+            self.0 = x;
+            x.wrapping_mul(0x2545_F491_4F6C_DD1D)
+        }
+        /// Uniform in [-1, 1).
+        fn sym(&mut self) -> f64 {
+            (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        }
+        fn vec(&mut self, n: usize) -> Vec<f64> {
+            (0..n).map(|_| self.sym()).collect()
+        }
+    }
+
+    /// Symmetric, strictly diagonally dominant band matrix (hence SPD).
+    fn random_dd_spd(n: usize, bw: usize, rng: &mut Rng) -> BandMatrix {
+        let mut a = BandMatrix::zeros(n, bw);
+        for i in 0..n {
+            for j in i + 1..(i + bw + 1).min(n) {
+                let v = rng.sym();
+                a.set(i, j, v);
+                a.set(j, i, v);
+            }
+        }
+        for i in 0..n {
+            let off: f64 = (0..n).filter(|&j| j != i).map(|j| a.get(i, j).abs()).sum();
+            a.set(i, i, off + 0.5 + rng.sym().abs());
+        }
+        a
+    }
+
+    /// `B Bᵀ` with `B` lower triangular of lower bandwidth `bw`: SPD, not diagonally dominant.
+    fn random_bbt(n: usize, bw: usize, rng: &mut Rng) -> BandMatrix {
+        let mut bm = vec![0.0; n * n];
+        for i in 0..n {
+            bm[i * n + i] = 1.5 + rng.sym().abs();
+            for j in i.saturating_sub(bw)..i {
+                bm[i * n + j] = 0.5 * rng.sym();
+            }
+        }
+        let mut a = BandMatrix::zeros(n, bw);
+        for i in 0..n {
+            for j in i.saturating_sub(bw)..(i + bw + 1).min(n) {
+                let v: f64 = (0..n).map(|k| bm[i * n + k] * bm[j * n + k]).sum();
+                a.set(i, j, v);
+            }
+        }
+        a
+    }
+
+    /// Assembled simply supported Euler–Bernoulli beam, `A0 = a0·M + K` (bw = 3), with the
+    /// transverse displacement constrained at both ends.
+    fn beam_a0(elements: usize) -> BandMatrix {
+        let (len, ei, rho_a) = (1.5 / elements as f64, 2.1e11 * 8.3e-9, 7850.0 * 6e-4);
+        let a0 = 4.0 / (1e-4_f64 * 1e-4);
+        let l = len;
+        let k = [
+            12.0,
+            6.0 * l,
+            -12.0,
+            6.0 * l,
+            6.0 * l,
+            4.0 * l * l,
+            -6.0 * l,
+            2.0 * l * l,
+            -12.0,
+            -6.0 * l,
+            12.0,
+            -6.0 * l,
+            6.0 * l,
+            2.0 * l * l,
+            -6.0 * l,
+            4.0 * l * l,
+        ]
+        .map(|v| v * ei / (l * l * l));
+        let mm = [
+            156.0,
+            22.0 * l,
+            54.0,
+            -13.0 * l,
+            22.0 * l,
+            4.0 * l * l,
+            13.0 * l,
+            -3.0 * l * l,
+            54.0,
+            13.0 * l,
+            156.0,
+            -22.0 * l,
+            -13.0 * l,
+            -3.0 * l * l,
+            -22.0 * l,
+            4.0 * l * l,
+        ]
+        .map(|v| v * rho_a * l / 420.0);
+        let n = 2 * (elements + 1);
+        let mut kg = BandMatrix::zeros(n, 3);
+        let mut mg = BandMatrix::zeros(n, 3);
+        for e in 0..elements {
+            kg.add_block(2 * e, 4, &k);
+            mg.add_block(2 * e, 4, &mm);
+        }
+        kg.scaled_add(a0, &mg);
+        kg.constrain(0);
+        kg.constrain(n - 2);
+        kg
+    }
+
+    fn dense_solve_faer(n: usize, a: &[f64], b: &[f64]) -> Vec<f64> {
+        let am = Mat::<f64>::from_fn(n, n, |i, j| a[i * n + j]);
+        let bm = Mat::<f64>::from_fn(n, 1, |i, _| b[i]);
+        let x = am.partial_piv_lu().solve(&bm);
+        (0..n).map(|i| x[(i, 0)]).collect()
+    }
+
+    fn rel_err(x: &[f64], r: &[f64]) -> f64 {
+        let num = x
+            .iter()
+            .zip(r)
+            .fold(0.0_f64, |m, (a, b)| m.max((a - b).abs()));
+        let den = r.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+        num / den.max(f64::MIN_POSITIVE)
+    }
+
+    /// Random non-symmetric block of size m with entries of magnitude ~`mag`.
+    fn random_block(m: usize, mag: f64, rng: &mut Rng) -> Vec<f64> {
+        (0..m * m).map(|_| mag * rng.sym()).collect()
+    }
+
+    fn with_block_dense(a: &BandMatrix, p: usize, e: &[f64]) -> Vec<f64> {
+        let n = a.n();
+        let m = a.bw() + 1;
+        let mut d = a.to_dense();
+        for r in 0..m {
+            for c in 0..m {
+                d[(p + r) * n + p + c] += e[r * m + c];
+            }
+        }
+        d
+    }
+
+    /// Checks plain and block solves against faer's dense LU for every admissible p.
+    fn check_all(a: &BandMatrix, e_mag: f64, rng: &mut Rng, tol: f64) {
+        let n = a.n();
+        let f = TwistedFactor::new(a).expect("factorization");
+        let m = f.block_size();
+        assert_eq!(m, a.bw() + 1);
+        assert_eq!(f.n(), n);
+
+        let b = rng.vec(n);
+        let mut x = b.clone();
+        f.solve_in_place(&mut x);
+        let xr = dense_solve_faer(n, &a.to_dense(), &b);
+        let err = rel_err(&x, &xr);
+        assert!(err < tol, "plain solve n={n} bw={}: err {err:e}", a.bw());
+
+        for p in 0..=n - m {
+            let e = random_block(m, e_mag, rng);
+            let b = rng.vec(n);
+            let mut x = b.clone();
+            f.solve_with_block_in_place(p, &e, &mut x)
+                .expect("block solve");
+            let xr = dense_solve_faer(n, &with_block_dense(a, p, &e), &b);
+            let err = rel_err(&x, &xr);
+            assert!(
+                err < tol,
+                "block solve n={n} bw={} p={p}: err {err:e}",
+                a.bw()
+            );
+        }
+    }
+
+    #[test]
+    fn spd_plain_and_block_all_positions() {
+        let mut rng = Rng::new(1);
+        for bw in 0..=3 {
+            for n in [bw + 1, 5, 17, 200] {
+                if n < bw + 1 {
+                    continue;
+                }
+                let a = random_dd_spd(n, bw, &mut rng);
+                check_all(&a, 1.0, &mut rng, 1e-10);
+                let a = random_bbt(n, bw, &mut rng);
+                check_all(&a, 1.0, &mut rng, 1e-10);
+            }
+        }
+    }
+
+    #[test]
+    fn zero_block_equals_plain_solve() {
+        let mut rng = Rng::new(2);
+        let a = random_bbt(23, 3, &mut rng);
+        let f = TwistedFactor::new(&a).unwrap();
+        let b = rng.vec(23);
+        let mut x0 = b.clone();
+        f.solve_in_place(&mut x0);
+        for p in 0..=23 - 4 {
+            let mut x = b.clone();
+            f.solve_with_block_in_place(p, &[0.0; 16], &mut x).unwrap();
+            assert!(rel_err(&x, &x0) < 1e-13, "p = {p}");
+        }
+    }
+
+    #[test]
+    fn wider_band_up_to_max_block() {
+        let mut rng = Rng::new(3);
+        for bw in [4, 7] {
+            for n in [bw + 1, bw + 2, 40] {
+                let a = random_dd_spd(n, bw, &mut rng);
+                check_all(&a, 1.0, &mut rng, 1e-10);
+            }
+        }
+        let a = random_dd_spd(20, 8, &mut rng);
+        assert_eq!(
+            TwistedFactor::new(&a).unwrap_err(),
+            BandError::BandTooWide { bw: 8, max: 8 }
+        );
+    }
+
+    #[test]
+    fn constrained_rows_and_columns() {
+        let mut rng = Rng::new(4);
+        for bw in 1..=3 {
+            let n = 30;
+            let mut a = random_bbt(n, bw, &mut rng);
+            for k in [0, 1, 7, n - 2, n - 1] {
+                a.constrain(k);
+            }
+            let d = a.to_dense();
+            assert_eq!(d[7 * n + 7], 1.0);
+            assert!((0..n).filter(|&j| j != 7).all(|j| d[7 * n + j] == 0.0));
+            assert!((0..n).filter(|&i| i != 7).all(|i| d[i * n + 7] == 0.0));
+            check_all(&a, 1.0, &mut rng, 1e-10);
+        }
+    }
+
+    #[test]
+    fn beam_matrix_with_moving_mass_block() {
+        // Realistic scaling: rotational rows are ~L² smaller than translational ones.
+        let mut rng = Rng::new(5);
+        let elements = 40;
+        let a = beam_a0(elements);
+        let n = a.n();
+        let f = TwistedFactor::new(&a).unwrap();
+        let scale = (0..n).fold(0.0_f64, |s, i| s.max(a.get(i, i).abs()));
+        let m = f.block_size();
+        for p in 0..=n - m {
+            // Non-symmetric "mass + Coriolis" block: c1·N Nᵀ + c2·N Gᵀ.
+            let nn = rng.vec(m);
+            let g = rng.vec(m);
+            let e: Vec<f64> = (0..m * m)
+                .map(|k| 0.3 * scale * (nn[k / m] * nn[k % m] + 0.5 * nn[k / m] * g[k % m]))
+                .collect();
+            let b = rng.vec(n);
+            let mut x = b.clone();
+            f.solve_with_block_in_place(p, &e, &mut x).unwrap();
+            let xr = dense_solve_faer(n, &with_block_dense(&a, p, &e), &b);
+            let err = rel_err(&x, &xr);
+            assert!(err < 1e-9, "p = {p}: err {err:e}");
+        }
+    }
+
+    #[test]
+    fn mul_vec_matches_dense() {
+        let mut rng = Rng::new(6);
+        for (n, bw) in [(1, 0), (4, 3), (5, 1), (17, 2), (30, 3), (3, 5)] {
+            let mut a = BandMatrix::zeros(n, bw);
+            for i in 0..n {
+                for j in i.saturating_sub(bw)..(i + bw + 1).min(n) {
+                    a.set(i, j, rng.sym());
+                }
+            }
+            let d = a.to_dense();
+            let x = rng.vec(n);
+            let mut y = vec![0.0; n];
+            a.mul_vec(&x, &mut y);
+            for i in 0..n {
+                let r: f64 = (0..n).map(|j| d[i * n + j] * x[j]).sum();
+                assert!((y[i] - r).abs() < 1e-14, "n={n} bw={bw} i={i}");
+            }
+            let mut y2 = y.clone();
+            a.mul_vec_add(-2.0, &x, &mut y2);
+            for i in 0..n {
+                assert!((y2[i] + y[i]).abs() < 1e-14);
+            }
+        }
+    }
+
+    #[test]
+    fn accessors_blocks_and_scaled_add() {
+        let mut a = BandMatrix::zeros(5, 1);
+        assert_eq!((a.n(), a.bw()), (5, 1));
+        a.set(0, 1, 2.0);
+        a.add(0, 1, 1.0);
+        assert_eq!(a.get(0, 1), 3.0);
+        assert_eq!(a.get(0, 4), 0.0);
+        a.add_block(3, 2, &[1.0, 2.0, 3.0, 4.0]);
+        assert_eq!(
+            (a.get(3, 3), a.get(3, 4), a.get(4, 3), a.get(4, 4)),
+            (1.0, 2.0, 3.0, 4.0)
+        );
+        let b = a.clone();
+        a.scaled_add(-1.0, &b);
+        assert!(a.to_dense().iter().all(|&v| v == 0.0));
+    }
+
+    #[test]
+    #[should_panic(expected = "outside")]
+    fn set_outside_band_panics() {
+        BandMatrix::zeros(5, 1).set(0, 2, 1.0);
+    }
+
+    #[test]
+    fn singular_matrices_give_errors() {
+        // Zero row.
+        let mut a = BandMatrix::zeros(6, 1);
+        for i in 0..6 {
+            a.set(i, i, 2.0);
+        }
+        a.set(3, 3, 0.0);
+        assert_eq!(
+            TwistedFactor::new(&a).unwrap_err(),
+            BandError::Singular { row: 3 }
+        );
+        // Rank-deficient: [[1, 1], [1, 1]].
+        let mut a = BandMatrix::zeros(2, 1);
+        for (i, j) in [(0, 0), (0, 1), (1, 0), (1, 1)] {
+            a.set(i, j, 1.0);
+        }
+        assert!(matches!(
+            TwistedFactor::new(&a),
+            Err(BandError::Singular { .. })
+        ));
+        // Tiny pivot relative to the row.
+        let mut a = BandMatrix::zeros(3, 1);
+        a.set(0, 0, 1.0);
+        a.set(1, 1, 1e-20);
+        a.set(1, 2, 1.0);
+        a.set(2, 1, 1.0);
+        a.set(2, 2, 1.0);
+        assert!(matches!(
+            TwistedFactor::new(&a),
+            Err(BandError::Singular { .. })
+        ));
+        // NaN entry.
+        let mut a = BandMatrix::zeros(3, 1);
+        for i in 0..3 {
+            a.set(i, i, 1.0);
+        }
+        a.set(1, 0, f64::NAN);
+        assert!(TwistedFactor::new(&a).is_err());
+        // Too small.
+        assert_eq!(
+            TwistedFactor::new(&BandMatrix::zeros(3, 3)).unwrap_err(),
+            BandError::TooSmall { n: 3, block: 4 }
+        );
+    }
+
+    #[test]
+    fn singular_block_gives_error() {
+        let mut rng = Rng::new(7);
+        let a = random_dd_spd(4, 3, &mut rng);
+        let f = TwistedFactor::new(&a).unwrap();
+        // E = −A0 makes A0 + E = 0.
+        let e: Vec<f64> = a.to_dense().iter().map(|v| -v).collect();
+        let mut b = vec![1.0; 4];
+        assert_eq!(
+            f.solve_with_block_in_place(0, &e, &mut b),
+            Err(BandError::Singular { row: 0 })
+        );
+        // Block making the Schur complement singular in the middle of a larger matrix.
+        let a = random_dd_spd(12, 1, &mut rng);
+        let f = TwistedFactor::new(&a).unwrap();
+        // With b_T = b_R = 0 and E = 0, x_B = S0⁻¹ b_B where S0 is the Schur complement of A0
+        // onto B = {5, 6}: collect S0⁻¹ column by column, invert it, and use E = −S0.
+        let mut probe = vec![0.0; 12];
+        let mut s = [0.0; 4];
+        for c in 0..2 {
+            probe.fill(0.0);
+            probe[5 + c] = 1.0;
+            f.solve_with_block_in_place(5, &[0.0; 4], &mut probe)
+                .unwrap();
+            s[c] = probe[5];
+            s[2 + c] = probe[6];
+        }
+        let det = s[0] * s[3] - s[1] * s[2];
+        let sinv = [s[3] / det, -s[1] / det, -s[2] / det, s[0] / det];
+        let e = sinv.map(|v| -v);
+        let mut b = vec![1.0; 12];
+        assert!(matches!(
+            f.solve_with_block_in_place(5, &e, &mut b),
+            Err(BandError::Singular { .. })
+        ));
+        let mut b = vec![1.0; 12];
+        assert_eq!(
+            f.solve_with_block_in_place(11, &e, &mut b),
+            Err(BandError::BlockOutOfRange {
+                p: 11,
+                block: 2,
+                n: 12
+            })
+        );
+    }
+
+    proptest! {
+        #[test]
+        fn prop_block_solve_residual(
+            bw in 0usize..=4,
+            extra in 0usize..40,
+            seed in any::<u64>(),
+            pfrac in 0.0f64..=1.0,
+            bbt in any::<bool>(),
+        ) {
+            let n = bw + 1 + extra;
+            let m = bw + 1;
+            let mut rng = Rng::new(seed);
+            let a = if bbt { random_bbt(n, bw, &mut rng) } else { random_dd_spd(n, bw, &mut rng) };
+            let f = TwistedFactor::new(&a).unwrap();
+            let p = ((n - m) as f64 * pfrac).round() as usize;
+            let e = random_block(m, 1.0, &mut rng);
+            let b = rng.vec(n);
+            let mut x = b.clone();
+            f.solve_with_block_in_place(p, &e, &mut x).unwrap();
+            let xr = dense_solve_faer(n, &with_block_dense(&a, p, &e), &b);
+            prop_assert!(rel_err(&x, &xr) < 1e-9);
+            // Residual of (A0 + E) x − b.
+            let mut r = vec![0.0; n];
+            a.mul_vec(&x, &mut r);
+            for rr in 0..m {
+                for c in 0..m {
+                    r[p + rr] += e[rr * m + c] * x[p + c];
+                }
+            }
+            let res = r.iter().zip(&b).fold(0.0_f64, |s, (u, v)| s.max((u - v).abs()));
+            prop_assert!(res < 1e-11, "residual {res:e}");
+        }
+    }
+
+    /// Timing of `solve_with_block_in_place` (bw = 3); run with
+    /// `cargo test --release -p moving-mass --lib banded::tests::timing -- --ignored --nocapture`.
+    #[test]
+    #[ignore]
+    fn timing() {
+        use std::hint::black_box;
+        use std::time::Instant;
+        for elements in [199, 1999] {
+            let a = beam_a0(elements);
+            let n = a.n();
+            let t0 = Instant::now();
+            let f = TwistedFactor::new(&a).unwrap();
+            let t_fact = t0.elapsed();
+            let mut rng = Rng::new(8);
+            let e = random_block(4, 1e3, &mut rng);
+            let b = rng.vec(n);
+            let mut x = b.clone();
+            let reps = if n < 1000 { 200_000 } else { 20_000 };
+            let t0 = Instant::now();
+            for k in 0..reps {
+                x.copy_from_slice(&b);
+                let p = 2 * (k % elements);
+                f.solve_with_block_in_place(black_box(p), black_box(&e), black_box(&mut x))
+                    .unwrap();
+            }
+            let per = t0.elapsed().as_secs_f64() / reps as f64 * 1e6;
+            let t0 = Instant::now();
+            for _ in 0..reps {
+                x.copy_from_slice(&b);
+                f.solve_in_place(black_box(&mut x));
+            }
+            let per_plain = t0.elapsed().as_secs_f64() / reps as f64 * 1e6;
+            println!(
+                "n = {n}, bw = 3: factorization {:.1} µs, solve_with_block_in_place {per:.2} µs, \
+                 solve_in_place {per_plain:.2} µs",
+                t_fact.as_secs_f64() * 1e6
+            );
+        }
+    }
+}

@@ -1,0 +1,391 @@
+//! Newmark integration of the time-varying system (paper, "Newmark Method"; erratum 3 of
+//! `shared/notes/paper-notes.md`): with matrices and loads at the new time t_{i+1},
+//!
+//! [a₀M + a₁C + K]_{i+1} d_{i+1} = f_{i+1} + M_{i+1}(a₀d_i + a₂ḋ_i + a₃d̈_i)
+//!                                         + C_{i+1}(a₁d_i + a₄ḋ_i + a₅d̈_i),
+//! d̈_{i+1} = a₀(d_{i+1} − d_i) − a₂ḋ_i − a₃d̈_i,   ḋ_{i+1} = ḋ_i + a₆d̈_i + a₇d̈_{i+1},
+//!
+//! with α = (1+γ)²/4, δ = 1/2 + γ and a₀ = 1/(αΔt²), a₁ = δ/(αΔt), a₂ = 1/(αΔt), a₃ = 1/(2α) − 1,
+//! a₄ = δ/α − 1, a₅ = Δt/2 (δ/α − 2), a₆ = Δt(1 − δ), a₇ = δΔt.
+//!
+//! Only the element under the mass changes from step to step, so each subsystem's effective
+//! matrix is a constant band part (factorized once per distinct Δt, see
+//! [`crate::banded::TwistedFactor`]) plus one element block: a step costs O(n_fe).
+
+use crate::assembly::{BeamMatrices, BlockTerms, Coupling, Placement, Subsystem};
+use crate::banded::{BandMatrix, TwistedFactor};
+use crate::error::Result;
+use crate::model::{Initial, Model, Scheme};
+use crate::profile::Kinematics;
+
+/// Newmark constants for one step length.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct NewmarkCoefficients {
+    /// a₀ … a₇ as in the module docs.
+    pub a: [f64; 8],
+}
+
+impl NewmarkCoefficients {
+    /// Coefficients for step `dt` (s) and amplitude decay factor γ.
+    pub fn new(dt: f64, gamma: f64) -> Self {
+        let alpha = 0.25 * (1.0 + gamma) * (1.0 + gamma);
+        let delta = 0.5 + gamma;
+        Self {
+            a: [
+                1.0 / (alpha * dt * dt),
+                delta / (alpha * dt),
+                1.0 / (alpha * dt),
+                1.0 / (2.0 * alpha) - 1.0,
+                delta / alpha - 1.0,
+                dt / 2.0 * (delta / alpha - 2.0),
+                dt * (1.0 - delta),
+                delta * dt,
+            ],
+        }
+    }
+}
+
+/// The time grid: the instants t_0 = 0 < t_1 < … and the index of t_m.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TimeGrid {
+    /// Instants, s.
+    pub times: Vec<f64>,
+    /// Index of t_m in `times`: Region-1 is `..=stop_index`, Region-2 `stop_index..`.
+    pub stop_index: usize,
+}
+
+impl TimeGrid {
+    /// The grid of a model's scheme. Nodal: the instants at which the mass reaches each node
+    /// from the start to the stop (the paper's variable Δt_i), then steps of Δt_r up to
+    /// t_m + t_r. Continuous: t_m/Δt equal steps, then the same Δt up to t_m + t_r (the last
+    /// instant is the first grid point at or after t_m + t_r − Δt/2).
+    pub fn of(model: &Model) -> Self {
+        let tm = model.move_time();
+        let mut times = Vec::new();
+        let residual_step = match model.scheme {
+            Scheme::Nodal { residual_step } => {
+                let h = model.beam.element_length();
+                let nodes = ((model.load.stop - model.load.start).abs() / h).round() as usize;
+                times.extend(
+                    (0..nodes).map(|k| model.motion.time_at_fraction(k as f64 / nodes as f64)),
+                );
+                residual_step
+            }
+            Scheme::Continuous { time_step, .. } => {
+                let n = (tm / time_step).round() as usize;
+                times.extend((0..n).map(|k| k as f64 * time_step));
+                time_step
+            }
+        };
+        let stop_index = times.len();
+        let nr = (model.residual_time / residual_step).round() as usize;
+        times.extend((0..=nr).map(|k| tm + k as f64 * residual_step));
+        Self { times, stop_index }
+    }
+
+    /// Number of steps (instants minus one).
+    pub fn steps(&self) -> usize {
+        self.times.len() - 1
+    }
+}
+
+/// What an observer receives at every instant of the grid, t_0 included.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sample {
+    /// Index of the instant in the grid.
+    pub index: usize,
+    /// t, s.
+    pub time: f64,
+    /// s(t), ṡ(t), s̈(t) of the mass.
+    pub kinematics: Kinematics,
+    /// Transverse deflection at the sensor, m (+y up).
+    pub deflection: f64,
+    /// Static deflection at the sensor with the mass held at its current position, m.
+    pub static_deflection: f64,
+    /// Transverse velocity at the sensor, m/s.
+    pub velocity: f64,
+    /// Transverse acceleration at the sensor, m/s².
+    pub acceleration: f64,
+}
+
+impl Sample {
+    /// Dynamic deflection: total minus static, m.
+    pub fn dynamic_deflection(&self) -> f64 {
+        self.deflection - self.static_deflection
+    }
+}
+
+/// Receives the samples of a run as they come.
+pub trait Observer {
+    /// Called once per instant, in time order.
+    fn observe(&mut self, sample: &Sample);
+}
+
+impl<F: FnMut(&Sample)> Observer for F {
+    fn observe(&mut self, sample: &Sample) {
+        self(sample)
+    }
+}
+
+/// Displacement, velocity and acceleration of one subsystem.
+#[derive(Clone, Debug)]
+struct State {
+    d: Vec<f64>,
+    v: Vec<f64>,
+    a: Vec<f64>,
+}
+
+/// Steps one subsystem, keeping its effective-matrix factorization while Δt is unchanged.
+struct Stepper<'a> {
+    sys: &'a Subsystem,
+    eta: f64,
+    beta: f64,
+    factor: Option<(u64, TwistedFactor)>,
+    state: State,
+    y1: Vec<f64>,
+    y2: Vec<f64>,
+    rhs: Vec<f64>,
+}
+
+impl<'a> Stepper<'a> {
+    fn new(sys: &'a Subsystem, eta: f64, beta: f64, state: State) -> Self {
+        let n = sys.n();
+        Self {
+            sys,
+            eta,
+            beta,
+            factor: None,
+            state,
+            y1: vec![0.0; n],
+            y2: vec![0.0; n],
+            rhs: vec![0.0; n],
+        }
+    }
+
+    /// Base effective matrix (a₀ + a₁η) M₀ + (1 + a₁β) K₀ for this Δt.
+    fn factor_for(&mut self, dt: f64, c: &NewmarkCoefficients) -> Result<()> {
+        let key = dt.to_bits();
+        if self.factor.as_ref().is_none_or(|(k, _)| *k != key) {
+            let mut a = BandMatrix::zeros(self.sys.n(), self.sys.mass.bw());
+            a.scaled_add(c.a[0] + c.a[1] * self.eta, &self.sys.mass);
+            a.scaled_add(1.0 + c.a[1] * self.beta, &self.sys.stiffness);
+            self.factor = Some((key, TwistedFactor::new(&a)?));
+        }
+        Ok(())
+    }
+
+    /// One Newmark step to a state where the mass terms are `t`.
+    fn step(&mut self, dt: f64, c: &NewmarkCoefficients, t: &BlockTerms) -> Result<()> {
+        self.factor_for(dt, c)?;
+        let a = &c.a;
+        let s = &mut self.state;
+        let (eta, beta) = (self.eta, self.beta);
+        for i in 0..s.d.len() {
+            let y1 = a[0] * s.d[i] + a[2] * s.v[i] + a[3] * s.a[i];
+            let y2 = a[1] * s.d[i] + a[4] * s.v[i] + a[5] * s.a[i];
+            self.y1[i] = y1 + eta * y2;
+            self.y2[i] = y2;
+        }
+        // rhs = f + M₀(y1 + η y2) + β K₀ y2 + ΔM(y1 + η y2) + ΔC y2
+        self.rhs.copy_from_slice(&self.sys.load);
+        self.sys.mass.mul_vec_add(1.0, &self.y1, &mut self.rhs);
+        if beta != 0.0 {
+            self.sys
+                .stiffness
+                .mul_vec_add(beta, &self.y2, &mut self.rhs);
+        }
+        let (p, m) = (t.start, t.size);
+        BlockTerms::apply(&t.mass, m, p, &self.y1, &mut self.rhs);
+        BlockTerms::apply(&t.damping, m, p, &self.y2, &mut self.rhs);
+        for i in 0..m {
+            self.rhs[p + i] += t.weight[i] + t.inertia[i];
+        }
+        for &i in &self.sys.fixed {
+            self.rhs[i] = 0.0;
+        }
+        // effective block (a₀ + a₁η) ΔM + a₁ ΔC + ΔK
+        let mut e = [0.0; 16];
+        for k in 0..m * m {
+            e[k] = (a[0] + a[1] * eta) * t.mass[k] + a[1] * t.damping[k] + t.stiffness[k];
+        }
+        let (_, f) = self.factor.as_ref().expect("factorized above");
+        f.solve_with_block_in_place(p, &e[..m * m], &mut self.rhs)?;
+        for i in 0..s.d.len() {
+            let dn = self.rhs[i];
+            let an = a[0] * (dn - s.d[i]) - a[2] * s.v[i] - a[3] * s.a[i];
+            s.v[i] += a[6] * s.a[i] + a[7] * an;
+            s.a[i] = an;
+            s.d[i] = dn;
+        }
+        Ok(())
+    }
+}
+
+/// Initial state of a subsystem at rest: d₀ from K₀ d₀ = f_weight (static) or 0, and d̈₀ from
+/// M(0) d̈₀ = f(0) − K(0) d₀.
+fn initial_state(
+    sys: &Subsystem,
+    t: &BlockTerms,
+    initial: Initial,
+    k0: &TwistedFactor,
+) -> Result<State> {
+    let n = sys.n();
+    let (p, m) = (t.start, t.size);
+    let mut d = vec![0.0; n];
+    if initial == Initial::Static {
+        d.copy_from_slice(&sys.load);
+        for i in 0..m {
+            d[p + i] += t.weight[i];
+        }
+        k0.solve_in_place(&mut d);
+    }
+    let mut r = sys.load.clone();
+    for i in 0..m {
+        r[p + i] += t.weight[i] + t.inertia[i];
+    }
+    sys.stiffness.mul_vec_add(-1.0, &d, &mut r);
+    let mut minus_k = [0.0; 16];
+    for (o, k) in minus_k.iter_mut().zip(&t.stiffness) {
+        *o = -k;
+    }
+    BlockTerms::apply(&minus_k, m, p, &d, &mut r);
+    let mut mass = sys.mass.clone();
+    for &i in &sys.fixed {
+        mass.set(i, i, 1.0);
+        r[i] = 0.0;
+    }
+    let mf = TwistedFactor::new(&mass)?;
+    mf.solve_with_block_in_place(p, &t.mass[..m * m], &mut r)?;
+    Ok(State {
+        d,
+        v: vec![0.0; n],
+        a: r,
+    })
+}
+
+/// What a run reports besides its samples.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RunInfo {
+    /// Number of time steps.
+    pub steps: usize,
+    /// Index of t_m in the grid.
+    pub stop_index: usize,
+    /// t_m + t_r as reached by the grid, s.
+    pub end_time: f64,
+}
+
+/// Simulates a model, handing each instant's response at the sensor to `observer`.
+pub fn run(model: &Model, observer: &mut dyn Observer) -> Result<RunInfo> {
+    let grid = TimeGrid::of(model);
+    let matrices = BeamMatrices::assemble(&model.beam, model.load.gravity);
+    run_on(model, &matrices, &grid, observer)
+}
+
+/// As [`run`], with matrices and grid already built (for callers that reuse them).
+pub fn run_on(
+    model: &Model,
+    matrices: &BeamMatrices,
+    grid: &TimeGrid,
+    observer: &mut dyn Observer,
+) -> Result<RunInfo> {
+    let placement = match model.scheme {
+        Scheme::Nodal { .. } => Placement::Nodal,
+        Scheme::Continuous { .. } => Placement::Continuous,
+    };
+    let load = &model.load;
+    let coupling = |t: f64| {
+        let kin = model.motion.at(t);
+        (
+            kin,
+            Coupling::at(
+                matrices,
+                load.model,
+                placement,
+                load.mass,
+                load.gravity,
+                kin,
+            ),
+        )
+    };
+    let k0 = TwistedFactor::new(&matrices.bending.stiffness)?;
+    let ka = TwistedFactor::new(&matrices.axial.stiffness)?;
+    // Static deflection at the sensor by reciprocity: w_s = zᵀ f with K₀ z = g_sensor.
+    let (sp, sn) = matrices.sensor_shape(model.sensor);
+    let mut z = vec![0.0; matrices.bending.n()];
+    z[sp..sp + 4].copy_from_slice(&sn);
+    k0.solve_in_place(&mut z);
+    let static_self_weight: f64 = z
+        .iter()
+        .zip(&matrices.bending.load)
+        .map(|(a, b)| a * b)
+        .sum();
+    let static_at = |t: &BlockTerms| {
+        static_self_weight
+            + (0..t.size)
+                .map(|i| z[t.start + i] * t.weight[i])
+                .sum::<f64>()
+    };
+    let sensor = |s: &State| {
+        let dot = |x: &[f64]| (0..4).map(|i| sn[i] * x[sp + i]).sum::<f64>();
+        (dot(&s.d), dot(&s.v), dot(&s.a))
+    };
+
+    let (kin0, c0) = coupling(0.0);
+    let (eta, beta) = (
+        model.damping.mass_coefficient,
+        model.damping.stiffness_coefficient,
+    );
+    let mut bend = Stepper::new(
+        &matrices.bending,
+        eta,
+        beta,
+        initial_state(&matrices.bending, &c0.bending, model.initial, &k0)?,
+    );
+    let mut axial = Stepper::new(
+        &matrices.axial,
+        eta,
+        beta,
+        initial_state(&matrices.axial, &c0.axial, model.initial, &ka)?,
+    );
+    let emit = |index: usize,
+                time: f64,
+                kin: Kinematics,
+                c: &Coupling,
+                s: &State,
+                obs: &mut dyn Observer| {
+        let (w, v, a) = sensor(s);
+        obs.observe(&Sample {
+            index,
+            time,
+            kinematics: kin,
+            deflection: w,
+            static_deflection: static_at(&c.bending),
+            velocity: v,
+            acceleration: a,
+        });
+    };
+    emit(0, 0.0, kin0, &c0, &bend.state, observer);
+    let mut dt_prev = f64::NAN;
+    let mut nc = NewmarkCoefficients::new(1.0, model.gamma);
+    for i in 1..grid.times.len() {
+        let t = grid.times[i];
+        let mut dt = t - grid.times[i - 1];
+        // Steps that differ only by rounding of the grid keep the same Δt, so that the
+        // factorization of the effective matrix is reused.
+        if (dt - dt_prev).abs() <= 1e-9 * dt {
+            dt = dt_prev;
+        } else {
+            dt_prev = dt;
+            nc = NewmarkCoefficients::new(dt, model.gamma);
+        }
+        let (kin, c) = coupling(t);
+        bend.step(dt, &nc, &c.bending)?;
+        axial.step(dt, &nc, &c.axial)?;
+        emit(i, t, kin, &c, &bend.state, observer);
+    }
+    Ok(RunInfo {
+        steps: grid.steps(),
+        stop_index: grid.stop_index,
+        end_time: *grid.times.last().expect("grid is never empty"),
+    })
+}

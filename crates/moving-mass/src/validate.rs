@@ -1,0 +1,369 @@
+//! Turning a [`Scenario`] into a [`Model`]: every range check happens here, once.
+
+use std::sync::Arc;
+
+use crate::error::InputError;
+use crate::model::{
+    Beam, Damping, Initial, Load, LoadModel, MAX_ELEMENTS, MAX_STEPS, Model, Scheme, TimeStepBasis,
+};
+use crate::profile::{Motion, Trapezoidal, UnitMotion};
+use crate::scenario::{Scenario, SensorSpec};
+
+/// Default g, m/s².
+pub const DEFAULT_GRAVITY: f64 = 9.81;
+/// Default Newmark amplitude decay factor (the paper's).
+pub const DEFAULT_GAMMA: f64 = 0.005;
+/// Default Δt_r of the nodal scheme, s (the paper's Table 2).
+pub const DEFAULT_RESIDUAL_STEP: f64 = 0.005;
+
+pub(crate) fn finite(field: &str, v: f64) -> Result<f64, InputError> {
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(InputError::new(
+            field,
+            format!("must be a finite number (got {v})"),
+        ))
+    }
+}
+
+pub(crate) fn positive(field: &str, v: f64, unit: &str) -> Result<f64, InputError> {
+    if v.is_finite() && v > 0.0 {
+        Ok(v)
+    } else {
+        Err(InputError::new(
+            field,
+            format!("must be a finite number > 0 {unit} (got {v})"),
+        ))
+    }
+}
+
+pub(crate) fn non_negative(field: &str, v: f64, unit: &str) -> Result<f64, InputError> {
+    if v.is_finite() && v >= 0.0 {
+        Ok(v)
+    } else {
+        Err(InputError::new(
+            field,
+            format!("must be a finite number >= 0 {unit} (got {v})"),
+        ))
+    }
+}
+
+fn in_range(field: &str, v: f64, lo: f64, hi: f64, unit: &str) -> Result<f64, InputError> {
+    if v.is_finite() && v >= lo && v <= hi {
+        Ok(v)
+    } else {
+        Err(InputError::new(
+            field,
+            format!("must be in [{lo}, {hi}] {unit} (got {v})"),
+        ))
+    }
+}
+
+fn not_allowed(field: &str, why: &str) -> InputError {
+    InputError::new(field, format!("is not used {why}; remove it"))
+}
+
+impl Scenario {
+    /// Checks every value and builds the [`Model`]. The first problem found is returned, with
+    /// the scenario key and the allowed range.
+    pub fn validate(&self) -> Result<Model, InputError> {
+        let b = &self.beam;
+        let length = positive("beam.length", b.length, "m")?;
+        if b.elements == 0 || b.elements > MAX_ELEMENTS as u64 {
+            return Err(InputError::new(
+                "beam.elements",
+                format!(
+                    "must be a whole number in [1, {MAX_ELEMENTS}] (got {})",
+                    b.elements
+                ),
+            ));
+        }
+        let beam = Beam {
+            length,
+            elements: b.elements as usize,
+            youngs_modulus: positive("beam.youngs_modulus", b.youngs_modulus, "Pa")?,
+            density: positive("beam.density", b.density, "kg/m^3")?,
+            area: positive("beam.area", b.area, "m^2")?,
+            second_moment: positive("beam.second_moment", b.second_moment, "m^4")?,
+        };
+
+        let l = &self.load;
+        let model = match l.model.as_deref().unwrap_or("mass") {
+            "mass" => LoadModel::Mass,
+            "mass-no-convective" => LoadModel::MassNoConvective,
+            "force" => LoadModel::Force,
+            other => {
+                return Err(InputError::new(
+                    "load.model",
+                    format!(
+                        "must be \"mass\", \"mass-no-convective\" or \"force\" (got \"{other}\")"
+                    ),
+                ));
+            }
+        };
+        let load = Load {
+            mass: non_negative("load.mass", l.mass, "kg")?,
+            start: in_range("load.start", l.start, 0.0, length, "m (on the beam)")?,
+            stop: in_range("load.stop", l.stop, 0.0, length, "m (on the beam)")?,
+            gravity: non_negative(
+                "load.gravity",
+                l.gravity.unwrap_or(DEFAULT_GRAVITY),
+                "m/s^2",
+            )?,
+            model,
+        };
+        if load.start == load.stop {
+            return Err(InputError::new(
+                "load.stop",
+                format!(
+                    "must differ from load.start = {} m (the mass must move)",
+                    load.start
+                ),
+            ));
+        }
+
+        let damping = Damping {
+            mass_coefficient: non_negative(
+                "damping.mass_coefficient",
+                self.damping.mass_coefficient,
+                "1/s",
+            )?,
+            stiffness_coefficient: non_negative(
+                "damping.stiffness_coefficient",
+                self.damping.stiffness_coefficient,
+                "s",
+            )?,
+        };
+
+        let s = &self.solver;
+        let gamma = in_range(
+            "solver.gamma",
+            s.gamma.unwrap_or(DEFAULT_GAMMA),
+            0.0,
+            0.5,
+            "",
+        )?;
+        let initial = match s.initial.as_deref().unwrap_or("static") {
+            "static" => Initial::Static,
+            "undeformed" => Initial::Undeformed,
+            other => {
+                return Err(InputError::new(
+                    "solver.initial",
+                    format!("must be \"static\" or \"undeformed\" (got \"{other}\")"),
+                ));
+            }
+        };
+
+        let motion = self.build_motion(&load)?;
+        let tm = motion.move_time();
+        let residual_time = non_negative(
+            "profile.residual_time",
+            self.profile.residual_time.unwrap_or(0.0),
+            "s",
+        )?;
+
+        let scheme_name = s.scheme.as_deref().unwrap_or("continuous");
+        let scheme = match scheme_name {
+            "nodal" => {
+                if s.time_step.is_some() {
+                    return Err(not_allowed(
+                        "solver.time_step",
+                        "by the nodal scheme (its steps follow the mesh; see profile.residual_step)",
+                    ));
+                }
+                if model == LoadModel::MassNoConvective {
+                    return Err(InputError::new(
+                        "load.model",
+                        "\"mass-no-convective\" needs solver.scheme = \"continuous\" (the nodal scheme has no convective terms; use \"mass\")",
+                    ));
+                }
+                let residual_step = positive(
+                    "profile.residual_step",
+                    self.profile.residual_step.unwrap_or(DEFAULT_RESIDUAL_STEP),
+                    "s",
+                )?;
+                let h = beam.element_length();
+                for (field, x) in [("load.start", load.start), ("load.stop", load.stop)] {
+                    check_on_node(field, x, h, beam.elements)?;
+                }
+                let travelled = ((load.stop - load.start).abs() / h).round() as usize;
+                let residual_steps = (residual_time / residual_step).round() as usize;
+                check_steps(travelled + residual_steps)?;
+                Scheme::Nodal { residual_step }
+            }
+            "continuous" => {
+                if self.profile.residual_step.is_some() {
+                    return Err(not_allowed(
+                        "profile.residual_step",
+                        "by the continuous scheme (it uses solver.time_step throughout)",
+                    ));
+                }
+                let (target, basis) = match s.time_step {
+                    Some(dt) => (positive("solver.time_step", dt, "s")?, TimeStepBasis::User),
+                    None => {
+                        let f = beam.bare_frequency(4);
+                        (
+                            (1.0 / (20.0 * f)).min(tm / 100.0),
+                            TimeStepBasis::Automatic { frequency_hz: f },
+                        )
+                    }
+                };
+                let n1 = (tm / target).ceil();
+                let n2 = residual_time / (tm / n1.max(1.0));
+                if !(n1 + n2).is_finite() || n1 + n2 > MAX_STEPS as f64 {
+                    return Err(InputError::new(
+                        "solver.time_step",
+                        format!(
+                            "gives {:.3e} steps; at most {MAX_STEPS} are allowed (a step of at least {:.3e} s)",
+                            n1 + n2,
+                            (tm + residual_time) / MAX_STEPS as f64
+                        ),
+                    ));
+                }
+                let time_step = tm / n1.max(1.0);
+                Scheme::Continuous { time_step, basis }
+            }
+            other => {
+                return Err(InputError::new(
+                    "solver.scheme",
+                    format!("must be \"continuous\" or \"nodal\" (got \"{other}\")"),
+                ));
+            }
+        };
+
+        let sensor = match &self.output.sensor {
+            None => 0.5 * length,
+            Some(SensorSpec::Named(n)) if n == "mid" => 0.5 * length,
+            Some(SensorSpec::Named(n)) if n == "stop" => load.stop,
+            Some(SensorSpec::Named(n)) => {
+                return Err(InputError::new(
+                    "output.sensor",
+                    format!(
+                        "must be \"mid\", \"stop\" or a position in [0, {length}] m (got \"{n}\")"
+                    ),
+                ));
+            }
+            Some(SensorSpec::Position(x)) => in_range(
+                "output.sensor",
+                *x,
+                0.0,
+                length,
+                "m (a position on the beam)",
+            )?,
+        };
+
+        Ok(Model {
+            beam,
+            load,
+            motion,
+            residual_time,
+            damping,
+            scheme,
+            gamma,
+            initial,
+            sensor,
+        })
+    }
+
+    fn build_motion(&self, load: &Load) -> Result<Motion, InputError> {
+        let p = &self.profile;
+        let kind = p.kind.as_str();
+        let tm = positive(
+            "profile.move_time",
+            p.move_time
+                .ok_or_else(|| InputError::new("profile.move_time", "is required (t_m, s > 0)"))?,
+            "s",
+        )?;
+        let shape: Arc<dyn UnitMotion> = match kind {
+            "trapezoidal" => {
+                for (f, v) in [("profile.jerk_time", p.jerk_time.is_some())] {
+                    if v {
+                        return Err(not_allowed(f, "by kind = \"trapezoidal\""));
+                    }
+                }
+                self.reject_shaper_and_table_keys(kind)?;
+                Arc::new(trapezoid(p.accel_time, p.decel_time, tm)?)
+            }
+            other => {
+                return Err(InputError::new(
+                    "profile.kind",
+                    format!(
+                        "must be \"trapezoidal\", \"s-curve\", \"cycloidal\", \"shaped\" or \"table\" (got \"{other}\")"
+                    ),
+                ));
+            }
+        };
+        Ok(Motion::new(load.start, load.stop, shape))
+    }
+
+    fn reject_shaper_and_table_keys(&self, kind: &str) -> Result<(), InputError> {
+        let p = &self.profile;
+        let why = format!("by kind = \"{kind}\"");
+        for (f, present) in [
+            ("profile.base", p.base.is_some()),
+            ("profile.shaper", p.shaper.is_some()),
+            ("profile.shaper_frequency", p.shaper_frequency.is_some()),
+            ("profile.shaper_damping", p.shaper_damping.is_some()),
+            ("profile.times", p.times.is_some()),
+            ("profile.positions", p.positions.is_some()),
+            ("profile.file", p.file.is_some()),
+        ] {
+            if present {
+                return Err(not_allowed(f, &why));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Validates (t_a, t_d) against t_m and builds the trapezoid.
+fn trapezoid(ta: Option<f64>, td: Option<f64>, tm: f64) -> Result<Trapezoidal, InputError> {
+    let ta = non_negative("profile.accel_time", ta.unwrap_or(0.0), "s")?;
+    let td = non_negative("profile.decel_time", td.unwrap_or(0.0), "s")?;
+    if ta + td > tm * (1.0 + 1e-12) {
+        return Err(InputError::new(
+            "profile.decel_time",
+            format!(
+                "t_a + t_d = {} s must not exceed t_m = {tm} s (t_d in [0, {}] s with t_a = {ta} s)",
+                ta + td,
+                (tm - ta).max(0.0)
+            ),
+        ));
+    }
+    Ok(Trapezoidal {
+        move_time: tm,
+        accel_time: ta,
+        decel_time: td.min(tm - ta),
+    })
+}
+
+fn check_on_node(field: &str, x: f64, h: f64, elements: usize) -> Result<(), InputError> {
+    let k = x / h;
+    let j = k.round();
+    if (k - j).abs() > 1e-9 {
+        let lo = k.floor().max(0.0);
+        let hi = k.ceil().min(elements as f64);
+        return Err(InputError::new(
+            field,
+            format!(
+                "{x} m is not on a node, as the nodal scheme needs (h = {h} m); nearest nodes: {} m (node {}) and {} m (node {}); or use solver.scheme = \"continuous\"",
+                lo * h,
+                lo as usize,
+                hi * h,
+                hi as usize
+            ),
+        ));
+    }
+    Ok(())
+}
+
+fn check_steps(n: usize) -> Result<(), InputError> {
+    if n > MAX_STEPS {
+        return Err(InputError::new(
+            "profile.residual_step",
+            format!("gives {n} steps; at most {MAX_STEPS} are allowed"),
+        ));
+    }
+    Ok(())
+}
