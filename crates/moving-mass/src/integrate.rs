@@ -389,3 +389,121 @@ pub fn run_on(
         end_time: *grid.times.last().expect("grid is never empty"),
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::Beam;
+
+    fn beam(elements: usize) -> Beam {
+        Beam {
+            length: 10.0,
+            elements,
+            youngs_modulus: 206.8e9,
+            density: 7820.0,
+            area: 9.0024e-4,
+            second_moment: 1.04e-6,
+        }
+    }
+
+    fn quad(a: &BandMatrix, x: &[f64]) -> f64 {
+        let mut y = vec![0.0; x.len()];
+        a.mul_vec(x, &mut y);
+        x.iter().zip(&y).map(|(p, q)| p * q).sum()
+    }
+
+    /// Undamped average-acceleration Newmark (γ = 0) conserves ½ḋᵀMḋ + ½dᵀKd exactly for a
+    /// constant linear system; only rounding (~1e-13 per step) may accumulate.
+    #[test]
+    fn undamped_free_vibration_conserves_energy() {
+        let m = BeamMatrices::assemble(&beam(20), 9.81);
+        let mut sys = m.bending.clone();
+        let k = TwistedFactor::new(&sys.stiffness).unwrap();
+        let mut d = sys.load.clone();
+        k.solve_in_place(&mut d); // the self-weight sag: all modes present
+        sys.load.iter_mut().for_each(|f| *f = 0.0); // then released
+        let mut acc = vec![0.0; d.len()];
+        sys.stiffness.mul_vec_add(-1.0, &d, &mut acc);
+        let mut mass = sys.mass.clone();
+        for &i in &sys.fixed {
+            mass.set(i, i, 1.0);
+            acc[i] = 0.0;
+        }
+        TwistedFactor::new(&mass).unwrap().solve_in_place(&mut acc);
+        let energy = |s: &State| 0.5 * quad(&sys.mass, &s.v) + 0.5 * quad(&sys.stiffness, &s.d);
+        let state = State {
+            d: d.clone(),
+            v: vec![0.0; d.len()],
+            a: acc,
+        };
+        let e0 = energy(&state);
+        let mut st = Stepper::new(&sys, 0.0, 0.0, state);
+        let dt = 1e-3;
+        let c = NewmarkCoefficients::new(dt, 0.0);
+        let none = BlockTerms {
+            start: 0,
+            size: 4,
+            ..Default::default()
+        };
+        let mut min_strain = f64::INFINITY;
+        for _ in 0..2000 {
+            st.step(dt, &c, &none).unwrap();
+            let e = energy(&st.state);
+            assert!(((e - e0) / e0).abs() < 1e-10, "{e} vs {e0}");
+            min_strain = min_strain.min(0.5 * quad(&sys.stiffness, &st.state.d) / e0);
+        }
+        // the energy really moved between strain and kinetic forms
+        assert!(min_strain < 0.01);
+    }
+
+    /// With γ > 0 the scheme dissipates: the energy must decrease, not grow.
+    #[test]
+    fn positive_gamma_dissipates() {
+        let m = BeamMatrices::assemble(&beam(10), 9.81);
+        let sys = m.bending.clone();
+        let k = TwistedFactor::new(&sys.stiffness).unwrap();
+        let mut d = sys.load.clone();
+        k.solve_in_place(&mut d);
+        let mut free = sys.clone();
+        free.load.iter_mut().for_each(|f| *f = 0.0);
+        let state = State {
+            d: d.clone(),
+            v: vec![0.0; d.len()],
+            a: vec![0.0; d.len()],
+        };
+        let e0 = 0.5 * quad(&sys.stiffness, &d);
+        let mut st = Stepper::new(&free, 0.0, 0.0, state);
+        let c = NewmarkCoefficients::new(1e-3, 0.05);
+        let none = BlockTerms {
+            start: 0,
+            size: 4,
+            ..Default::default()
+        };
+        for _ in 0..3000 {
+            st.step(1e-3, &c, &none).unwrap();
+        }
+        let e = 0.5 * quad(&sys.mass, &st.state.v) + 0.5 * quad(&sys.stiffness, &st.state.d);
+        assert!(e < e0);
+    }
+
+    /// A point load P at mid-span: FE nodal deflections are exact, PL³/(48EI).
+    #[test]
+    fn midspan_point_load_deflection_is_exact() {
+        let b = beam(20);
+        let m = BeamMatrices::assemble(&b, 0.0);
+        let k = TwistedFactor::new(&m.bending.stiffness).unwrap();
+        let p = 1000.0;
+        let mut f = vec![0.0; m.bending.n()];
+        f[20] = -p; // v of node 10, x = 5 m
+        k.solve_in_place(&mut f);
+        let exact = -p * b.length.powi(3) / (48.0 * b.ei());
+        assert!(((f[20] - exact) / exact).abs() < 1e-9);
+        // and the exact off-centre deflection under the load, P a² b² / (3 E I L)
+        let mut f = vec![0.0; m.bending.n()];
+        f[2 * 4] = -p; // x = 2 m
+        k.solve_in_place(&mut f);
+        let (a, bb) = (2.0, 8.0);
+        let exact = -p * a * a * bb * bb / (3.0 * b.ei() * b.length);
+        assert!(((f[8] - exact) / exact).abs() < 1e-9);
+    }
+}

@@ -367,3 +367,129 @@ fn check_steps(n: usize) -> Result<(), InputError> {
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use crate::scenario::*;
+
+    fn base() -> Scenario {
+        Scenario {
+            beam: BeamSection {
+                length: 10.0,
+                elements: 20,
+                youngs_modulus: 206.8e9,
+                density: 7820.0,
+                area: 9.0024e-4,
+                second_moment: 1.04e-6,
+            },
+            load: LoadSection {
+                mass: 70.0,
+                start: 0.0,
+                stop: 5.0,
+                ..Default::default()
+            },
+            profile: ProfileSection {
+                kind: "trapezoidal".into(),
+                move_time: Some(3.0),
+                accel_time: Some(0.3),
+                decel_time: Some(0.3),
+                residual_time: Some(1.0),
+                ..Default::default()
+            },
+            ..Default::default()
+        }
+    }
+
+    /// Asserts that `edit` makes validation fail on `field`, with a message that states a range.
+    fn rejects(field: &str, edit: impl FnOnce(&mut Scenario)) {
+        let mut s = base();
+        edit(&mut s);
+        let e = s.validate().expect_err(field);
+        assert_eq!(e.field, field, "{e}");
+        assert!(!e.to_string().contains('\n'));
+    }
+
+    #[test]
+    fn base_scenario_is_valid() {
+        let m = base().validate().unwrap();
+        assert_eq!(m.sensor, 5.0);
+        assert!(matches!(m.scheme, crate::model::Scheme::Continuous { .. }));
+    }
+
+    #[test]
+    fn each_rule_rejects_its_bad_input() {
+        rejects("beam.length", |s| s.beam.length = -1.0);
+        rejects("beam.length", |s| s.beam.length = f64::NAN);
+        rejects("beam.elements", |s| s.beam.elements = 0);
+        rejects("beam.elements", |s| s.beam.elements = 1_000_000_000);
+        rejects("beam.youngs_modulus", |s| s.beam.youngs_modulus = 0.0);
+        rejects("beam.density", |s| s.beam.density = f64::INFINITY);
+        rejects("beam.area", |s| s.beam.area = -1e-4);
+        rejects("beam.second_moment", |s| s.beam.second_moment = 0.0);
+        rejects("load.mass", |s| s.load.mass = -70.0);
+        rejects("load.stop", |s| s.load.stop = 10.5);
+        rejects("load.start", |s| s.load.start = -0.1);
+        rejects("load.stop", |s| s.load.stop = 0.0);
+        rejects("load.gravity", |s| s.load.gravity = Some(f64::NAN));
+        rejects("load.model", |s| s.load.model = Some("masss".into()));
+        rejects("profile.move_time", |s| s.profile.move_time = Some(0.0));
+        rejects("profile.move_time", |s| s.profile.move_time = None);
+        rejects("profile.accel_time", |s| s.profile.accel_time = Some(-0.1));
+        rejects("profile.decel_time", |s| s.profile.decel_time = Some(2.8));
+        rejects("profile.residual_time", |s| {
+            s.profile.residual_time = Some(-1.0)
+        });
+        rejects("profile.kind", |s| s.profile.kind = "trapezoid".into());
+        rejects("profile.jerk_time", |s| s.profile.jerk_time = Some(0.1));
+        rejects("profile.residual_step", |s| {
+            s.profile.residual_step = Some(0.01)
+        });
+        rejects("damping.mass_coefficient", |s| {
+            s.damping.mass_coefficient = -1.0
+        });
+        rejects("damping.stiffness_coefficient", |s| {
+            s.damping.stiffness_coefficient = f64::NAN
+        });
+        rejects("solver.gamma", |s| s.solver.gamma = Some(-0.1));
+        rejects("solver.scheme", |s| s.solver.scheme = Some("modal".into()));
+        rejects("solver.time_step", |s| s.solver.time_step = Some(0.0));
+        rejects("solver.time_step", |s| s.solver.time_step = Some(1e-12));
+        rejects("solver.initial", |s| {
+            s.solver.initial = Some("moving".into())
+        });
+        rejects("output.sensor", |s| {
+            s.output.sensor = Some(SensorSpec::Position(11.0))
+        });
+        rejects("output.sensor", |s| {
+            s.output.sensor = Some(SensorSpec::Named("middle".into()))
+        });
+    }
+
+    #[test]
+    fn nodal_scheme_needs_start_and_stop_on_nodes() {
+        let mut s = base();
+        s.solver.scheme = Some("nodal".into());
+        s.load.stop = 5.2; // h = 0.5 m
+        let e = s.validate().unwrap_err();
+        assert_eq!(e.field, "load.stop");
+        assert!(
+            e.message.contains("5 m (node 10) and 5.5 m (node 11)"),
+            "{e}"
+        );
+        s.load.stop = 5.0;
+        s.solver.time_step = Some(1e-3);
+        assert_eq!(s.validate().unwrap_err().field, "solver.time_step");
+    }
+
+    #[test]
+    fn continuous_step_divides_the_move_time() {
+        let mut s = base();
+        s.solver.time_step = Some(0.0007);
+        let m = s.validate().unwrap();
+        let crate::model::Scheme::Continuous { time_step, .. } = m.scheme else {
+            panic!()
+        };
+        let n = 3.0 / time_step;
+        assert!((n - n.round()).abs() < 1e-9 && time_step <= 0.0007);
+    }
+}
