@@ -1,0 +1,152 @@
+//! The command line as a user meets it: exit codes, one-line errors, whole outputs.
+
+use assert_cmd::Command;
+
+fn cmd() -> Command {
+    Command::cargo_bin("moving-mass").unwrap()
+}
+
+fn example(name: &str) -> String {
+    let out = cmd().args(["example", name]).output().unwrap();
+    assert!(out.status.success());
+    String::from_utf8(out.stdout).unwrap()
+}
+
+/// Writes a scenario edited from `example1` and runs simulate on it with --out; returns
+/// (exit code, stderr, whether the output directory holds anything).
+fn run_edited(from: &str, to: &str) -> (i32, String, bool) {
+    let dir = tempfile::tempdir().unwrap();
+    let text = example("table2-unshaped");
+    assert!(text.contains(from), "{from}");
+    let path = dir.path().join("bad.toml");
+    std::fs::write(&path, text.replacen(from, to, 1)).unwrap();
+    let out_dir = dir.path().join("out");
+    let out = cmd()
+        .arg("simulate")
+        .arg(&path)
+        .arg("--out")
+        .arg(&out_dir)
+        .output()
+        .unwrap();
+    let wrote = out_dir.exists() && std::fs::read_dir(&out_dir).unwrap().next().is_some();
+    (
+        out.status.code().unwrap(),
+        String::from_utf8(out.stderr).unwrap(),
+        wrote,
+    )
+}
+
+#[test]
+fn bad_scenarios_get_one_line_naming_the_field_and_exit_2() {
+    let cases = [
+        ("length = 10.0", "length = -10.0", "beam.length"),
+        ("stop = 10.0", "stop = 12.0", "load.stop"),
+        ("decel_time = 0.0", "decel_time = 3.5", "profile.decel_time"),
+        ("elements = 200", "elements = 0", "beam.elements"),
+        ("elements = 200", "elements = 1000000000", "beam.elements"),
+        ("mass = 70.0", "mass = nan", "load.mass"),
+        ("length = 10.0", "lenght = 10.0", "beam.lenght"),
+        ("gamma = 0.005", "gamma = \"high\"", "solver.gamma"),
+        (
+            "scheme = \"nodal\"",
+            "scheme = \"nodal\"\ntime_step = 0.001",
+            "solver.time_step",
+        ),
+        ("stop = 10.0", "stop = 5.01", "load.stop"),
+    ];
+    for (from, to, field) in cases {
+        let (code, err, wrote) = run_edited(from, to);
+        assert_eq!(code, 2, "{to}: {err}");
+        assert_eq!(err.trim_end().lines().count(), 1, "{to}: {err}");
+        assert!(err.contains(field), "{to}: {err}");
+        assert!(!err.contains("panicked"), "{err}");
+        assert!(!wrote, "{to}: output written");
+    }
+}
+
+#[test]
+fn unknown_example_and_missing_file_are_input_errors() {
+    let out = cmd()
+        .args(["simulate", "--example", "nope"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let out = cmd()
+        .args(["simulate", "/nonexistent/scenario.toml"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let out = cmd().args(["simulate"]).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+}
+
+#[test]
+fn simulate_writes_whole_deterministic_outputs() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = |sub: &str| {
+        let out = dir.path().join(sub);
+        let o = cmd()
+            .args(["simulate", "--example", "table2-shaped", "--json", "--out"])
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        (o.stdout, out)
+    };
+    let (json_a, a) = run("a");
+    let (json_b, b) = run("b");
+    assert_eq!(json_a, json_b);
+    let v: serde_json::Value = serde_json::from_slice(&json_a).unwrap();
+    for key in [
+        "sensor_position_m",
+        "steps",
+        "initial_deflection_m",
+        "min_deflection_m",
+        "min_deflection_time_s",
+    ] {
+        assert!(v.get(key).is_some(), "{key}");
+    }
+    let r = &v["rms"];
+    for region in ["motion", "residual"] {
+        assert!(r[region]["dynamic_deflection_m"].as_f64().unwrap() > 0.0);
+        assert!(r[region]["acceleration_m_s2"].as_f64().unwrap() > 0.0);
+    }
+    let mut names: Vec<_> = std::fs::read_dir(&a)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .collect();
+    names.sort();
+    assert!(
+        names.contains(&"timeseries.csv".to_string())
+            && names.contains(&"summary.json".to_string()),
+        "{names:?}"
+    );
+    assert!(
+        names.iter().all(|n| !n.starts_with('.')),
+        "temporary files left: {names:?}"
+    );
+    for n in &names {
+        assert_eq!(
+            std::fs::read(a.join(n)).unwrap(),
+            std::fs::read(b.join(n)).unwrap(),
+            "{n} differs"
+        );
+    }
+    let csv = std::fs::read_to_string(a.join("timeseries.csv")).unwrap();
+    assert!(csv.starts_with("time_s,mass_position_m,mass_velocity_m_s,mass_acceleration_m_s2,deflection_m,static_deflection_m,dynamic_deflection_m,acceleration_m_s2\n"));
+    assert_eq!(csv.lines().count(), 1 + 601);
+}
+
+#[test]
+fn examples_are_listed_and_valid() {
+    let out = cmd().arg("example").output().unwrap();
+    let list = String::from_utf8(out.stdout).unwrap();
+    for name in ["example1", "table2-unshaped", "table2-shaped"] {
+        assert!(list.contains(name));
+        let o = cmd()
+            .args(["simulate", "--example", name])
+            .output()
+            .unwrap();
+        assert!(o.status.success());
+    }
+}
