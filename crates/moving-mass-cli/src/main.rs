@@ -9,6 +9,7 @@ use clap::{Args, Parser, Subcommand};
 
 mod input;
 mod output;
+mod plot;
 mod simulate;
 
 /// A failure of the command, sorted by exit code.

@@ -2,7 +2,7 @@
 //! directory, then a rename), and the same input gives the same bytes.
 
 use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use anyhow::Context;
 use moving_mass::analysis::Simulation;
@@ -74,7 +74,3 @@ pub fn json_bytes<T: serde::Serialize>(value: &T) -> anyhow::Result<Vec<u8>> {
     v.push(b'\n');
     Ok(v)
 }
-
-/// The paths written, for the closing message.
-#[derive(Default, Debug)]
-pub struct Written(pub Vec<PathBuf>);

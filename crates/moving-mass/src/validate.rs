@@ -16,17 +16,6 @@ pub const DEFAULT_GAMMA: f64 = 0.005;
 /// Default Δt_r of the nodal scheme, s (the paper's Table 2).
 pub const DEFAULT_RESIDUAL_STEP: f64 = 0.005;
 
-pub(crate) fn finite(field: &str, v: f64) -> Result<f64, InputError> {
-    if v.is_finite() {
-        Ok(v)
-    } else {
-        Err(InputError::new(
-            field,
-            format!("must be a finite number (got {v})"),
-        ))
-    }
-}
-
 pub(crate) fn positive(field: &str, v: f64, unit: &str) -> Result<f64, InputError> {
     if v.is_finite() && v > 0.0 {
         Ok(v)
