@@ -481,8 +481,7 @@ impl TwistedFactor {
             let hi = i.min(q);
             if lo < hi {
                 let s0 = i * w + lo + bw - i;
-                let s = dot(&self.lu[s0..s0 + hi - lo], &b[lo..hi]);
-                b[i] -= s;
+                b[i] = sub_dot(b[i], &self.lu[s0..s0 + hi - lo], &b[lo..hi]);
             }
         }
     }
@@ -496,8 +495,7 @@ impl TwistedFactor {
         for i in (0..q).rev() {
             let hi = (i + bw + 1).min(n);
             let s0 = i * w + bw + 1;
-            let s = dot(&self.lu[s0..s0 + hi - i - 1], &b[i + 1..hi]);
-            b[i] = (b[i] - s) * self.inv_u[i];
+            b[i] = sub_dot_rev(b[i], &self.lu[s0..s0 + hi - i - 1], &b[i + 1..hi]) * self.inv_u[i];
         }
     }
 
@@ -512,8 +510,7 @@ impl TwistedFactor {
             let hi = (i + bw + 1).min(n);
             if lo < hi {
                 let s0 = i * w + lo + bw - i;
-                let s = dot(&self.ul[s0..s0 + hi - lo], &b[lo..hi]);
-                b[i] -= s;
+                b[i] = sub_dot_rev(b[i], &self.ul[s0..s0 + hi - lo], &b[lo..hi]);
             }
         }
     }
@@ -527,10 +524,22 @@ impl TwistedFactor {
         for i in q..self.n {
             let lo = i.saturating_sub(bw);
             let s0 = i * w + lo + bw - i;
-            let s = dot(&self.ul[s0..s0 + i - lo], &b[lo..i]);
-            b[i] = (b[i] - s) * self.inv_l[i];
+            b[i] = sub_dot(b[i], &self.ul[s0..s0 + i - lo], &b[lo..i]) * self.inv_l[i];
         }
     }
+}
+
+/// `acc − Σ a_k b_k`, summed in increasing `k` (so the last entry of `b`, typically the most
+/// recently computed unknown, enters last and the dependency chain per row stays short).
+#[inline]
+fn sub_dot(acc: f64, a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).fold(acc, |s, (x, y)| s - x * y)
+}
+
+/// `acc − Σ a_k b_k`, summed in decreasing `k` (the first entry of `b` enters last).
+#[inline]
+fn sub_dot_rev(acc: f64, a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).rev().fold(acc, |s, (x, y)| s - x * y)
 }
 
 #[inline]
