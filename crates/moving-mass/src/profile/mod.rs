@@ -5,9 +5,36 @@
 //! velocities m/s, accelerations m/s². A profile is built from a *unit* motion u(t), rising from
 //! 0 to 1 over `[0, t_m]`, scaled by the signed distance D = stop − start:
 //! s(t) = start + D·u(t), v(t) = D·u̇(t), a(t) = D·ü(t).
+//!
+//! Kinds of unit motion (all times in s, u dimensionless, u̇ in 1/s, ü in 1/s²):
+//! - [`Trapezoidal`]: the paper's trapezoidal velocity (acceleration jumps at the corners);
+//! - [`SCurve`]: the trapezoid with its corners rounded by constant-jerk segments
+//!   (continuous, piecewise-linear acceleration);
+//! - [`Cycloidal`]: u = t/t_m − sin(2πt/t_m)/(2π) (smooth acceleration, zero at both ends);
+//! - [`Shaped`]: a base motion convolved with an input [`Shaper`] (ZV, ZVD, EI or custom)
+//!   so that the move leaves no residual vibration at a design frequency;
+//! - [`TableProfile`]: a clamped cubic spline through user samples (time, position).
+//!
+//! Constructors validate their parameters and return [`ProfileError`] naming the parameter
+//! and its allowed range.
 
+mod cycloidal;
+mod error;
+mod scurve;
+mod shaped;
+mod shaper;
+mod table;
 mod trapezoidal;
 
+#[cfg(test)]
+pub(crate) mod testing;
+
+pub use cycloidal::Cycloidal;
+pub use error::ProfileError;
+pub use scurve::SCurve;
+pub use shaped::{BaseShape, Shaped};
+pub use shaper::Shaper;
+pub use table::TableProfile;
 pub use trapezoidal::Trapezoidal;
 
 /// Position (m), velocity (m/s) and acceleration (m/s²) of the mass at one instant.
@@ -27,6 +54,37 @@ pub trait UnitMotion: Send + Sync + std::fmt::Debug {
     fn move_time(&self) -> f64;
     /// (u, u̇, ü) at time t (s); for t ≤ 0 the motion is at rest at 0, for t ≥ t_m at rest at 1.
     fn unit_state(&self, t: f64) -> (f64, f64, f64);
+    /// Sorted times in [0, t_m] (s) at which u̇, ü or the jerk may be discontinuous (segment
+    /// boundaries). Integrators can land steps on them; between two of them the motion is
+    /// smooth. The default is [0, t_m].
+    fn breakpoints(&self) -> Vec<f64> {
+        vec![0.0, self.move_time()]
+    }
+}
+
+/// Peak |u̇| (1/s) and peak |ü| (1/s²) of a unit motion, from `samples` evenly spaced times on
+/// [0, t_m] (at least 2 are used) plus the motion's [`UnitMotion::breakpoints`], where
+/// trapezoidal peaks sit. Multiply by |D| for m/s and m/s². For smooth peaks between samples
+/// the relative error is O((t_m/samples)²).
+pub fn peak_velocity_and_acceleration(shape: &dyn UnitMotion, samples: usize) -> (f64, f64) {
+    let tm = shape.move_time();
+    let n = samples.max(2);
+    let mut vmax = 0.0_f64;
+    let mut amax = 0.0_f64;
+    let mut visit = |t: f64| {
+        let (_, v, a) = shape.unit_state(t);
+        vmax = vmax.max(v.abs());
+        amax = amax.max(a.abs());
+    };
+    for k in 0..n {
+        visit(tm * k as f64 / (n - 1) as f64);
+    }
+    for t in shape.breakpoints() {
+        visit(t);
+        // Just before a jump, the left-side value.
+        visit(t - 1e-12 * tm);
+    }
+    (vmax, amax)
 }
 
 /// A motion from `start` to `stop` following a unit motion.
