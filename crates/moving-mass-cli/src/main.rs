@@ -1,22 +1,28 @@
 //! The `moving-mass` command: scenario files in, CSV/JSON, plots and reports out.
 //!
-//! Exit codes: 0 success, 2 bad input (one line on stderr naming the field), 1 anything else.
+//! Exit codes: 0 success, 2 bad input (one line on stderr naming the field), 3 a sweep ran but
+//! some of its points failed (their rows say why), 1 anything else.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::{Args, Parser, Subcommand};
 
+mod expr;
 mod input;
 mod output;
 mod plot;
+mod reproduce;
 mod simulate;
+mod sweep;
 
 /// A failure of the command, sorted by exit code.
 #[derive(Debug)]
 pub enum CliError {
     /// Bad input: exit code 2.
     Input(String),
+    /// A sweep finished but some points failed: exit code 3.
+    Partial(String),
     /// Anything else: exit code 1.
     Other(anyhow::Error),
 }
@@ -77,6 +83,39 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Run a scenario over a grid of parameter values, in parallel; resumable.
+    ///
+    /// The first --vary varies fastest; rows of DIR/results.csv are in grid order. Exit code 3
+    /// when some points failed (see their `error` column).
+    Sweep {
+        #[command(flatten)]
+        scenario: ScenarioArgs,
+        /// KEY=FROM:TO:STEP (TO included) or KEY=v1,v2,...; repeat for a grid.
+        #[arg(long, value_name = "KEY=VALUES", required = true)]
+        vary: Vec<String>,
+        /// KEY=EXPR: set a key from others (numbers, keys, + - * /, parentheses), in order.
+        #[arg(long, value_name = "KEY=EXPR")]
+        tie: Vec<String>,
+        /// Directory for results.csv, the plots, sweep.json and the journal.
+        #[arg(long, value_name = "DIR")]
+        out: PathBuf,
+        /// Print what the sweep did as JSON on stdout.
+        #[arg(long)]
+        json: bool,
+        /// No progress bar and no progress messages.
+        #[arg(long)]
+        quiet: bool,
+    },
+    /// Rerun the paper's results (Example-1, Fig. 6, Table 2, Figs. 10-12) into DIR with a
+    /// report.md setting our numbers beside the paper's.
+    Reproduce {
+        /// Directory for the plots, CSV files and report.md.
+        #[arg(long, value_name = "DIR")]
+        out: PathBuf,
+        /// No progress bars.
+        #[arg(long)]
+        quiet: bool,
+    },
     /// Print a built-in scenario's TOML, or list them.
     Example {
         /// Example name; omit to list them.
@@ -91,6 +130,22 @@ fn run(cli: Cli) -> Result<(), CliError> {
             out,
             json,
         } => simulate::run(&scenario, out.as_deref(), json),
+        Command::Sweep {
+            scenario,
+            vary,
+            tie,
+            out,
+            json,
+            quiet,
+        } => sweep::run(&sweep::SweepArgs {
+            scenario: &scenario,
+            vary: &vary,
+            tie: &tie,
+            out: &out,
+            json,
+            quiet,
+        }),
+        Command::Reproduce { out, quiet } => reproduce::run(&out, quiet),
         Command::Example { name: None } => {
             for (n, d, _) in input::EXAMPLES {
                 println!("{n:<16} {d}");
@@ -118,6 +173,10 @@ fn main() -> ExitCode {
         Err(CliError::Input(msg)) => {
             eprintln!("error: {msg}");
             ExitCode::from(2)
+        }
+        Err(CliError::Partial(msg)) => {
+            eprintln!("error: {msg}");
+            ExitCode::from(3)
         }
         Err(CliError::Other(e)) => {
             eprintln!("error: {}", format!("{e:#}").replace('\n', " "));
