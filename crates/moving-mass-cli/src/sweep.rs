@@ -205,8 +205,6 @@ pub struct Vary {
     pub key: &'static str,
     /// Its unit (may be empty).
     pub unit: &'static str,
-    /// Its type.
-    pub kind: Kind,
     /// The values, in order.
     pub values: Vec<Value>,
 }
@@ -296,7 +294,6 @@ impl Vary {
             arg: arg.to_string(),
             key,
             unit,
-            kind,
             values,
         })
     }
@@ -642,10 +639,15 @@ impl Plan {
 }
 
 /// f_1 with the mass at rest at the stop, Hz, when the library's summary does not give it.
+fn stop_frequency(model: &Model) -> Result<Option<f64>, String> {
+    frequency_at(model, model.load.stop)
+}
+
+/// The FE model's first bending frequency with the mass at rest at `x` (m from A), Hz.
 ///
 /// The modal analysis (`moving_mass::modal`) is not in this build yet; until it is, this is
-/// `None` and the f1/T1 columns stay empty.
-fn stop_frequency(_model: &Model) -> Result<Option<f64>, String> {
+/// `None` (and the f1/T1 columns stay empty).
+pub fn frequency_at(_model: &Model, _x: f64) -> Result<Option<f64>, String> {
     Ok(None)
 }
 
@@ -985,79 +987,120 @@ pub fn num(field: &str) -> f64 {
 /// Most curves drawn in one plot.
 const MAX_CURVES: usize = 40;
 
-/// `rms.svg`/`rms.png`: the four rms levels against the first varied key, one curve per
-/// combination of the other keys, T_1m marked when the x axis is a time of the profile.
-pub fn rms_plot(plan: &Plan, rows: &[Row], stem: &Path) -> anyhow::Result<Vec<PathBuf>> {
+/// The rms panels: (title, y label, metric index, scale to the plotted unit).
+pub const RMS_PANELS: [(&str, &str, usize, f64); 4] = [
+    (
+        "Region-1 (moving): rms dynamic deflection",
+        "rms (mm)",
+        0,
+        1e3,
+    ),
+    ("Region-1 (moving): rms acceleration", "rms (m/s²)", 1, 1.0),
+    (
+        "Region-2 (residual): rms dynamic deflection",
+        "rms (mm)",
+        2,
+        1e3,
+    ),
+    (
+        "Region-2 (residual): rms acceleration",
+        "rms (m/s²)",
+        3,
+        1.0,
+    ),
+];
+
+/// Whether T_1m belongs on the x axis of a key (a duration of the profile).
+fn time_axis(key: &str) -> bool {
+    matches!(
+        key,
+        "profile.decel_time" | "profile.accel_time" | "profile.jerk_time"
+    )
+}
+
+/// T_1m markers from the rows' `t1_stop_s` column, when the x axis is a profile duration.
+pub fn default_markers(plan: &Plan, rows: &[Row]) -> Vec<Marker> {
+    let x_key = &plan.varies[0];
+    if !time_axis(x_key.key) || !x_key.numeric() {
+        return Vec::new();
+    }
+    let t1 = plan.varies.len() + plan.ties.len() + 5;
+    let t1_of = |r: &Row| r.get(t1).map_or(f64::NAN, |v| num(v));
+    t1_markers(&curves(plan), rows, &t1_of, x_key)
+}
+
+/// A figure of the chosen rms panels (indices into [`RMS_PANELS`]) against the first varied
+/// key, one curve per combination of the other keys; None when the first key is not numeric
+/// or there are too many curves to tell apart.
+pub fn rms_figure(
+    plan: &Plan,
+    rows: &[Row],
+    title: String,
+    panels: &[usize],
+    markers: Vec<Marker>,
+) -> Option<Figure> {
     let x_key = &plan.varies[0];
     let curves = curves(plan);
-    if !x_key.numeric() || curves.len() > MAX_CURVES || rows.is_empty() {
-        return Ok(Vec::new());
+    if !x_key.numeric() || curves.len() > MAX_CURVES || rows.len() != plan.len() {
+        return None;
     }
     let nkeys = plan.varies.len() + plan.ties.len();
-    let col = |r: &Row, m: usize| num(&r[nkeys + m]);
     let x_of = |r: usize| x_key.values[plan.coords(r)[0]].as_f64().unwrap_or(f64::NAN);
     let x_label = if x_key.unit.is_empty() {
         x_key.key.to_string()
     } else {
         format!("{} ({})", x_key.key, x_key.unit)
     };
-    let markers = if matches!(
-        x_key.key,
-        "profile.decel_time" | "profile.accel_time" | "profile.jerk_time"
+    let panels = panels
+        .iter()
+        .map(|&p| {
+            let (title, y_label, m, scale) = RMS_PANELS[p];
+            Panel {
+                title: title.into(),
+                x_label: x_label.clone(),
+                y_label: y_label.into(),
+                series: curves
+                    .iter()
+                    .enumerate()
+                    .map(|(k, c)| {
+                        Series::new(
+                            if c.label.is_empty() {
+                                "rms".to_string()
+                            } else {
+                                c.label.clone()
+                            },
+                            c.rows.iter().map(|&r| x_of(r)).collect(),
+                            c.rows
+                                .iter()
+                                .map(|&r| num(&rows[r][nkeys + m]) * scale)
+                                .collect(),
+                            LineStyle::solid(k),
+                        )
+                    })
+                    .collect(),
+                spans: Vec::new(),
+                markers: markers.clone(),
+                log_y: false,
+            }
+        })
+        .collect();
+    Some(Figure::new(title, panels))
+}
+
+/// `rms.svg`/`rms.png`: the four rms levels against the first varied key, one curve per
+/// combination of the other keys, T_1m marked when the x axis is a duration of the profile.
+pub fn rms_plot(plan: &Plan, rows: &[Row], stem: &Path) -> anyhow::Result<Vec<PathBuf>> {
+    let title = format!("Sweep of {} over {}", plan.source.name, plan.varies[0].key);
+    match rms_figure(
+        plan,
+        rows,
+        title,
+        &[0, 1, 2, 3],
+        default_markers(plan, rows),
     ) {
-        t1_markers(&curves, rows, &|r| col(r, 5), x_key)
-    } else {
-        Vec::new()
-    };
-    let panels = [
-        (
-            "Region-1 (moving): rms dynamic deflection",
-            "rms (mm)",
-            0,
-            1e3,
-        ),
-        ("Region-1 (moving): rms acceleration", "rms (m/s²)", 1, 1.0),
-        (
-            "Region-2 (residual): rms dynamic deflection",
-            "rms (mm)",
-            2,
-            1e3,
-        ),
-        (
-            "Region-2 (residual): rms acceleration",
-            "rms (m/s²)",
-            3,
-            1.0,
-        ),
-    ]
-    .into_iter()
-    .map(|(title, y_label, m, scale)| Panel {
-        title: title.into(),
-        x_label: x_label.clone(),
-        y_label: y_label.into(),
-        series: curves
-            .iter()
-            .enumerate()
-            .map(|(k, c)| {
-                Series::new(
-                    if c.label.is_empty() {
-                        "rms".to_string()
-                    } else {
-                        c.label.clone()
-                    },
-                    c.rows.iter().map(|&r| x_of(r)).collect(),
-                    c.rows.iter().map(|&r| col(&rows[r], m) * scale).collect(),
-                    LineStyle::solid(k),
-                )
-            })
-            .collect(),
-        spans: Vec::new(),
-        markers: markers.clone(),
-        log_y: false,
-    })
-    .collect();
-    let title = format!("Sweep of {} over {}", plan.source.name, x_key.key);
-    crate::plot::write_figure(&Figure::new(title, panels), stem)
+        Some(fig) => crate::plot::write_figure(&fig, stem),
+        None => Ok(Vec::new()),
+    }
 }
 
 /// T_1m markers: one if every curve has the same T_1m, else one per curve.
