@@ -647,4 +647,100 @@ mod tests {
         let n = 3.0 / time_step;
         assert!((n - n.round()).abs() < 1e-9 && time_step <= 0.0007);
     }
+
+    #[test]
+    fn profile_kinds_check_their_keys() {
+        let with = |kind: &str, edit: &dyn Fn(&mut ProfileSection)| {
+            let mut s = base();
+            s.profile.kind = kind.into();
+            edit(&mut s.profile);
+            s.validate()
+        };
+        assert!(with("s-curve", &|p| p.jerk_time = Some(0.1)).is_ok());
+        assert_eq!(
+            with("s-curve", &|_| ()).unwrap_err().field,
+            "profile.jerk_time"
+        );
+        assert_eq!(
+            with("s-curve", &|p| p.jerk_time = Some(0.2))
+                .unwrap_err()
+                .field,
+            "profile.jerk_time"
+        );
+        assert_eq!(
+            with("cycloidal", &|_| ()).unwrap_err().field,
+            "profile.accel_time"
+        );
+        let cyc = |p: &mut ProfileSection| {
+            p.accel_time = None;
+            p.decel_time = None;
+        };
+        assert!(with("cycloidal", &cyc).is_ok());
+        let shaped = |p: &mut ProfileSection| {
+            p.shaper = Some("zvd".into());
+            p.shaper_frequency = Some(1.58);
+            p.shaper_damping = Some(0.0);
+        };
+        let m = with("shaped", &shaped).unwrap();
+        assert!((m.motion.at(3.0).position - 5.0).abs() < 1e-12);
+        assert_eq!(
+            with("shaped", &|p| {
+                shaped(p);
+                p.shaper = None
+            })
+            .unwrap_err()
+            .field,
+            "profile.shaper"
+        );
+        assert_eq!(
+            with("shaped", &|p| {
+                shaped(p);
+                p.shaper_frequency = Some(0.1)
+            })
+            .unwrap_err()
+            .field,
+            "profile.move_time"
+        );
+        assert_eq!(
+            with("trapezoidal", &|p| p.shaper = Some("zv".into()))
+                .unwrap_err()
+                .field,
+            "profile.shaper"
+        );
+        let table = |p: &mut ProfileSection| {
+            cyc(p);
+            p.move_time = None;
+            p.times = Some(vec![0.0, 1.0, 2.0, 3.0]);
+            p.positions = Some(vec![0.0, 1.0, 4.0, 5.0]);
+        };
+        let m = with("table", &table).unwrap();
+        assert_eq!(m.move_time(), 3.0);
+        assert_eq!(
+            with("table", &|p| {
+                table(p);
+                p.positions = Some(vec![0.0, 1.0, 4.0, 6.0])
+            })
+            .unwrap_err()
+            .field,
+            "load.stop"
+        );
+        assert_eq!(
+            with("table", &|p| {
+                table(p);
+                p.times = Some(vec![0.0, 1.0, 1.0, 3.0])
+            })
+            .unwrap_err()
+            .field,
+            "profile.times"
+        );
+        assert_eq!(
+            with("table", &|p| {
+                table(p);
+                p.positions = Some(vec![0.0, 2.0, 1.0, 5.0])
+            })
+            .unwrap_err()
+            .field,
+            "profile.positions"
+        );
+    }
 }
