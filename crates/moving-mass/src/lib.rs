@@ -15,6 +15,7 @@ pub mod banded;
 pub mod element;
 pub mod error;
 pub mod integrate;
+pub mod modal;
 pub mod model;
 pub mod profile;
 pub mod scenario;
