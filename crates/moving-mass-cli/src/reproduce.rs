@@ -10,9 +10,9 @@
 //! - Table 2: `table2-unshaped`, `table2-shaped` (n_fe = 200), rms as the paper takes it (plain
 //!   rms of the samples) and time-weighted (the library's summary).
 //! - Fig. 10: L_AB = 10 m from A to D = 2.5, 5, 7.5, 10 m at the Table 2 speed v_0 = 10/3 m/s
-//!   (t_m = L_CD / v_0), t_a = t_d = 0…0.5 t_m in steps of 0.05 s, n_fe = 200, sensor mid-span.
+//!   (t_m = L_CD / v_0), t_a = t_d = 0…0.5 t_m in steps of 0.025 s, n_fe = 200, sensor mid-span.
 //! - Fig. 11: the full traverse with t_m = 2, 3, 4, 5 s, t_a = t_d = 0…0.5 t_m in steps of
-//!   0.05 s, n_fe = 200.
+//!   0.025 s, n_fe = 200.
 //! - Fig. 12: L_AB = 5, 7.5, 10 m, from A to mid-span in t_m = 3 s, t_a = t_d = 0…1.5 s in
 //!   steps of 0.01 s, n_fe = 100.
 //!
@@ -23,6 +23,7 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use moving_mass::analysis::{self, Simulation};
+use moving_mass::modal;
 use moving_mass::model::Beam;
 
 use crate::input::{self, Source};
@@ -147,6 +148,51 @@ fn edited(name: &str, base: &str, edits: &[(&str, &str)]) -> Result<Source, CliE
     Ok(s)
 }
 
+/// Whether our f_1m and T_1m round to the paper's printed values, in words.
+fn f1m_agreement(f1m: &[(f64, f64, Option<f64>)], paper: &[(f64, &str, &str)]) -> String {
+    let rounds_to = |v: f64, printed: &str| {
+        let d = printed.split_once('.').map_or(0, |(_, f)| f.len());
+        format!("{v:.d$}") == printed
+    };
+    let mut off = Vec::new();
+    for (&(l, e, fe), &(_, pf, pt)) in f1m.iter().zip(paper) {
+        let f = fe.unwrap_or(e);
+        if !rounds_to(f, pf) {
+            off.push(format!(
+                "f_1m = {f:.4} Hz for L = {l} m rounds to {}, not the paper's {pf} ({:.1} % apart; \
+                 the exact frequency equation gives {e:.4} Hz, so the paper's value is rounded \
+                 up or comes from a coarser model)",
+                format!(
+                    "{f:.d$}",
+                    d = pf.split_once('.').map_or(0, |(_, x)| x.len())
+                ),
+                100.0 * (pf.parse::<f64>().unwrap_or(f) - f).abs() / f
+            ));
+        }
+        if !rounds_to(1.0 / f, pt) {
+            off.push(format!(
+                "T_1m = {:.4} s for L = {l} m rounds differently from the paper's {pt}",
+                1.0 / f
+            ));
+        }
+    }
+    if off.is_empty() {
+        "The paper's f_1m and T_1m are reproduced to the digits it prints.".into()
+    } else {
+        format!(
+            "The paper's f_1m and T_1m are reproduced to the digits it prints except: {}.",
+            off.join("; ")
+        )
+    }
+}
+
+fn log_y(mut fig: Figure) -> Figure {
+    for p in &mut fig.panels {
+        p.log_y = true;
+    }
+    fig
+}
+
 fn strings(v: &[&str]) -> Vec<String> {
     v.iter().map(|s| s.to_string()).collect()
 }
@@ -216,6 +262,20 @@ impl Study {
             .collect()
     }
 
+    /// For each curve: the first interior local minimum of metric `m` below half its value at
+    /// the first x, as (x, value).
+    fn first_minima(&self, m: usize) -> Vec<Option<(f64, f64)>> {
+        sweep::curves(&self.plan)
+            .into_iter()
+            .map(|c| {
+                let v: Vec<f64> = c.rows.iter().map(|&r| self.metric(r, m)).collect();
+                (1..v.len().saturating_sub(1))
+                    .find(|&i| v[i] <= v[i - 1] && v[i] <= v[i + 1] && v[i] < 0.5 * v[0])
+                    .map(|i| (self.x(c.rows[i]), v[i]))
+            })
+            .collect()
+    }
+
     fn write(
         &self,
         dir: &Path,
@@ -278,8 +338,8 @@ pub fn run(out: &Path, quiet: bool) -> Result<(), CliError> {
          | largest mid-span deflection, mm | (Fig. 5 only) | {:.4} at t = {:.3} s | |\n\n\
          The paper's initial value is exactly half the physical one (erratum 1 of the notes: \
          −20.9058 × 2 = −41.8116 mm); our FE model reproduces 5qL⁴/384EI with q = ρAg = {:.4} N/m \
-         to {:.1e} relative. The shape of the curve (the dip as the mass passes mid-span and its \
-         return to the self-weight deflection when it reaches B) is the one of Fig. 5.\n",
+         to {:.1e} relative. The curve to compare with Fig. 5 is the total deflection in \
+         `fig5-example1.png` (top panel).\n",
         s.initial_deflection_m * 1e3,
         exact_static * 1e3,
         s.min_deflection_m * 1e3,
@@ -294,10 +354,18 @@ pub fn run(out: &Path, quiet: bool) -> Result<(), CliError> {
         .iter()
         .map(|&x| exact_f1(&b, model.load.mass, x))
         .collect();
-    let fe: Vec<Option<f64>> = xs
-        .iter()
-        .map(|&x| sweep::frequency_at(&model, x).ok().flatten())
-        .collect();
+    let fe: Vec<Option<f64>> = match modal::frequency_sweep(&model, &xs, 1) {
+        Ok(v) => v
+            .iter()
+            .map(|(_, modes)| {
+                modes
+                    .iter()
+                    .find(|m| m.family == modal::Family::Bending)
+                    .map(|m| m.frequency_hz)
+            })
+            .collect(),
+        Err(_) => vec![None; xs.len()],
+    };
     let have_fe = fe.iter().all(Option::is_some);
     {
         let mut w = csv::Writer::from_writer(Vec::new());
@@ -363,11 +431,17 @@ pub fn run(out: &Path, quiet: bool) -> Result<(), CliError> {
          Files: `fig6-f1-position.svg/png/csv` (positions 0…10 m in steps of 0.1 m).\n\n\
          | quantity | paper | exact | FE |\n|---|---|---|---|\n\
          | range of f_1, Hz | 1.5830–2.7455 | {emin:.4}–{emax:.4} | {fe_range} |\n\
-         | bare beam (π/2L²)√(EI/ρA), Hz | 2.7455 | {:.5} | |\n\n\
+         | bare beam (π/2L²)√(EI/ρA), Hz | 2.7455 | {:.5} | {} |\n\
+         | f_1 with the mass at mid-span, Hz | 1.5830 | {:.5} | {} |\n\n\
          The minimum is at mid-span and the maximum with the mass on a support (the bare beam), \
          as the paper says. \"Exact\" solves the segment-wise frequency equation of a simply \
-         supported beam with a point mass (see `exact_f1` in `reproduce.rs`).\n",
-        b.bare_frequency(1)
+         supported beam with a point mass (see `exact_f1` in `reproduce.rs`); \"FE\" is the \
+         library's modal analysis (`moving_mass::modal`) of the n_fe = 200 mesh with the mass \
+         at rest on the node, as the nodal scheme places it.\n",
+        b.bare_frequency(1),
+        opt(fe[0], 1.0, 5),
+        exact[50],
+        opt(fe[50], 1.0, 5),
     );
 
     // ---- Table 2 -------------------------------------------------------------------------
@@ -450,21 +524,40 @@ pub fn run(out: &Path, quiet: bool) -> Result<(), CliError> {
             pct(u.1[k], s.1[k]),
         );
     }
+    // The largest relative difference to the paper's printed values, plain rms.
+    let mut worst = (0.0_f64, String::new());
+    for (k, (label, pu, ps, _, scale, _, _)) in paper.iter().enumerate() {
+        for (case, theirs, which) in [(0, pu, "[3,0,0,2]"), (1, ps, "[3,0.5,0.5,2]")] {
+            if let Some(o) = cases[case].0[k] {
+                let d = (o * scale - theirs).abs() / theirs;
+                if d > worst.0 {
+                    worst = (
+                        d,
+                        format!("{label} of {which}, {:.3} against {theirs}", o * scale),
+                    );
+                }
+            }
+        }
+    }
     let _ = writeln!(
         md,
-        "\nWith the paper's plain rms every number agrees with the paper to the two digits it \
-         prints, within about 1 % (Region-2 deflection of the unshaped move: 5.45 against 5.41, \
-         as in the re-implementation). In the nodal scheme the steps are not uniform while the \
-         mass accelerates, so the time-weighted rms of Region-1 of the shaped move differs from \
-         the plain one (about 1.10 against 1.14 mm); with uniform steps (Region-2, the unshaped \
-         Region-1) the two agree. Reaching these numbers needs the corrected Newmark right-hand \
-         side (erratum 3) and the corrected load vector (erratum 2).\n"
+        "\nWith the paper's plain rms our eight numbers equal the independent re-implementation \
+         of the notes to the digits shown and differ from the paper's by at most {:.1} % ({}). \
+         The paper's Region-1 acceleration reduction of 68 % does not follow from its own 0.62 \
+         and 0.17, which give 73 %; its other three reductions do follow from its numbers. In \
+         the nodal scheme the steps are not uniform while the mass accelerates, so the \
+         time-weighted rms of Region-1 of the shaped move differs from the plain one (1.10 \
+         against 1.14 mm); with uniform steps (Region-2, the unshaped Region-1) the two agree. \
+         The library implements the corrected load vector and Newmark right-hand side (errata 2 \
+         and 3).\n",
+        worst.0 * 100.0,
+        worst.1
     );
 
     // ---- Fig. 10 -------------------------------------------------------------------------
     let f10 = Plan::new(
         edited("Fig. 10 (L = 10 m, v_0 = 10/3 m/s)", "table2-unshaped", &[])?,
-        &strings(&["profile.decel_time=0:1.5:0.05", "load.stop=2.5,5,7.5,10"]),
+        &strings(&["profile.decel_time=0:1.5:0.025", "load.stop=2.5,5,7.5,10"]),
         &strings(&[
             "profile.move_time=(load.stop-load.start)*3/10",
             "profile.accel_time=profile.decel_time",
@@ -484,7 +577,10 @@ pub fn run(out: &Path, quiet: bool) -> Result<(), CliError> {
     // ---- Fig. 11 -------------------------------------------------------------------------
     let f11 = Plan::new(
         edited("Fig. 11 (q_p = [10, 0, 10])", "table2-unshaped", &[])?,
-        &strings(&["profile.decel_time=0:2.5:0.05", "profile.move_time=2,3,4,5"]),
+        &strings(&[
+            "profile.decel_time=0:2.5:0.025",
+            "profile.move_time=2,3,4,5",
+        ]),
         &strings(&["profile.accel_time=profile.decel_time"]),
     )?;
     let f11 = Study::run(f11, quiet);
@@ -540,7 +636,8 @@ pub fn run(out: &Path, quiet: bool) -> Result<(), CliError> {
             .into(),
         &[2, 3],
         markers,
-    );
+    )
+    .map(log_y);
     f12.write(out, "fig12-lengths", fig, &mut files)?;
     // rms_2 with t_a = t_d = T_1m exactly, for the rule of thumb.
     let mut at_t1 = Vec::new();
@@ -559,6 +656,40 @@ pub fn run(out: &Path, quiet: bool) -> Result<(), CliError> {
         let row = p.evaluate(0);
         at_t1.push(sweep::num(&row[4 + 2]));
     }
+
+    // ---- Mesh dependence: nodal against continuous --------------------------------------
+    let nodal_mesh = Plan::new(
+        f12_source.clone(),
+        &strings(&["profile.decel_time=0:1.5:0.01", "beam.elements=50,100,200"]),
+        &strings(&["profile.accel_time=profile.decel_time"]),
+    )?;
+    let nodal_mesh = Study::run(nodal_mesh, quiet);
+    let fig = sweep::rms_figure(
+        &nodal_mesh.plan,
+        &nodal_mesh.rows,
+        "Nodal scheme: residual rms against t_a = t_d for three meshes (L = 10 m, stop at mid-span)"
+            .into(),
+        &[2],
+        sweep::default_markers(&nodal_mesh.plan, &nodal_mesh.rows),
+    )
+    .map(log_y);
+    nodal_mesh.write(out, "mesh-nodal", fig, &mut files)?;
+    let cont_mesh = Plan::new(
+        example("midspan-stop")?,
+        &strings(&["profile.decel_time=0:1.5:0.05", "beam.elements=25,50,100"]),
+        &strings(&["profile.accel_time=profile.decel_time"]),
+    )?;
+    let cont_mesh = Study::run(cont_mesh, quiet);
+    let fig = sweep::rms_figure(
+        &cont_mesh.plan,
+        &cont_mesh.rows,
+        "Continuous scheme: residual rms against t_a = t_d for three meshes (L = 10 m, stop at mid-span)"
+            .into(),
+        &[2],
+        sweep::default_markers(&cont_mesh.plan, &cont_mesh.rows),
+    )
+    .map(log_y);
+    cont_mesh.write(out, "mesh-continuous", fig, &mut files)?;
 
     // ---- Report of the sweeps --------------------------------------------------------------
     let minima_table = |md: &mut String, st: &Study, what: &str| {
@@ -591,7 +722,7 @@ pub fn run(out: &Path, quiet: bool) -> Result<(), CliError> {
          The paper gives neither the distances nor v_0. Chosen: L_AB = 10 m, from A (L_AC = 0) to \
          L_AD = 2.5, 5, 7.5, 10 m, all at the Table 2 speed v_0 = L_CD / t_m = 10/3 m/s (so \
          t_m = 0.75, 1.5, 2.25, 3 s: `--tie profile.move_time=(load.stop-load.start)*3/10`), \
-         t_a = t_d from 0 to 0.5 t_m in steps of 0.05 s, n_fe = 200, sensor at mid-span. Files: \
+         t_a = t_d from 0 to 0.5 t_m in steps of 0.025 s, n_fe = 200, sensor at mid-span. Files: \
          `fig10-distances.svg/png/csv`.\n"
     );
     minima_table(&mut md, &f10, "t_d > 0.5 t_m");
@@ -600,7 +731,7 @@ pub fn run(out: &Path, quiet: bool) -> Result<(), CliError> {
         "## Fig. 11: different travelling velocities\n\n\
          The paper does not give the velocities. Chosen: the full traverse q_p = [10, 0, 10] with \
          t_m = 2, 3, 4, 5 s (v_0 = 5, 3.33, 2.5, 2 m/s), t_a = t_d from 0 to 0.5 t_m in steps of \
-         0.05 s, n_fe = 200. Files: `fig11-velocities.svg/png/csv`.\n"
+         0.025 s, n_fe = 200. Files: `fig11-velocities.svg/png/csv`.\n"
     );
     minima_table(&mut md, &f11, "t_d > 0.5 t_m");
     let _ = writeln!(
@@ -614,8 +745,8 @@ pub fn run(out: &Path, quiet: bool) -> Result<(), CliError> {
          L_AB = 5, 7.5, 10 m, from A to mid-span (`--tie load.stop=0.5*beam.length`), t_m = 3 s \
          (the paper does not say; the Table 2 value), t_a = t_d from 0 to 1.5 s = 0.5 t_m in \
          steps of 0.01 s, n_fe = 100, t_r = 2 s. Files: `fig12-lengths.svg/png/csv`.\n\n\
-         | L_AB, m | paper f_1m, Hz | exact f_1m, Hz | FE f_1m, Hz | paper T_1m, s | our T_1m, s | t_d of lowest rms_2 deflection, s | lowest rms_2, mm | rms_2 at t_d = 0, mm | rms_2 at t_d = T_1m, mm | reduction at T_1m | best reduction |\n\
-         |---|---|---|---|---|---|---|---|---|---|---|---|"
+         | L_AB, m | paper f_1m, Hz | exact f_1m, Hz | FE f_1m, Hz | paper T_1m, s | our T_1m, s | first deep minimum of rms_2 at t_d, s | t_d of lowest rms_2, s | rms_2 at t_d = 0, mm | rms_2 at t_d = T_1m, mm | lowest rms_2, mm | reduction at T_1m | best reduction |\n\
+         |---|---|---|---|---|---|---|---|---|---|---|---|---|"
     );
     let paper12 = [
         (5.0, "4.9", "0.20"),
@@ -623,45 +754,121 @@ pub fn run(out: &Path, quiet: bool) -> Result<(), CliError> {
         (10.0, "1.58", "0.63"),
     ];
     let mins = f12.minima(2);
+    let firsts = f12.first_minima(2);
     for (k, ((l, e, fe), (_, pf, pt))) in f1m.iter().zip(paper12).enumerate() {
         let (_, first, bx, bv) = &mins[k];
         let _ = writeln!(
             md,
-            "| {l} | {pf} | {e:.4} | {} | {pt} | {:.4} | {bx} | {:.4} | {:.3} | {:.4} | {:.0} % | {:.0} % |",
+            "| {l} | {pf} | {e:.4} | {} | {pt} | {:.4} | {} | {bx} | {:.3} | {:.4} | {:.4} | {:.0} % | {:.0} % |",
             fe.map_or("–".to_string(), |v| format!("{v:.4}")),
             t1(*e, *fe),
-            bv * 1e3,
+            firsts[k].map_or("–".to_string(), |(x, _)| x.to_string()),
             first * 1e3,
             at_t1[k] * 1e3,
+            bv * 1e3,
             100.0 * (first - at_t1[k]) / first,
             100.0 * (first - bv) / first,
         );
     }
+    let first_x: Vec<f64> = firsts.iter().map(|f| f.map_or(f64::NAN, |v| v.0)).collect();
+    let increasing = first_x.windows(2).all(|w| w[0] < w[1]);
+    let near_t1 = f1m
+        .iter()
+        .zip(&first_x)
+        .all(|(&(_, e, fe), x)| (x - t1(e, fe)).abs() <= 0.25 * t1(e, fe));
+    let best_below_rule = mins.iter().zip(&at_t1).all(|((_, _, _, bv), a)| bv < a);
     let _ = writeln!(
         md,
-        "\n{} points in {:.1} s. Our T_1m is {} for the markers and the t_d = T_1m runs.\n\n\
-         The f_1m and T_1m of the paper are reproduced. The longer the beam, the larger the t_d \
-         at which the residual vibration drops, as the paper says; but the rule t_d = T_1m is \
-         approximate: the curves have several minima (roughly where the deceleration lasts a \
-         whole number of residual periods, shifted by the acceleration phase and the moving \
-         mass), and the lowest one found by the sweep is well below the value at t_d = T_1m. A \
-         sweep finds the real optimum; the rule of thumb only points at the neighbourhood.\n",
+        "\n{} points in {:.1} s (the plot's y axes are logarithmic). Our T_1m is {} for the \
+         markers and the t_d = T_1m runs. \"First deep minimum\" is the first local minimum of \
+         the Region-2 deflection rms that is below half its value at t_d = 0.\n\n\
+         {} {} {} The curves have \
+         several minima, and the rule t_d = T_1m is approximate: {}\n",
         f12.plan.len(),
         f12.seconds,
-        if f1m.iter().all(|x| x.2.is_some()) {
+        if f1m
+            .iter()
+            .all(|x| x.2.is_some_and(|f| (f - x.1).abs() < 5e-5 * x.1))
+        {
+            "1/f_1m of the FE modal analysis (it equals the exact value to 4 digits)"
+        } else if f1m.iter().all(|x| x.2.is_some()) {
             "1/f_1m of the FE modal analysis"
         } else {
             "1/f_1m of the exact frequency equation (the FE modal analysis is not in this build)"
+        },
+        f1m_agreement(&f1m, &paper12),
+        if increasing {
+            "The first deep minimum moves to larger t_d as the beam gets longer, as the paper \
+             observes."
+        } else {
+            "Unlike the paper's observation, the first deep minimum does not move steadily to \
+             larger t_d with the length here."
+        },
+        if near_t1 {
+            "It lies within 25 % of T_1m for each length, which is the paper's rule t_d ≈ T_1m."
+        } else {
+            "It is not within 25 % of T_1m for every length (see the table)."
+        },
+        if best_below_rule {
+            let (_, first, _, best) = mins[2];
+            format!(
+                "for every length the lowest rms_2 found by the sweep is below the value at \
+                 t_d = T_1m (for L = 10 m a {:.0} % reduction against {:.0} % at T_1m; the notes' \
+                 re-implementation found about 97 % against 78 %); a sweep finds the real \
+                 optimum, the rule only points at a neighbourhood.",
+                100.0 * (first - best) / first,
+                100.0 * (first - at_t1[2]) / first
+            )
+        } else {
+            "see the table for how the value at t_d = T_1m compares with the best one.".into()
         }
+    );
+    // Mesh dependence.
+    let _ = writeln!(
+        md,
+        "## Mesh dependence: the nodal scheme against the continuous one\n\n\
+         L = 10 m, from A to mid-span in t_m = 3 s, t_a = t_d swept, t_r = 2 s. Nodal: the Fig. 12 \
+         case at n_fe = 50, 100, 200 (steps of 0.01 s; `mesh-nodal.svg/png/csv`). Continuous: \
+         `--example midspan-stop` (the mass coupled through the shape functions, Δt = 1 ms) at \
+         n_fe = 25, 50, 100 (steps of 0.05 s; `mesh-continuous.svg/png/csv`).\n\n\
+         | scheme | n_fe | rms_2 at t_a = t_d = 0.3 s, mm | t_d of lowest rms_2, s | lowest rms_2, mm | f_1m (FE), Hz |\n\
+         |---|---|---|---|---|---|"
+    );
+    for (st, scheme) in [(&nodal_mesh, "nodal"), (&cont_mesh, "continuous")] {
+        let mins = st.minima(2);
+        for (c, (label, _, bx, bv)) in sweep::curves(&st.plan).iter().zip(mins) {
+            let n = label.trim_start_matches("beam.elements = ");
+            let at = c
+                .rows
+                .iter()
+                .find(|&&r| (st.x(r) - 0.3).abs() < 1e-9)
+                .map_or(f64::NAN, |&r| st.metric(r, 2));
+            let f1 = st.metric(c.rows[0], 4);
+            let _ = writeln!(
+                md,
+                "| {scheme} | {n} | {:.4} | {bx} | {:.5} | {f1:.5} |",
+                at * 1e3,
+                bv * 1e3
+            );
+        }
+    }
+    let _ = writeln!(
+        md,
+        "\nThe nodal scheme's residual rms changes by tens of per cent with each refinement and \
+         its best t_d jumps between minima; the continuous scheme's agrees to three digits from \
+         n_fe = 25 and its best t_d does not move. The notes' cross-check values for the nodal \
+         case (1.045 mm at n_fe = 50, 0.620 mm at n_fe = 100) are in the first rows. The nodal \
+         numbers above (Table 2, Figs. 10-12) are the paper's method, not converged values.\n"
     );
     let _ = writeln!(
         md,
         "## Why our numbers can differ from the paper's\n\n\
          - **Erratum 1 (static deflection):** the paper's −20.9058 mm is half of 5qL⁴/384EI; we \
            report the physical −41.811 mm.\n\
-         - **Errata 2 and 3 (load vector, Newmark right-hand side):** implemented as corrected; \
-           with the printed forms the far-end moment has the wrong sign and the time stepping \
-           diverges. Table 2 is reproduced with the corrected forms.\n\
+         - **Errata 2 and 3 (load vector, Newmark right-hand side):** implemented as corrected \
+           (the printed far-end moment has the wrong sign, and the notes' re-implementation \
+           diverged with the printed Newmark form); Table 2 is reproduced with the corrected \
+           forms.\n\
          - **rms definition:** the paper's rms is the plain rms of the samples; the nodal \
            scheme's steps are not uniform while the mass accelerates, so the time-weighted rms \
            that `simulate`/`sweep` report differs in Region-1 of profiles with t_a, t_d > 0.\n\
@@ -669,8 +876,8 @@ pub fn run(out: &Path, quiet: bool) -> Result<(), CliError> {
            Fig. 12 are our choices (above); the curves can only be compared in shape.\n\
          - **The nodal scheme is not mesh-converged for residual vibration:** the mass jumps from \
            node to node and each jump excites the beam, so rms_2 depends on n_fe (for L = 10 m, \
-           stop at mid-span, t_a = t_d = 0.3 s: 1.045 mm at n_fe = 50, 0.620 mm at n_fe = 100). \
-           The minima of Fig. 12 move with n_fe; the `continuous` scheme of this tool (the mass \
+           stop at mid-span, t_a = t_d = 0.3 s: see the mesh section). The minima of Fig. 12 move \
+           with n_fe; the `continuous` scheme of this tool (the mass \
            coupled through the shape functions, a fixed step) converges.\n\
          - **t_d = T_1m is a rule of thumb,** see Fig. 12: the optimum found by sweeping is \
            lower and not exactly at T_1m.\n"

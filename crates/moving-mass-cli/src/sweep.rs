@@ -32,8 +32,8 @@ use std::time::Instant;
 
 use anyhow::Context;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use moving_mass::analysis;
 use moving_mass::model::Model;
+use moving_mass::{analysis, modal};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
@@ -643,12 +643,21 @@ fn stop_frequency(model: &Model) -> Result<Option<f64>, String> {
     frequency_at(model, model.load.stop)
 }
 
-/// The FE model's first bending frequency with the mass at rest at `x` (m from A), Hz.
-///
-/// The modal analysis (`moving_mass::modal`) is not in this build yet; until it is, this is
-/// `None` (and the f1/T1 columns stay empty).
-pub fn frequency_at(_model: &Model, _x: f64) -> Result<Option<f64>, String> {
-    Ok(None)
+/// The FE model's first bending frequency with the mass at rest at `x` (m from A), Hz, placed
+/// as the model's scheme places it ([`moving_mass::modal::modes_at`]).
+pub fn frequency_at(model: &Model, x: f64) -> Result<Option<f64>, String> {
+    let first_bending = |count: usize| -> Result<Option<f64>, String> {
+        let modes = modal::modes_at(model, x, count).map_err(|e| e.to_string())?;
+        Ok(modes
+            .iter()
+            .find(|m| m.family == modal::Family::Bending)
+            .map(|m| m.frequency_hz))
+    };
+    match first_bending(1)? {
+        Some(f) => Ok(Some(f)),
+        // Bending mode 1 is the lowest of all but for pathological inputs; look further.
+        None => first_bending(4),
+    }
 }
 
 fn one_line(s: &str) -> String {
