@@ -16,7 +16,8 @@
 //! - Fig. 12: L_AB = 5, 7.5, 10 m, from A to mid-span in t_m = 3 s, t_a = t_d = 0…1.5 s in
 //!   steps of 0.01 s, n_fe = 100.
 //!
-//! Every file is written whole (atomically); the paths are printed at the end.
+//! Every file is written whole (atomically) and holds no timings, so a rerun gives the same bytes;
+//! the paths and the run time are printed at the end.
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -158,15 +159,13 @@ fn f1m_agreement(f1m: &[(f64, f64, Option<f64>)], paper: &[(f64, &str, &str)]) -
     for (&(l, e, fe), &(_, pf, pt)) in f1m.iter().zip(paper) {
         let f = fe.unwrap_or(e);
         if !rounds_to(f, pf) {
+            let d = pf.split_once('.').map_or(0, |(_, x)| x.len());
+            let ours = format!("{f:.d$}");
+            let apart = 100.0 * (pf.parse::<f64>().unwrap_or(f) - f).abs() / f;
             off.push(format!(
-                "f_1m = {f:.4} Hz for L = {l} m rounds to {}, not the paper's {pf} ({:.1} % apart; \
-                 the exact frequency equation gives {e:.4} Hz, so the paper's value is rounded \
-                 up or comes from a coarser model)",
-                format!(
-                    "{f:.d$}",
-                    d = pf.split_once('.').map_or(0, |(_, x)| x.len())
-                ),
-                100.0 * (pf.parse::<f64>().unwrap_or(f) - f).abs() / f
+                "f_1m = {f:.4} Hz for L = {l} m rounds to {ours}, not the paper's {pf} \
+                 ({apart:.1} % apart; the exact frequency equation gives {e:.4} Hz, so the \
+                 paper's value is rounded up or comes from a coarser model)"
             ));
         }
         if !rounds_to(1.0 / f, pt) {
@@ -212,20 +211,14 @@ fn pct(a: Option<f64>, b: Option<f64>) -> String {
 struct Study {
     plan: Plan,
     rows: Vec<Row>,
-    seconds: f64,
 }
 
 impl Study {
     fn run(plan: Plan, quiet: bool) -> Study {
-        let t = Instant::now();
         let pb = sweep::progress_bar(plan.len(), quiet);
         let rows = plan.run_all(&pb);
         pb.finish_and_clear();
-        Study {
-            plan,
-            rows,
-            seconds: t.elapsed().as_secs_f64(),
-        }
+        Study { plan, rows }
     }
 
     fn metric(&self, row: usize, m: usize) -> f64 {
@@ -709,10 +702,9 @@ pub fn run(out: &Path, quiet: bool) -> Result<(), CliError> {
         }
         let _ = writeln!(
             md,
-            "\n{} points in {:.1} s; {} of them have t_a + t_d > t_m ({what}) and are invalid by \
+            "\n{} points; {} of them have t_a + t_d > t_m ({what}) and are invalid by \
              construction: they are the gaps at the right end of the shorter curves.\n",
             st.plan.len(),
-            st.seconds,
             st.failed()
         );
     };
@@ -779,13 +771,12 @@ pub fn run(out: &Path, quiet: bool) -> Result<(), CliError> {
     let best_below_rule = mins.iter().zip(&at_t1).all(|((_, _, _, bv), a)| bv < a);
     let _ = writeln!(
         md,
-        "\n{} points in {:.1} s (the plot's y axes are logarithmic). Our T_1m is {} for the \
+        "\n{} points (the plot's y axes are logarithmic). Our T_1m is {} for the \
          markers and the t_d = T_1m runs. \"First deep minimum\" is the first local minimum of \
          the Region-2 deflection rms that is below half its value at t_d = 0.\n\n\
          {} {} {} The curves have \
          several minima, and the rule t_d = T_1m is approximate: {}\n",
         f12.plan.len(),
-        f12.seconds,
         if f1m
             .iter()
             .all(|x| x.2.is_some_and(|f| (f - x.1).abs() < 5e-5 * x.1))

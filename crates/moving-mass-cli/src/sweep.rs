@@ -250,7 +250,7 @@ impl Vary {
                 )));
             }
             let n = (span + 1e-9).floor() + 1.0;
-            if !(n <= MAX_POINTS as f64) {
+            if n.is_nan() || n > MAX_POINTS as f64 {
                 return Err(CliError::Input(format!(
                     "{name}: {n} values, more than the {MAX_POINTS} allowed"
                 )));

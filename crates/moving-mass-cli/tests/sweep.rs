@@ -331,3 +331,46 @@ fn bad_vary_and_tie_arguments_exit_2_with_one_line_and_write_nothing() {
         assert!(!out.exists(), "{args:?}: wrote {}", out.display());
     }
 }
+
+/// `reproduce` end to end (about 10 s in release): every file, and the paper's numbers beside
+/// ours. (Byte-for-byte repeatability of the sweeps is checked above.)
+#[test]
+fn reproduce_writes_the_report_with_the_papers_numbers() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("reproduce");
+    let o = cmd()
+        .args(["reproduce", "--quiet", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let stdout = String::from_utf8(o.stdout).unwrap();
+    for f in [
+        "report.md",
+        "fig5-example1.png",
+        "fig6-f1-position.svg",
+        "table2-shaped.png",
+        "fig10-distances.csv",
+        "fig11-velocities.svg",
+        "fig12-lengths.png",
+        "mesh-nodal.csv",
+        "mesh-continuous.csv",
+    ] {
+        assert!(out.join(f).is_file(), "{f}");
+        assert!(stdout.contains(f), "{f} not printed");
+    }
+    let r = std::fs::read_to_string(out.join("report.md")).unwrap();
+    // Table 2 (plain rms) beside the paper, Example-1's physical initial deflection, f_1.
+    for needle in [
+        "| 3.32 | 3.317 |",
+        "| 1.14 | 1.135 |",
+        "| 5.41 | 5.447 |",
+        "| 0.37 | 0.376 |",
+        "-41.8108",
+        "−20.9058",
+        "1.5830–2.7455",
+        "| 10 | 1.58 | 1.5830 |",
+    ] {
+        assert!(r.contains(needle), "report lacks {needle}");
+    }
+}
