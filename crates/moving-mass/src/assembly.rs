@@ -6,13 +6,20 @@
 //!   3; the pin and the roller fix v_0 and v_n;
 //! - axial: DOFs (u_0, …, u_n), half-bandwidth 1; the pin fixes u_0.
 //!
-//! A fixed DOF keeps its place: its row and column are zeroed, with 1 on the diagonal of K and
-//! 0 on the diagonal of M, so it carries no mass and no eigenvalue and its solution is 0.
+//! A fixed DOF keeps its place: its row and column are zeroed, with 0 on the diagonal of M (it
+//! carries no mass and no eigenvalue) and on the diagonal of K the largest diagonal entry of K, so
+//! that its pivot is of the same size as the others' (a 1 among entries of 10¹³ would look
+//! singular to the pivot checks of fine meshes). Its solution is 0.
 
 use crate::banded::BandMatrix;
 use crate::element::{self, Hermite};
 use crate::model::{Beam, LoadModel};
 use crate::profile::Kinematics;
+
+/// The largest diagonal entry of a band matrix.
+pub fn max_diagonal(a: &BandMatrix) -> f64 {
+    (0..a.n()).map(|i| a.get(i, i).abs()).fold(0.0, f64::max)
+}
 
 /// The mesh: n_fe equal elements of length h over [0, L].
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -152,10 +159,12 @@ impl BeamMatrices {
         fixed: Vec<usize>,
         dofs_per_node: usize,
     ) -> Subsystem {
+        let k_scale = max_diagonal(&k);
         for &i in &fixed {
             m.constrain(i);
             m.set(i, i, 0.0);
             k.constrain(i);
+            k.set(i, i, k_scale);
             f[i] = 0.0;
         }
         Subsystem {

@@ -12,7 +12,7 @@
 //! matrix is a constant band part (factorized once per distinct Δt, see
 //! [`crate::banded::TwistedFactor`]) plus one element block: a step costs O(n_fe).
 
-use crate::assembly::{BeamMatrices, BlockTerms, Coupling, Placement, Subsystem};
+use crate::assembly::{BeamMatrices, BlockTerms, Coupling, Placement, Subsystem, max_diagonal};
 use crate::banded::{BandMatrix, TwistedFactor};
 use crate::error::Result;
 use crate::model::{Initial, Model, Scheme};
@@ -250,8 +250,9 @@ fn initial_state(
     }
     BlockTerms::apply(&minus_k, m, p, &d, &mut r);
     let mut mass = sys.mass.clone();
+    let scale = max_diagonal(&mass);
     for &i in &sys.fixed {
-        mass.set(i, i, 1.0);
+        mass.set(i, i, scale);
         r[i] = 0.0;
     }
     let mf = TwistedFactor::new(&mass)?;

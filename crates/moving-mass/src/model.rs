@@ -3,9 +3,14 @@
 
 use crate::profile::Motion;
 
-/// Largest mesh accepted (about 1 GiB of band storage); larger scenarios are refused before
-/// anything is allocated.
-pub const MAX_ELEMENTS: usize = 200_000;
+/// Largest mesh accepted; larger scenarios are refused before anything is allocated.
+///
+/// The limit is accuracy, not memory: the condition number of the bending stiffness grows as
+/// n_fe⁴, so in double precision the static self-weight sag of Example-1 is exact to 2e-10 at
+/// 200 elements, 1.5e-6 at 2 000 and 1.5e-4 at 5 000, but off by 3 % at 10 000 and 60 % at
+/// 20 000. The continuous scheme converges long before (Region-2 rms within 1 % from 50
+/// elements), so nothing is lost.
+pub const MAX_ELEMENTS: usize = 5_000;
 /// Largest number of time steps accepted (the stored time series then needs about 1.3 GiB).
 pub const MAX_STEPS: usize = 20_000_000;
 

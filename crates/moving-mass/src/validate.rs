@@ -2,13 +2,14 @@
 
 use std::sync::Arc;
 
+use crate::assembly::{BeamMatrices, Coupling, Placement};
 use crate::error::InputError;
 use crate::model::{
     Beam, Damping, Initial, Load, LoadModel, MAX_ELEMENTS, MAX_STEPS, Model, Scheme, TimeStepBasis,
 };
 use crate::profile::{
-    BaseShape, Cycloidal, Motion, ProfileError, SCurve, Shaped, Shaper, TableProfile, Trapezoidal,
-    UnitMotion,
+    BaseShape, Cycloidal, Kinematics, Motion, ProfileError, SCurve, Shaped, Shaper, TableProfile,
+    Trapezoidal, UnitMotion,
 };
 use crate::scenario::{Scenario, SensorSpec};
 
@@ -147,11 +148,44 @@ impl Scenario {
             }
         };
 
+        let scheme_name = s.scheme.as_deref().unwrap_or("continuous");
+        // f_1 and the modal damping ratio with the mass at rest at the stop: the default design
+        // point of an input shaper.
         let stop_mode = || -> Result<(f64, f64), InputError> {
-            Err(InputError::new(
-                "profile.shaper_frequency",
-                "is required (f, Hz > 0)",
-            ))
+            let placement = if scheme_name == "nodal" {
+                Placement::Nodal
+            } else {
+                Placement::Continuous
+            };
+            let matrices = BeamMatrices::assemble(&beam, load.gravity);
+            let kin = Kinematics {
+                position: load.stop,
+                velocity: 0.0,
+                acceleration: 0.0,
+            };
+            let coupling = (load.model != LoadModel::Force).then(|| {
+                Coupling::at(
+                    &matrices,
+                    load.model,
+                    placement,
+                    load.mass,
+                    load.gravity,
+                    kin,
+                )
+            });
+            let first = crate::modal::natural_modes(&matrices, coupling.as_ref(), 2)
+                .ok()
+                .and_then(|m| {
+                    m.into_iter()
+                        .find(|m| m.family == crate::modal::Family::Bending)
+                })
+                .ok_or_else(|| {
+                    InputError::new(
+                        "profile.shaper_frequency",
+                        "could not be found by modal analysis at the stop; give it (Hz > 0)",
+                    )
+                })?;
+            Ok((first.frequency_hz, damping.ratio_at(first.angular)))
         };
         let motion = self.build_motion(&load, &stop_mode)?;
         let tm = motion.move_time();
@@ -161,7 +195,6 @@ impl Scenario {
             "s",
         )?;
 
-        let scheme_name = s.scheme.as_deref().unwrap_or("continuous");
         let scheme = match scheme_name {
             "nodal" => {
                 if s.time_step.is_some() {

@@ -82,7 +82,7 @@ pub struct Summary {
     pub rms: Levels,
     /// Peaks by region.
     pub peak: Peaks,
-    /// f_1 with the mass at the stop, Hz (filled in by modal analysis when available).
+    /// f_1m: the first bending frequency with the mass at rest at the stop, Hz.
     pub f1_stop_hz: Option<f64>,
     /// T_1m = 1/f_1m, s.
     pub t1_stop_s: Option<f64>,
@@ -218,11 +218,30 @@ pub fn simulate(model: &Model) -> Result<Simulation> {
         summary.observe(s);
         samples.push(*s);
     })?;
+    let mut summary = summary.finish(model, &info);
+    add_stop_frequency(model, &mut summary)?;
     Ok(Simulation {
         samples,
-        summary: summary.finish(model, &info),
+        summary,
         stop_index: info.stop_index,
     })
+}
+
+/// The first bending mode with the mass at rest at the stop: f_1m, Hz, and ω, rad/s.
+pub fn stop_frequency(model: &Model) -> Result<(f64, f64)> {
+    let modes = crate::modal::modes_at(model, model.load.stop, 2)?;
+    let first = modes
+        .into_iter()
+        .find(|m| m.family == crate::modal::Family::Bending)
+        .ok_or_else(|| crate::Error::Numerical("no bending mode among the lowest two".into()))?;
+    Ok((first.frequency_hz, first.angular))
+}
+
+fn add_stop_frequency(model: &Model, summary: &mut Summary) -> Result<()> {
+    let (f, _) = stop_frequency(model)?;
+    summary.f1_stop_hz = Some(f);
+    summary.t1_stop_s = Some(1.0 / f);
+    Ok(())
 }
 
 /// Runs a model and keeps only the summary (for sweeps: no time series in memory).
@@ -231,5 +250,7 @@ pub fn summarize(model: &Model) -> Result<Summary> {
     let mut summary = SummaryObserver::new(grid.stop_index);
     let matrices = crate::assembly::BeamMatrices::assemble(&model.beam, model.load.gravity);
     let info = integrate::run_on(model, &matrices, &grid, &mut summary)?;
-    Ok(summary.finish(model, &info))
+    let mut summary = summary.finish(model, &info);
+    add_stop_frequency(model, &mut summary)?;
+    Ok(summary)
 }
