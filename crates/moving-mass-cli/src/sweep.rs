@@ -880,9 +880,14 @@ pub fn progress_bar(len: usize, quiet: bool) -> ProgressBar {
     }
     let pb = ProgressBar::with_draw_target(Some(len as u64), ProgressDrawTarget::stderr());
     if let Ok(style) = ProgressStyle::with_template(
-        "{bar:40} {pos}/{len} points  {per_sec}  {elapsed} elapsed, {eta} left",
+        "{bar:40} {pos}/{len} points  {rate}  {elapsed} elapsed, {eta} left",
     ) {
-        pb.set_style(style);
+        pb.set_style(style.with_key(
+            "rate",
+            |state: &indicatif::ProgressState, w: &mut dyn std::fmt::Write| {
+                let _ = write!(w, "{:.1} points/s", state.per_sec());
+            },
+        ));
     }
     pb
 }
