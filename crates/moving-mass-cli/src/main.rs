@@ -8,6 +8,7 @@ use std::process::ExitCode;
 use clap::{Args, Parser, Subcommand};
 
 mod input;
+mod modal;
 mod output;
 mod plot;
 mod simulate;
@@ -77,6 +78,26 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Natural frequencies against the mass position (and f_1m, T_1m at the stop).
+    Modal {
+        #[command(flatten)]
+        scenario: ScenarioArgs,
+        /// Number of positions evenly spread from the start to the stop (default 21).
+        #[arg(long, value_name = "N")]
+        positions: Option<usize>,
+        /// One position instead, m from A.
+        #[arg(long, value_name = "X", allow_negative_numbers = true)]
+        at: Option<f64>,
+        /// Number of modes (lowest first, bending and axial merged).
+        #[arg(long, value_name = "K", default_value_t = 3)]
+        modes: usize,
+        /// Print JSON on stdout.
+        #[arg(long)]
+        json: bool,
+        /// Directory for modal.csv, modal.json and the plots.
+        #[arg(long, value_name = "DIR")]
+        out: Option<PathBuf>,
+    },
     /// Print a built-in scenario's TOML, or list them.
     Example {
         /// Example name; omit to list them.
@@ -91,6 +112,21 @@ fn run(cli: Cli) -> Result<(), CliError> {
             out,
             json,
         } => simulate::run(&scenario, out.as_deref(), json),
+        Command::Modal {
+            scenario,
+            positions,
+            at,
+            modes,
+            json,
+            out,
+        } => modal::run(&modal::ModalArgs {
+            scenario: &scenario,
+            positions,
+            at,
+            modes,
+            json,
+            out: out.as_deref(),
+        }),
         Command::Example { name: None } => {
             for (n, d, _) in input::EXAMPLES {
                 println!("{n:<16} {d}");

@@ -150,3 +150,86 @@ fn examples_are_listed_and_valid() {
         assert!(o.status.success());
     }
 }
+
+#[test]
+fn modal_reports_the_stop_and_the_positions() {
+    let o = cmd()
+        .args([
+            "modal",
+            "--example",
+            "midspan-stop",
+            "--positions",
+            "5",
+            "--modes",
+            "2",
+            "--json",
+        ])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    // the paper's Fig. 6 range: 2.7455 Hz with the mass on the pin, 1.5830 Hz at mid-span
+    let stop = &v["stop"];
+    assert_eq!(stop["position_m"].as_f64(), Some(5.0));
+    let f1m = stop["frequencies_hz"][0].as_f64().unwrap();
+    assert!((f1m - 1.58297).abs() < 1e-4, "{f1m}");
+    let positions = v["positions"].as_array().unwrap();
+    assert_eq!(positions.len(), 5);
+    let f_pin = positions[0]["frequencies_hz"][0].as_f64().unwrap();
+    assert!((f_pin - 2.74555).abs() < 1e-4, "{f_pin}");
+    let dir = tempfile::tempdir().unwrap();
+    let o = cmd()
+        .args(["modal", "--example", "example1", "--out"])
+        .arg(dir.path())
+        .output()
+        .unwrap();
+    assert!(o.status.success());
+    let text = String::from_utf8(o.stdout).unwrap();
+    assert!(text.contains("f_1m = 2.7455 Hz, T_1m = 0.3642 s"), "{text}");
+    let csv = std::fs::read_to_string(dir.path().join("modal.csv")).unwrap();
+    assert!(csv.starts_with("position_m,f1_hz,f2_hz,f3_hz\n"));
+    for f in [
+        "frequency.svg",
+        "frequency.png",
+        "mode-shapes.svg",
+        "mode-shapes.png",
+    ] {
+        assert!(dir.path().join(f).exists(), "{f}");
+    }
+}
+
+#[test]
+fn modal_bad_input_exits_2() {
+    for (args, field) in [
+        (vec!["--at", "12"], "--at"),
+        (vec!["--at", "-1"], "--at"),
+        (vec!["--modes", "0"], "--modes"),
+        (vec!["--modes", "1000000"], "--modes"),
+        (vec!["--positions", "1"], "--positions"),
+    ] {
+        let o = cmd()
+            .args(["modal", "--example", "example1"])
+            .args(&args)
+            .output()
+            .unwrap();
+        let err = String::from_utf8(o.stderr).unwrap();
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(
+            err.contains(field) && err.trim_end().lines().count() == 1,
+            "{args:?}: {err}"
+        );
+    }
+}
+
+#[test]
+fn simulate_summary_has_the_stop_frequency() {
+    let o = cmd()
+        .args(["simulate", "--example", "midspan-stop", "--json"])
+        .output()
+        .unwrap();
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let f = v["f1_stop_hz"].as_f64().unwrap();
+    assert!(
+        (f - 1.58297).abs() < 1e-4 && (v["t1_stop_s"].as_f64().unwrap() - 1.0 / f).abs() < 1e-12
+    );
+}
