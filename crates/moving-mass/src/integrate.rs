@@ -8,6 +8,17 @@
 //! with α = (1+γ)²/4, δ = 1/2 + γ and a₀ = 1/(αΔt²), a₁ = δ/(αΔt), a₂ = 1/(αΔt), a₃ = 1/(2α) − 1,
 //! a₄ = δ/α − 1, a₅ = Δt/2 (δ/α − 2), a₆ = Δt(1 − δ), a₇ = δΔt.
 //!
+//! Kinematic discontinuities (continuous scheme). Where the motion's acceleration (or velocity)
+//! jumps at an instant of the grid (a breakpoint of the profile: the corners of a trapezoid,
+//! the stop), the convective terms m a N N′ᵀ (and 2 m v N N′ᵀ) and the axial inertia −m a N_a
+//! jump, and so does d̈. The step that ends there is taken with the LEFT limit of the
+//! kinematics (the interval it integrates over), then d̈ is re-evaluated from the equation of
+//! motion with the right limit, M d̈⁺ = f⁺ − C⁺ ḋ − K⁺ d (d and ḋ are continuous). Taking the
+//! right limit for both, as a plain evaluation at t_{i+1} does, puts the jump inside the
+//! trapezoidal rule ḋ_{i+1} = ḋ_i + Δt/2 (d̈_i + d̈_{i+1}) and costs an O(Δt) error in ḋ per
+//! jump, i.e. a first-order scheme. Breakpoints that fall between grid instants still cost
+//! that (the continuous step divides t_m, so choose it to divide t_a and t_d as well).
+//!
 //! Only the element under the mass changes from step to step, so each subsystem's effective
 //! matrix is a constant band part (factorized once per distinct Δt, see
 //! [`crate::banded::TwistedFactor`]) plus one element block: a step costs O(n_fe).
@@ -141,6 +152,8 @@ struct Stepper<'a> {
     eta: f64,
     beta: f64,
     factor: Option<(u64, TwistedFactor)>,
+    /// M₀ with 1 on the fixed DOFs' diagonal, for re-evaluating d̈ at kinematic jumps.
+    mass_factor: Option<TwistedFactor>,
     state: State,
     y1: Vec<f64>,
     y2: Vec<f64>,
@@ -155,6 +168,7 @@ impl<'a> Stepper<'a> {
             eta,
             beta,
             factor: None,
+            mass_factor: None,
             state,
             y1: vec![0.0; n],
             y2: vec![0.0; n],
@@ -218,6 +232,59 @@ impl<'a> Stepper<'a> {
             s.d[i] = dn;
         }
         Ok(())
+    }
+}
+
+impl Stepper<'_> {
+    /// Replaces d̈ by the acceleration the equation of motion gives with the mass terms `t` at
+    /// the current d and ḋ: (M₀ + ΔM) d̈ = f − (η(M₀ + ΔM) + βK₀ + ΔC) ḋ − (K₀ + ΔK) d (module
+    /// doc, kinematic discontinuities).
+    fn restart_acceleration(&mut self, t: &BlockTerms) -> Result<()> {
+        let sys = self.sys;
+        if self.mass_factor.is_none() {
+            let mut mass = sys.mass.clone();
+            for &i in &sys.fixed {
+                mass.set(i, i, 1.0);
+            }
+            self.mass_factor = Some(TwistedFactor::new(&mass)?);
+        }
+        let s = &mut self.state;
+        let (p, m) = (t.start, t.size);
+        let r = &mut self.rhs;
+        r.copy_from_slice(&sys.load);
+        for i in 0..m {
+            r[p + i] += t.weight[i] + t.inertia[i];
+        }
+        sys.stiffness.mul_vec_add(-1.0, &s.d, r);
+        sys.stiffness.mul_vec_add(-self.beta, &s.v, r);
+        sys.mass.mul_vec_add(-self.eta, &s.v, r);
+        let mut minus = [0.0; 16];
+        for (o, k) in minus.iter_mut().zip(&t.stiffness) {
+            *o = -k;
+        }
+        BlockTerms::apply(&minus, m, p, &s.d, r);
+        for ((o, c), mm) in minus.iter_mut().zip(&t.damping).zip(&t.mass) {
+            *o = -c - self.eta * mm;
+        }
+        BlockTerms::apply(&minus, m, p, &s.v, r);
+        for &i in &sys.fixed {
+            r[i] = 0.0;
+        }
+        let f = self.mass_factor.as_ref().expect("factorized above");
+        f.solve_with_block_in_place(p, &t.mass[..m * m], r)?;
+        s.a.copy_from_slice(r);
+        Ok(())
+    }
+}
+
+/// The kinematics just before t (s): the position at t, the velocity and acceleration of the
+/// profile piece that ends at t (taken 1e-12 t_m earlier, where the position and velocity
+/// differ from their limits by less than 1e-12 of their range).
+fn left_limit(motion: &crate::profile::Motion, t: f64) -> Kinematics {
+    let before = motion.at(t - 1e-12 * motion.move_time());
+    Kinematics {
+        position: motion.at(t).position,
+        ..before
     }
 }
 
@@ -365,6 +432,19 @@ pub fn run_on(
         });
     };
     emit(0, 0.0, kin0, &c0, &bend.state, observer);
+    // Breakpoints of the continuous scheme's motion after t = 0, in time order (module doc);
+    // the nodal scheme keeps the paper's plain evaluation at t_{i+1}.
+    let breakpoints: Vec<f64> = match model.scheme {
+        Scheme::Continuous { .. } => model
+            .motion
+            .shape()
+            .breakpoints()
+            .into_iter()
+            .filter(|&b| b > 0.0)
+            .collect(),
+        Scheme::Nodal { .. } => Vec::new(),
+    };
+    let mut next_breakpoint = 0;
     let mut dt_prev = f64::NAN;
     let mut nc = NewmarkCoefficients::new(1.0, model.gamma);
     for i in 1..grid.times.len() {
@@ -379,8 +459,35 @@ pub fn run_on(
             nc = NewmarkCoefficients::new(dt, model.gamma);
         }
         let (kin, c) = coupling(t);
-        bend.step(dt, &nc, &c.bending)?;
-        axial.step(dt, &nc, &c.axial)?;
+        while next_breakpoint < breakpoints.len() && breakpoints[next_breakpoint] < t - 1e-9 * dt {
+            next_breakpoint += 1;
+        }
+        let jump = match breakpoints.get(next_breakpoint) {
+            Some(&b) if (b - t).abs() <= 1e-9 * dt => {
+                let left = Coupling::at(
+                    matrices,
+                    load.model,
+                    placement,
+                    load.mass,
+                    load.gravity,
+                    left_limit(&model.motion, t),
+                );
+                (left != c).then_some(left)
+            }
+            _ => None,
+        };
+        match jump {
+            None => {
+                bend.step(dt, &nc, &c.bending)?;
+                axial.step(dt, &nc, &c.axial)?;
+            }
+            Some(left) => {
+                bend.step(dt, &nc, &left.bending)?;
+                axial.step(dt, &nc, &left.axial)?;
+                bend.restart_acceleration(&c.bending)?;
+                axial.restart_acceleration(&c.axial)?;
+            }
+        }
         emit(i, t, kin, &c, &bend.state, observer);
     }
     Ok(RunInfo {
