@@ -409,8 +409,8 @@ impl TwistedFactor {
     /// # Errors
     /// [`BandError::BlockOutOfRange`] if `p + m > n`; [`BandError::Singular`] if a pivot of
     /// `S` is zero, non-finite or below `1e-13` times the largest magnitude of the terms
-    /// summed into `S` (entries of `A0_BB`, `E` and the Schur contributions; `b` is then left partially
-    /// transformed).
+    /// summed into its row of `S` (entries of `A0_BB`, `E` and the Schur contributions; `b` is
+    /// then left partially transformed).
     ///
     /// # Panics
     /// If `e.len() != m²` or `b.len() != n`.
@@ -436,8 +436,10 @@ impl TwistedFactor {
         // 2. Assemble and solve the dense Schur complement S.
         let mut s = [0.0_f64; MAX_BLOCK * MAX_BLOCK];
         let mut rhs = [0.0_f64; MAX_BLOCK];
-        // Magnitude of the terms summed into S, so that cancellation shows up as a tiny pivot.
-        let mut scale = 0.0_f64;
+        // Magnitude of the terms summed into each row of S, so that cancellation shows up as a
+        // tiny pivot. Per row, not over the whole block: the rows of one block can differ by
+        // many orders of magnitude (N/m against N·m/rad, and the unit rows of fixed DOFs).
+        let mut scale = [0.0_f64; MAX_BLOCK];
         for r in 0..m {
             let i = p + r;
             // Column p lives at offset bw − r in row i of the band.
@@ -445,7 +447,7 @@ impl TwistedFactor {
             let srow = &mut s[r * MAX_BLOCK..r * MAX_BLOCK + m];
             for ((sv, &av), &ev) in srow.iter_mut().zip(a).zip(&e[r * m..(r + 1) * m]) {
                 *sv = av + ev;
-                scale = scale.max(av.abs()).max(ev.abs());
+                scale[r] = scale[r].max(av.abs()).max(ev.abs());
             }
             rhs[r] = b[i];
         }
@@ -458,10 +460,12 @@ impl TwistedFactor {
             for c in 0..bw {
                 s[r * MAX_BLOCK + c] += t[c];
                 s[(r + 1) * MAX_BLOCK + c + 1] += u[c];
-                scale = scale.max(t[c].abs()).max(u[c].abs());
+                scale[r] = scale[r].max(t[c].abs());
+                scale[r + 1] = scale[r + 1].max(u[c].abs());
             }
         }
-        dense_solve(m, &mut s, &mut rhs, scale).map_err(|k| BandError::Singular { row: p + k })?;
+        dense_solve(m, &mut s, &mut rhs, &mut scale)
+            .map_err(|k| BandError::Singular { row: p + k })?;
         b[p..p + m].copy_from_slice(&rhs[..m]);
 
         // 3. Back-substitute through T (upwards) and R (downwards).
@@ -590,13 +594,13 @@ fn band_lu_in_place(
 
 /// Solves the dense `m×m` system stored row-major with row stride [`MAX_BLOCK`] in `s`, right
 /// side `x` (overwritten with the solution), by Gaussian elimination with partial pivoting.
-/// Returns the elimination step of the first bad pivot (judged against `scale`, the magnitude
-/// of the terms that were summed into `s`).
+/// Returns the elimination step of the first bad pivot (judged against `scale[k]`, the magnitude
+/// of the terms that were summed into the pivot's row of `s`; rows and scales swap together).
 fn dense_solve(
     m: usize,
     s: &mut [f64; MAX_BLOCK * MAX_BLOCK],
     x: &mut [f64; MAX_BLOCK],
-    scale: f64,
+    scale: &mut [f64; MAX_BLOCK],
 ) -> Result<(), usize> {
     const W: usize = MAX_BLOCK;
     for k in 0..m {
@@ -614,9 +618,10 @@ fn dense_solve(
                 s.swap(k * W + c, piv_row * W + c);
             }
             x.swap(k, piv_row);
+            scale.swap(k, piv_row);
         }
         let piv = s[k * W + k];
-        if bad_pivot(piv, scale) {
+        if bad_pivot(piv, scale[k]) {
             return Err(k);
         }
         let ip = 1.0 / piv;
@@ -1011,6 +1016,33 @@ mod tests {
             TwistedFactor::new(&BandMatrix::zeros(3, 3)).unwrap_err(),
             BandError::TooSmall { n: 3, block: 4 }
         );
+    }
+
+    /// Regression: the pivot test of the block solve used one scale for the whole block, so
+    /// the exact unit row of a fixed DOF next to stiffness rows of ~1e13 (a 1 500-element beam:
+    /// 12EI/h³) was rejected as a "tiny pivot at row 0". Each row is now judged against its own
+    /// terms.
+    #[test]
+    fn unit_row_of_a_fixed_dof_next_to_stiff_rows_is_not_a_tiny_pivot() {
+        let mut rng = Rng::new(11);
+        let base = random_dd_spd(10, 3, &mut rng);
+        let mut a = BandMatrix::zeros(10, 3);
+        a.scaled_add(1e15, &base);
+        a.constrain(0);
+        let f = TwistedFactor::new(&a).unwrap();
+        let mut e = random_block(4, 1e12, &mut rng);
+        for c in 0..4 {
+            e[c] = 0.0; // the block, too, vanishes on the fixed DOF
+            e[4 * c] = 0.0;
+        }
+        let b: Vec<f64> = (0..10)
+            .map(|i| if i == 0 { 0.0 } else { 1.0 + i as f64 })
+            .collect();
+        let mut x = b.clone();
+        f.solve_with_block_in_place(0, &e, &mut x).unwrap();
+        let xr = dense_solve_faer(10, &with_block_dense(&a, 0, &e), &b);
+        assert!(rel_err(&x, &xr) < 1e-10, "{}", rel_err(&x, &xr));
+        assert_eq!(x[0], 0.0);
     }
 
     #[test]
