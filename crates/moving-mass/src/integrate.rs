@@ -375,7 +375,6 @@ pub fn run_on(
         )
     };
     let k0 = TwistedFactor::new(&matrices.bending.stiffness)?;
-    let ka = TwistedFactor::new(&matrices.axial.stiffness)?;
     // Static deflection at the sensor by reciprocity: w_s = zᵀ f with K₀ z = g_sensor.
     let (sp, sn) = matrices.sensor_shape(model.sensor);
     let mut z = vec![0.0; matrices.bending.n()];
@@ -408,12 +407,9 @@ pub fn run_on(
         beta,
         initial_state(&matrices.bending, &c0.bending, model.initial, &k0)?,
     );
-    let mut axial = Stepper::new(
-        &matrices.axial,
-        eta,
-        beta,
-        initial_state(&matrices.axial, &c0.axial, model.initial, &ka)?,
-    );
+    // The axial subsystem (u) is not stepped: it is decoupled from the bending one (straight
+    // beam, module docs of `assembly`) and no sample reads it, so stepping it only cost time
+    // (about a third of a step). Every sample is bit-identical without it.
     let emit = |index: usize,
                 time: f64,
                 kin: Kinematics,
@@ -472,20 +468,15 @@ pub fn run_on(
                     load.gravity,
                     left_limit(&model.motion, t),
                 );
-                (left != c).then_some(left)
+                (left.bending != c.bending).then_some(left)
             }
             _ => None,
         };
         match jump {
-            None => {
-                bend.step(dt, &nc, &c.bending)?;
-                axial.step(dt, &nc, &c.axial)?;
-            }
+            None => bend.step(dt, &nc, &c.bending)?,
             Some(left) => {
                 bend.step(dt, &nc, &left.bending)?;
-                axial.step(dt, &nc, &left.axial)?;
                 bend.restart_acceleration(&c.bending)?;
-                axial.restart_acceleration(&c.axial)?;
             }
         }
         emit(i, t, kin, &c, &bend.state, observer);

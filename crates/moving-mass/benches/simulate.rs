@@ -1,0 +1,66 @@
+//! Timing of whole simulations (issue 5's benchmark): `cargo bench -p moving-mass --bench
+//! simulate`. A plain main: each case is run up to `REPEATS` times (at least 3, and no more
+//! than fit in about 2 s) after a warm-up, and the median wall time is printed, with the time
+//! per step.
+//!
+//! Cases: Example-1 in the continuous scheme (`scenarios/example1-continuous.toml`,
+//! Δt = 1e-3 s, 3 000 steps) at 200 and 2 000 elements, and the paper's nodal Example-1
+//! (`scenarios/example1.toml`, one step per element) at 200, 2 000 and 20 000 elements.
+//! OpenSees takes 2-3 s for the 3 000-step run; the goal is ≥ 100× faster.
+
+use std::hint::black_box;
+use std::time::{Duration, Instant};
+
+use moving_mass::analysis::summarize;
+use moving_mass::scenario::Scenario;
+
+const REPEATS: usize = 15;
+
+fn scenario(name: &str) -> Scenario {
+    let path = format!("{}/../../scenarios/{name}.toml", env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
+    toml::from_str(&text).unwrap_or_else(|e| panic!("{path}: {e}"))
+}
+
+fn median(mut v: Vec<Duration>) -> Duration {
+    v.sort();
+    v[v.len() / 2]
+}
+
+fn bench(label: &str, name: &str, elements: u64) {
+    let mut s = scenario(name);
+    s.beam.elements = elements;
+    let model = s.validate().expect("valid scenario");
+    let t = Instant::now();
+    let steps = summarize(&model).expect("runs").steps; // warm-up
+    let once = t.elapsed().as_secs_f64();
+    let repeats = ((2.0 / once) as usize).clamp(3, REPEATS);
+    let times: Vec<Duration> = (0..repeats)
+        .map(|_| {
+            let t = Instant::now();
+            black_box(summarize(black_box(&model)).expect("runs"));
+            t.elapsed()
+        })
+        .collect();
+    let m = median(times);
+    println!(
+        "{label:<12} {elements:>6} elements  {steps:>5} steps  total {:>9.3} ms  per step {:>7.3} µs  per step per element {:>6.1} ns",
+        m.as_secs_f64() * 1e3,
+        m.as_secs_f64() * 1e6 / steps as f64,
+        m.as_secs_f64() * 1e9 / (steps as f64 * elements as f64)
+    );
+}
+
+fn main() {
+    // `cargo test --benches` runs bench targets with `--bench`-less args; keep it cheap then.
+    if std::env::args().any(|a| a == "--test") {
+        return;
+    }
+    println!("median of 3-{REPEATS} runs (analysis::summarize, matrices and grid included)");
+    for n in [200, 2_000] {
+        bench("continuous", "example1-continuous", n);
+    }
+    for n in [200, 2_000, 20_000] {
+        bench("nodal", "example1", n);
+    }
+}
