@@ -5,7 +5,9 @@
 //!
 //! Cases: Example-1 in the continuous scheme (`scenarios/example1-continuous.toml`,
 //! Δt = 1e-3 s, 3 000 steps) at 200 and 2 000 elements, and the paper's nodal Example-1
-//! (`scenarios/example1.toml`, one step per element) at 200, 2 000 and 20 000 elements.
+//! (`scenarios/example1.toml`, one step per element) at 200, 2 000 and 20 000 elements. 20 000
+//! is beyond `MAX_ELEMENTS` (5 000): that case times the cost per step only; its numbers are not
+//! accurate in double precision.
 //! OpenSees takes 2-3 s for the 3 000-step run; the goal is ≥ 100× faster.
 
 use std::hint::black_box;
@@ -29,8 +31,12 @@ fn median(mut v: Vec<Duration>) -> Duration {
 
 fn bench(label: &str, name: &str, elements: u64) {
     let mut s = scenario(name);
-    s.beam.elements = elements;
-    let model = s.validate().expect("valid scenario");
+    s.beam.elements = elements.min(moving_mass::model::MAX_ELEMENTS as u64);
+    let mut model = s.validate().expect("valid scenario");
+    // Past MAX_ELEMENTS the scenario is refused (double precision no longer holds the static
+    // solution: K's condition number grows as n_fe⁴); the model is then enlarged by hand, for
+    // the cost per step only.
+    model.beam.elements = elements as usize;
     let t = Instant::now();
     let steps = summarize(&model).expect("runs").steps; // warm-up
     let once = t.elapsed().as_secs_f64();

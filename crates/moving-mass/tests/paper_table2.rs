@@ -70,7 +70,7 @@ fn example1_starts_from_the_exact_self_weight_sag() {
     assert!(((s.initial_deflection_m - exact) / exact).abs() < 1e-9);
     assert_eq!(s.steps, 200);
     // The mass crossing adds a dynamic sag; the largest total deflection is well beyond the
-    // static sag with the mass at mid-span (exact: self-weight + m g L³/(48 EI) = 73.7 mm).
+    // static sag with the mass at mid-span (exact: self-weight + m g L³/(48 EI) = 41.8 + 66.5 = 108.3 mm).
     let with_mass = exact - 70.0 * 9.81 * 1e3 / (48.0 * 206.8e9 * 1.04e-6);
     assert!(s.min_deflection_m < with_mass);
 }
