@@ -37,14 +37,26 @@ fn bench(label: &str, name: &str, elements: u64) {
     // solution: K's condition number grows as n_fe⁴); the model is then enlarged by hand, for
     // the cost per step only.
     model.beam.elements = elements as usize;
+    // Past the cap the modal analysis of the summary refuses the mesh: time the stepping alone.
+    let oversize = elements as usize > moving_mass::model::MAX_ELEMENTS;
+    let run = |m: &moving_mass::model::Model| -> usize {
+        if oversize {
+            let mut count = 0usize;
+            moving_mass::integrate::run(m, &mut |_: &moving_mass::integrate::Sample| count += 1)
+                .expect("runs")
+                .steps
+        } else {
+            summarize(m).expect("runs").steps
+        }
+    };
     let t = Instant::now();
-    let steps = summarize(&model).expect("runs").steps; // warm-up
+    let steps = run(&model); // warm-up
     let once = t.elapsed().as_secs_f64();
     let repeats = ((2.0 / once) as usize).clamp(3, REPEATS);
     let times: Vec<Duration> = (0..repeats)
         .map(|_| {
             let t = Instant::now();
-            black_box(summarize(black_box(&model)).expect("runs"));
+            black_box(run(black_box(&model)));
             t.elapsed()
         })
         .collect();
