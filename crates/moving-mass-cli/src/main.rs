@@ -11,6 +11,7 @@ mod input;
 mod output;
 mod plot;
 mod simulate;
+mod tune;
 
 /// A failure of the command, sorted by exit code.
 #[derive(Debug)]
@@ -77,6 +78,10 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Design a profile: search each kind's parameters for the least residual vibration (or,
+    /// with --max-residual, the shortest move under a bound), with the paper's rule and the
+    /// unshaped move as references and a robustness band over payload and stop shifts.
+    Tune(tune::TuneArgs),
     /// Print a built-in scenario's TOML, or list them.
     Example {
         /// Example name; omit to list them.
@@ -91,6 +96,7 @@ fn run(cli: Cli) -> Result<(), CliError> {
             out,
             json,
         } => simulate::run(&scenario, out.as_deref(), json),
+        Command::Tune(args) => tune::run(&args),
         Command::Example { name: None } => {
             for (n, d, _) in input::EXAMPLES {
                 println!("{n:<16} {d}");

@@ -1,0 +1,418 @@
+//! `moving-mass tune`: search each profile kind for the least residual vibration (or the
+//! shortest move under a residual bound), print the table and the recommendation, and with
+//! `--out` write `recommended.toml`, `tune.json` and the residual-response plot.
+
+use std::path::{Path, PathBuf};
+
+use clap::Args;
+use moving_mass::analysis::tune::{self, Event, Kind, Objective, Options, Report, Role, Row};
+use moving_mass::analysis::{self, Simulation};
+use rayon::prelude::*;
+
+use crate::output::{self, write_atomic};
+use crate::plot::{Figure, LineStyle, Marker, Panel, Series, Span};
+use crate::{CliError, ScenarioArgs};
+
+/// The flags of `tune`.
+#[derive(Args, Debug, Clone)]
+pub struct TuneArgs {
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
+    /// Move time t_m, s (default: the scenario's).
+    #[arg(long, value_name = "T")]
+    pub move_time: Option<String>,
+    /// Kinds to search, comma-separated: trapezoidal, s-curve, shaped, cycloidal (default: all).
+    #[arg(long, value_name = "LIST")]
+    pub kinds: Option<String>,
+    /// Payload factors of the robustness band, LO:HI (default 0.8:1.2).
+    #[arg(long, value_name = "LO:HI")]
+    pub payload_range: Option<String>,
+    /// Bound on the Region-2 deflection rms, m: search the shortest move time that meets it.
+    #[arg(long, value_name = "X")]
+    pub max_residual: Option<String>,
+    /// Directory for recommended.toml, tune.json and residual.svg/png.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Print the report as JSON on stdout (the tune.json content).
+    #[arg(long)]
+    pub json: bool,
+}
+
+fn number(flag: &str, text: &str, what: &str) -> Result<f64, CliError> {
+    text.trim()
+        .parse::<f64>()
+        .ok()
+        .filter(|v| v.is_finite())
+        .ok_or_else(|| CliError::Input(format!("{flag}: must be {what} (got \"{text}\")")))
+}
+
+/// The library options from the flags; each error is one line naming the flag.
+pub fn options(args: &TuneArgs) -> Result<Options, CliError> {
+    let mut o = Options::default();
+    if let Some(t) = &args.move_time {
+        let v = number("--move-time", t, "a number of seconds > 0")?;
+        if v <= 0.0 {
+            return Err(CliError::Input(format!(
+                "--move-time: must be > 0 s (got {v})"
+            )));
+        }
+        o.move_time = Some(v);
+    }
+    if let Some(list) = &args.kinds {
+        let mut kinds = Vec::new();
+        for name in list.split(',').map(str::trim) {
+            let k = Kind::parse(name).ok_or_else(|| {
+                CliError::Input(format!(
+                    "--kinds: unknown kind \"{name}\" (one of: trapezoidal, s-curve, shaped, cycloidal)"
+                ))
+            })?;
+            if !kinds.contains(&k) {
+                kinds.push(k);
+            }
+        }
+        kinds.sort();
+        o.kinds = kinds;
+    }
+    if let Some(r) = &args.payload_range {
+        let (lo, hi) = r.split_once(':').ok_or_else(|| {
+            CliError::Input(format!(
+                "--payload-range: must be LO:HI, e.g. 0.8:1.2 (got \"{r}\")"
+            ))
+        })?;
+        let lo = number("--payload-range", lo, "LO:HI with numbers")?;
+        let hi = number("--payload-range", hi, "LO:HI with numbers")?;
+        if lo <= 0.0 || lo > hi {
+            return Err(CliError::Input(format!(
+                "--payload-range: must be LO:HI with 0 < LO ≤ HI (got {lo}:{hi})"
+            )));
+        }
+        o.payload_range = (lo, hi);
+    }
+    if let Some(x) = &args.max_residual {
+        let v = number("--max-residual", x, "a residual rms in m > 0")?;
+        if v <= 0.0 {
+            return Err(CliError::Input(format!(
+                "--max-residual: must be a residual rms > 0 m (got {v})"
+            )));
+        }
+        o.max_residual = Some(v);
+    }
+    Ok(o)
+}
+
+/// Runs `tune`.
+pub fn run(args: &TuneArgs) -> Result<(), CliError> {
+    let opts = options(args)?;
+    let source = args.scenario.source()?;
+    let (scenario, _) = crate::input::load(&source)?;
+
+    let bar = indicatif::ProgressBar::new_spinner();
+    bar.set_draw_target(indicatif::ProgressDrawTarget::stderr());
+    let observer = |e: Event| match e {
+        Event::Stage(s) => bar.set_message(s),
+        Event::Simulated(n) => bar.set_position(n as u64),
+    };
+    if let Ok(style) = indicatif::ProgressStyle::with_template("{spinner} {msg}: {pos} runs") {
+        bar.set_style(style);
+    }
+    let report = tune::tune(&scenario, &opts, &observer).map_err(|e| match e {
+        moving_mass::Error::Input(i) => CliError::Input(flag_error(&i)),
+        other => CliError::Other(other.into()),
+    })?;
+    bar.finish_and_clear();
+
+    if let Some(dir) = &args.out {
+        write_outputs(&source.name, &report, dir)?;
+    }
+    if args.json {
+        print!("{}", String::from_utf8_lossy(&output::json_bytes(&report)?));
+    } else {
+        print_report(&source.name, &report);
+        if let Some(dir) = &args.out {
+            if report.recommended.is_some() {
+                println!(
+                    "wrote {}/recommended.toml, tune.json, residual.svg, residual.png",
+                    dir.display()
+                );
+            } else {
+                println!("wrote {}/tune.json", dir.display());
+            }
+        }
+    }
+    if report.recommended.is_none() {
+        return Err(CliError::Other(anyhow::anyhow!(
+            "no searched kind keeps the residual rms under the bound within the move-time range"
+        )));
+    }
+    Ok(())
+}
+
+/// A library option error as the flag it came from.
+fn flag_error(e: &moving_mass::InputError) -> String {
+    let flag = match e.field.as_str() {
+        "move_time" => "--move-time",
+        "kinds" => "--kinds",
+        "payload_range" => "--payload-range",
+        "max_residual" => "--max-residual",
+        _ => return e.to_string(),
+    };
+    format!("{flag}: {}", e.message)
+}
+
+fn mm(x: Option<f64>) -> String {
+    x.map_or("-".into(), |v| format!("{:.4}", v * 1e3))
+}
+
+fn num(x: Option<f64>, digits: usize) -> String {
+    x.map_or("-".into(), |v| format!("{v:.digits$}"))
+}
+
+fn pct(x: f64) -> String {
+    format!("{:.1} %", 100.0 * x)
+}
+
+/// Prints the modal line, the rule, the table and the recommendation.
+pub fn print_report(name: &str, r: &Report) {
+    let m = &r.stop_mode;
+    println!(
+        "{name}: f_1m = {:.4} Hz, T_1m = {:.4} s, ζ_1m = {:.4} (mode 1 with the mass at the stop, {:.3} m)",
+        m.frequency_hz, m.period_s, m.damping_ratio, m.position_m
+    );
+    if r.rule.capped {
+        println!(
+            "  rule t_a = t_d = T_1m: 2·T_1m = {:.4} s > t_m = {:.4} s, capped at t_a = t_d = t_m/2 = {:.4} s",
+            2.0 * m.period_s,
+            r.move_time_s,
+            r.rule.accel_time
+        );
+    } else {
+        println!("  rule: t_a = t_d = T_1m = {:.4} s", r.rule.accel_time);
+    }
+    match r.objective {
+        Objective::MinResidual { move_time_s } => println!(
+            "  objective: lowest Region-2 dynamic-deflection rms at t_m = {move_time_s:.4} s"
+        ),
+        Objective::ShortestMoveTime {
+            max_residual_m,
+            range_s,
+        } => println!(
+            "  objective: shortest t_m with Region-2 dynamic-deflection rms ≤ {:.4} mm; t_m searched in [{:.4}, {:.4}] s \
+             (geometric scan of {} move times, then {} bisections below the first feasible one)",
+            max_residual_m * 1e3,
+            range_s.0,
+            range_s.1,
+            r.options.move_time_scan,
+            r.options.move_time_bisections
+        ),
+    }
+    let cases: Vec<String> = r
+        .cases
+        .iter()
+        .map(|c| format!("{:.2}×m@{:.3}m", c.payload_factor, c.stop_m))
+        .collect();
+    println!(
+        "  robustness band: worst reduction over {} cases, profiles frozen: {}",
+        cases.len(),
+        cases.join(", ")
+    );
+    println!();
+    println!(
+        "  {:<12} {:>8} {:>8} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9}  parameters",
+        "kind",
+        "t_m s",
+        "v_pk m/s",
+        "a_pk m/s²",
+        "R1 w mm",
+        "R1 a m/s²",
+        "R2 w mm",
+        "R2 a m/s²",
+        "reduction",
+        "robust"
+    );
+    for (i, row) in r.rows.iter().enumerate() {
+        let mark = if Some(i) == r.recommended {
+            "*"
+        } else if !row.feasible {
+            "!"
+        } else {
+            " "
+        };
+        println!(
+            "{mark} {:<12} {:>8.4} {:>8.4} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9}  {}",
+            row.label,
+            row.move_time_s,
+            row.peak_velocity_m_s,
+            row.peak_acceleration_m_s2
+                .map_or("∞".to_string(), |a| format!("{a:.4}")),
+            mm(row.rms.motion.dynamic_deflection_m),
+            num(row.rms.motion.acceleration_m_s2, 4),
+            mm(row.rms.residual.dynamic_deflection_m),
+            num(row.rms.residual.acceleration_m_s2, 4),
+            pct(row.reduction),
+            pct(row.robustness.worst_reduction),
+            row.design.describe()
+        );
+    }
+    println!();
+    println!(
+        "  reduction: of the Region-2 deflection rms against the unshaped move (t_a = t_d = 0) of the same t_m; \
+         robust: the worst reduction over the cases above (each against its own unshaped move)"
+    );
+    if r.rows.iter().any(|row| !row.feasible) {
+        println!("  ! : does not meet the bound within the range (shown at the longest move time)");
+    }
+    println!("  recommendation rule: {}", r.recommendation_rule);
+    match r.recommended {
+        Some(i) => {
+            let row = &r.rows[i];
+            let rule = r.rows.iter().find(|x| x.role == Role::Rule);
+            println!(
+                "* recommended: {} ({}), t_m = {:.4} s: Region-2 rms {} mm, {} below the unshaped move{}; robust to {}",
+                row.label,
+                row.design.describe(),
+                row.move_time_s,
+                mm(row.rms.residual.dynamic_deflection_m),
+                pct(row.reduction),
+                rule.map_or(String::new(), |x| format!(
+                    " (rule: {} mm, {})",
+                    mm(x.rms.residual.dynamic_deflection_m),
+                    pct(x.reduction)
+                )),
+                pct(row.robustness.worst_reduction)
+            );
+        }
+        None => println!("  no searched kind meets the bound"),
+    }
+    println!("  {} simulations", r.evaluations);
+}
+
+/// The comment heading `recommended.toml`.
+fn header(name: &str, r: &Report, row: &Row) -> String {
+    format!(
+        "# moving-mass tune: the recommended profile for {name}\n\
+         # {} ({}), t_m = {} s: Region-2 dynamic-deflection rms {} mm, {} below the unshaped move.\n\
+         # f_1m = {:.6} Hz with the mass at the stop. `moving-mass simulate` on this file reproduces it.\n\n",
+        row.label,
+        row.design.describe(),
+        row.move_time_s,
+        mm(row.rms.residual.dynamic_deflection_m),
+        pct(row.reduction),
+        r.stop_mode.frequency_hz
+    )
+}
+
+fn write_outputs(name: &str, r: &Report, dir: &Path) -> Result<(), CliError> {
+    // Build everything first, then write, so a failure leaves nothing half-done.
+    let json = output::json_bytes(r)?;
+    let toml_text = match r.recommended {
+        Some(i) => {
+            let row = &r.rows[i];
+            let body = toml::to_string(&row.scenario)
+                .map_err(|e| CliError::Other(anyhow::anyhow!("cannot serialize: {e}")))?;
+            Some(header(name, r, row) + &body)
+        }
+        None => None,
+    };
+    let plot_rows: Vec<&Row> = match r.recommended {
+        Some(i) => {
+            let mut v: Vec<&Row> = r
+                .rows
+                .iter()
+                .filter(|x| matches!(x.role, Role::Unshaped | Role::Rule))
+                .collect();
+            v.push(&r.rows[i]);
+            v
+        }
+        None => Vec::new(),
+    };
+    let sims: Vec<Simulation> = plot_rows
+        .par_iter()
+        .map(|row| {
+            let model = row.scenario.validate()?;
+            Ok(analysis::simulate(&model)?)
+        })
+        .collect::<Result<_, moving_mass::Error>>()?;
+    output::ensure_dir(dir)?;
+    write_atomic(&dir.join("tune.json"), &json)?;
+    if let Some(t) = toml_text {
+        write_atomic(&dir.join("recommended.toml"), t.as_bytes())?;
+        residual_plot(name, &plot_rows, &sims, &dir.join("residual"))?;
+    }
+    Ok(())
+}
+
+/// Dynamic deflection at the sensor against time for the unshaped, rule and recommended
+/// profiles: the whole run, and Region-2 alone; t_m marked.
+fn residual_plot(name: &str, rows: &[&Row], sims: &[Simulation], stem: &Path) -> anyhow::Result<()> {
+    let mut markers: Vec<Marker> = Vec::new();
+    for row in rows {
+        if !markers.iter().any(|m| m.x == row.move_time_s) {
+            markers.push(Marker {
+                x: row.move_time_s,
+                label: format!("t_m = {:.3} s", row.move_time_s),
+            });
+        }
+    }
+    let label = |row: &Row| {
+        let what = match row.role {
+            Role::Unshaped => "unshaped".to_string(),
+            Role::Rule => "rule t_a = t_d = T_1m".to_string(),
+            Role::Searched(_) => format!("recommended: {}", row.label),
+        };
+        format!(
+            "{what} (R2 rms {} mm)",
+            mm(row.rms.residual.dynamic_deflection_m)
+        )
+    };
+    let series = |residual_only: bool| -> Vec<Series> {
+        rows.iter()
+            .zip(sims)
+            .enumerate()
+            .map(|(k, (row, sim))| {
+                let pts: Vec<_> = sim
+                    .samples
+                    .iter()
+                    .skip(if residual_only { sim.stop_index } else { 0 })
+                    .collect();
+                Series::new(
+                    label(row),
+                    pts.iter().map(|s| s.time).collect(),
+                    pts.iter().map(|s| s.dynamic_deflection() * 1e3).collect(),
+                    LineStyle::solid(k),
+                )
+            })
+            .collect()
+    };
+    let end = sims.iter().map(|s| s.summary.end_time_s).fold(0.0, f64::max);
+    let t_stop = rows.iter().map(|r| r.move_time_s).fold(f64::INFINITY, f64::min);
+    let whole = Panel {
+        title: "Dynamic deflection at the sensor (total − static)".into(),
+        x_label: "time (s)".into(),
+        y_label: "dynamic deflection (mm)".into(),
+        series: series(false),
+        spans: vec![],
+        markers: markers.clone(),
+        log_y: false,
+    };
+    let residual = Panel {
+        title: "Residual vibration (Region-2, after the mass stops)".into(),
+        x_label: "time (s)".into(),
+        y_label: "dynamic deflection (mm)".into(),
+        series: series(true),
+        spans: vec![Span {
+            from: t_stop,
+            to: end,
+            label: "Region-2 (residual)".into(),
+        }],
+        markers,
+        log_y: false,
+    };
+    crate::plot::write_figure(
+        &Figure::new(
+            format!("{name}: residual response, unshaped vs rule vs recommended"),
+            vec![whole, residual],
+        ),
+        stem,
+    )?;
+    Ok(())
+}
