@@ -19,16 +19,16 @@ pub struct TuneArgs {
     #[command(flatten)]
     pub scenario: ScenarioArgs,
     /// Move time t_m, s (default: the scenario's).
-    #[arg(long, value_name = "T")]
+    #[arg(long, value_name = "T", allow_hyphen_values = true)]
     pub move_time: Option<String>,
     /// Kinds to search, comma-separated: trapezoidal, s-curve, shaped, cycloidal (default: all).
     #[arg(long, value_name = "LIST")]
     pub kinds: Option<String>,
     /// Payload factors of the robustness band, LO:HI (default 0.8:1.2).
-    #[arg(long, value_name = "LO:HI")]
+    #[arg(long, value_name = "LO:HI", allow_hyphen_values = true)]
     pub payload_range: Option<String>,
     /// Bound on the Region-2 deflection rms, m: search the shortest move time that meets it.
-    #[arg(long, value_name = "X")]
+    #[arg(long, value_name = "X", allow_hyphen_values = true)]
     pub max_residual: Option<String>,
     /// Directory for recommended.toml, tune.json and residual.svg/png.
     #[arg(long, value_name = "DIR")]

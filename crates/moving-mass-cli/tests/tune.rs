@@ -1,0 +1,154 @@
+//! `moving-mass tune` as a user meets it: the paper's case end to end, the files it writes,
+//! `simulate` on `recommended.toml` reproducing the reported numbers, and bad flags.
+
+use assert_cmd::Command;
+use serde_json::Value;
+
+fn cmd() -> Command {
+    Command::cargo_bin("moving-mass").unwrap()
+}
+
+fn rms2(row: &Value) -> f64 {
+    row["rms"]["residual"]["dynamic_deflection_m"]
+        .as_f64()
+        .unwrap()
+}
+
+fn row<'a>(report: &'a Value, label: &str) -> &'a Value {
+    report["rows"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|r| r["label"] == label)
+        .unwrap()
+}
+
+/// The paper's case with the full continuous model (`--example midspan-stop`: L = 10 m, stop
+/// at mid-span, t_m = 3 s, 100 elements, Δt = 1 ms), all kinds.
+#[test]
+fn paper_case_recommended_profile_is_reproduced_by_simulate() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("tune");
+    let run = cmd()
+        .args(["tune", "--example", "midspan-stop", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8(run.stdout).unwrap();
+    assert!(run.status.success(), "{stdout}");
+    assert!(stdout.contains("f_1m = 1.5830 Hz, T_1m = 0.6317 s"), "{stdout}");
+    assert!(stdout.contains("* recommended: "), "{stdout}");
+    assert!(stdout.contains("recommendation rule: "), "{stdout}");
+    for f in [
+        "recommended.toml",
+        "tune.json",
+        "residual.svg",
+        "residual.png",
+    ] {
+        assert!(out.join(f).is_file(), "{f}");
+    }
+    let report: Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("tune.json")).unwrap()).unwrap();
+    let best = &report["rows"][report["recommended"].as_u64().unwrap() as usize];
+    let unshaped = row(&report, "unshaped");
+    let rule = row(&report, "rule");
+    // At least 90 % below the unshaped move, and below the rule t_a = t_d = T_1m.
+    assert!(rms2(best) <= 0.1 * rms2(unshaped), "{best}");
+    assert!(best["reduction"].as_f64().unwrap() >= 0.9);
+    assert!(rms2(best) < rms2(rule), "{best} vs {rule}");
+    // `simulate recommended.toml --json` gives exactly the reported levels.
+    let sim = cmd()
+        .arg("simulate")
+        .arg(out.join("recommended.toml"))
+        .arg("--json")
+        .output()
+        .unwrap();
+    assert!(sim.status.success());
+    let summary: Value = serde_json::from_slice(&sim.stdout).unwrap();
+    assert_eq!(summary["rms"], best["rms"]);
+    assert_eq!(summary["move_time_s"], best["move_time_s"]);
+    assert_eq!(summary["steps"].as_u64(), Some(5000));
+}
+
+/// A small scenario file (the paper's case on a coarse model) for the quick checks.
+fn coarse_file(dir: &std::path::Path) -> std::path::PathBuf {
+    let out = cmd().args(["example", "midspan-stop"]).output().unwrap();
+    let text = String::from_utf8(out.stdout)
+        .unwrap()
+        .replace("elements = 100", "elements = 20")
+        .replace("time_step = 1e-3", "time_step = 5e-3");
+    let path = dir.join("coarse.toml");
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+#[test]
+fn json_output_is_tune_json_and_deterministic() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = coarse_file(dir.path());
+    let run = |out: &str| {
+        let o = cmd()
+            .arg("tune")
+            .arg(&file)
+            .args(["--kinds", "cycloidal,trapezoidal", "--json", "--out"])
+            .arg(dir.path().join(out))
+            .output()
+            .unwrap();
+        assert!(o.status.success());
+        o.stdout
+    };
+    let a = run("a");
+    assert_eq!(a, std::fs::read(dir.path().join("a/tune.json")).unwrap());
+    assert_eq!(a, run("b"));
+    assert_eq!(
+        std::fs::read(dir.path().join("a/recommended.toml")).unwrap(),
+        std::fs::read(dir.path().join("b/recommended.toml")).unwrap()
+    );
+    let report: Value = serde_json::from_slice(&a).unwrap();
+    let labels: Vec<&str> = report["rows"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| r["label"].as_str().unwrap())
+        .collect();
+    assert_eq!(labels, ["unshaped", "rule", "trapezoidal", "cycloidal"]);
+    // recommended.toml is a full scenario that simulate reproduces.
+    let best = &report["rows"][report["recommended"].as_u64().unwrap() as usize];
+    let sim = cmd()
+        .arg("simulate")
+        .arg(dir.path().join("a/recommended.toml"))
+        .arg("--json")
+        .output()
+        .unwrap();
+    let summary: Value = serde_json::from_slice(&sim.stdout).unwrap();
+    assert_eq!(summary["rms"], best["rms"]);
+}
+
+#[test]
+fn bad_flags_exit_2_with_one_line_naming_the_flag() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    let cases: &[(&[&str], &str)] = &[
+        (&["--kinds", "trapezoidal,bang-bang"], "--kinds"),
+        (&["--payload-range", "1.2:0.8"], "--payload-range"),
+        (&["--payload-range", "0.8"], "--payload-range"),
+        (&["--payload-range", "-1:2"], "--payload-range"),
+        (&["--max-residual", "-1e-4"], "--max-residual"),
+        (&["--max-residual", "abc"], "--max-residual"),
+        (&["--move-time", "0"], "--move-time"),
+        (&["--move-time", "-3"], "--move-time"),
+    ];
+    for (args, flag) in cases {
+        let o = cmd()
+            .args(["tune", "--example", "midspan-stop", "--out"])
+            .arg(&out)
+            .args(*args)
+            .output()
+            .unwrap();
+        let err = String::from_utf8(o.stderr).unwrap();
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: {err}");
+        assert!(err.contains(flag), "{args:?}: {err}");
+        assert!(!out.exists(), "{args:?} wrote output");
+    }
+}

@@ -1,0 +1,229 @@
+//! `analysis::tune`: the stop mode, the searches, the robustness band and the recommendation.
+//!
+//! The paper's case (L = 10 m, stop at mid-span, t_m = 3 s) runs here on a coarser model
+//! (50 elements, Δt = 2 ms) to keep the suite quick; the full model (100 elements, 1 ms) is
+//! run by the command-line test `crates/moving-mass-cli/tests/tune.rs` and by the benchmark.
+
+mod common;
+
+use moving_mass::analysis::tune::{self, Kind, Options, Report, Role};
+use moving_mass::analysis::{simulate, summarize};
+use moving_mass::scenario::Scenario;
+
+/// The paper's case on a coarser mesh and step.
+fn coarse() -> Scenario {
+    let mut s = common::scenario("midspan-stop");
+    s.beam.elements = 50;
+    s.solver.time_step = Some(2e-3);
+    s
+}
+
+fn quiet(_: tune::Event) {}
+
+fn row<'a>(r: &'a Report, label: &str) -> &'a tune::Row {
+    r.rows.iter().find(|x| x.label == label).unwrap()
+}
+
+#[test]
+fn stop_mode_matches_the_exact_point_mass_frequency() {
+    // paper-notes: 70 kg at mid-span of the Example-1 beam, f1 = 1.58297 Hz (exact equation).
+    let m = common::model("midspan-stop");
+    let mode = tune::stop_mode(&m).unwrap();
+    assert!((mode.frequency_hz - 1.58297).abs() < 2e-5, "{}", mode.frequency_hz);
+    assert!((mode.period_s - 0.6317).abs() < 1e-4);
+    assert_eq!(mode.damping_ratio, 0.0);
+    // Bare beam: f1 = (π/2L²)√(EI/ρA) = 2.74555 Hz.
+    let mut s = common::scenario("midspan-stop");
+    s.load.model = Some("force".into());
+    let f = tune::first_frequency_at(&s.validate().unwrap(), 5.0).unwrap();
+    assert!((f - 2.74555).abs() < 1e-4, "{f}");
+}
+
+#[test]
+fn paper_case_recommendation_beats_the_rule_and_the_unshaped_move() {
+    let r = tune::tune(&coarse(), &Options::default(), &quiet).unwrap();
+    let best = &r.rows[r.recommended.unwrap()];
+    let unshaped = row(&r, "unshaped");
+    let rule = row(&r, "rule");
+    assert_eq!(unshaped.role, Role::Unshaped);
+    assert!(matches!(best.role, Role::Searched(_)));
+    assert!(best.reduction >= 0.9, "{}", best.reduction);
+    assert!(best.residual_rms() <= 0.1 * unshaped.residual_rms());
+    assert!(best.residual_rms() < rule.residual_rms());
+    // The searched trapezoid is at least as good as the rule (a trapezoid with t_a = t_d too).
+    assert!(row(&r, "trapezoidal").residual_rms() <= rule.residual_rms());
+    // One row per searched kind (shaped: one per shaper), references first.
+    let labels: Vec<&str> = r.rows.iter().map(|x| x.label.as_str()).collect();
+    assert_eq!(
+        labels,
+        [
+            "unshaped",
+            "rule",
+            "trapezoidal",
+            "s-curve",
+            "shaped-zv",
+            "shaped-zvd",
+            "shaped-ei",
+            "cycloidal"
+        ]
+    );
+    // The rule: t_a = t_d = T_1m, not capped at t_m = 3 s.
+    assert!(!r.rule.capped);
+    assert_eq!(r.rule.accel_time, r.stop_mode.period_s);
+    // The unshaped move has unbounded acceleration; the others a finite peak.
+    assert_eq!(unshaped.peak_acceleration_m_s2, None);
+    assert!(rule.peak_acceleration_m_s2.unwrap() > 0.0);
+    // Every row's numbers are exactly those of simulating its scenario.
+    for x in &r.rows {
+        let s = simulate(&x.scenario.validate().unwrap()).unwrap().summary;
+        assert_eq!(s.rms, x.rms, "{}", x.label);
+    }
+    // Robustness band: nominal + 5 payload factors (1.0 once) + 2 stop shifts.
+    assert_eq!(r.cases.len(), 7);
+    assert_eq!(r.cases[0].payload_factor, 1.0);
+    let stops: Vec<f64> = r.cases.iter().map(|c| c.stop_m).collect();
+    assert!(stops.contains(&4.75) && stops.contains(&5.25), "{stops:?}");
+    for x in &r.rows {
+        let band = &x.robustness;
+        assert_eq!(band.cases.len(), 7);
+        assert_eq!(band.cases[0].reduction, x.reduction);
+        assert!(band.worst_reduction <= x.reduction);
+        let min = band
+            .cases
+            .iter()
+            .map(|c| c.reduction)
+            .fold(f64::INFINITY, f64::min);
+        assert_eq!(band.worst_reduction, min);
+    }
+    // The unshaped row is its own reference in every case.
+    assert!(
+        unshaped
+            .robustness
+            .cases
+            .iter()
+            .all(|c| c.reduction == 0.0)
+    );
+    // Shapers are designed at f_1m and stay frozen there in the perturbed cases.
+    for label in ["shaped-zv", "shaped-zvd", "shaped-ei"] {
+        let p = &row(&r, label).scenario.profile;
+        assert_eq!(p.shaper_frequency, Some(r.stop_mode.frequency_hz));
+        assert_eq!(p.shaper_damping, Some(0.0));
+    }
+}
+
+#[test]
+fn search_is_independent_of_the_thread_count() {
+    let opts = Options {
+        kinds: vec![Kind::Trapezoidal, Kind::SCurve],
+        ..Options::default()
+    };
+    let mut s = coarse();
+    s.beam.elements = 20;
+    s.solver.time_step = Some(5e-3);
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        let r = pool.install(|| tune::tune(&s, &opts, &quiet)).unwrap();
+        serde_json::to_string(&r).unwrap()
+    };
+    let one = run(1);
+    assert_eq!(one, run(2));
+    assert_eq!(one, run(3));
+}
+
+#[test]
+fn rule_is_capped_when_twice_t1m_exceeds_the_move_time() {
+    let mut s = coarse();
+    s.beam.elements = 20;
+    s.solver.time_step = Some(5e-3);
+    let opts = Options {
+        move_time: Some(1.0),
+        kinds: vec![Kind::Cycloidal],
+        ..Options::default()
+    };
+    let r = tune::tune(&s, &opts, &quiet).unwrap();
+    assert!(r.rule.capped);
+    assert_eq!(r.rule.accel_time, 0.5);
+    assert_eq!(r.move_time_s, 1.0);
+    let rule = &row(&r, "rule").scenario.profile;
+    assert_eq!((rule.accel_time, rule.decel_time), (Some(0.5), Some(0.5)));
+    assert_eq!(rule.move_time, Some(1.0));
+    assert_eq!(r.recommended, Some(2));
+}
+
+#[test]
+fn max_residual_finds_a_feasible_shortest_move() {
+    let mut s = coarse();
+    s.beam.elements = 20;
+    s.solver.time_step = Some(5e-3);
+    let opts = Options {
+        kinds: vec![Kind::Trapezoidal, Kind::Cycloidal],
+        max_residual: Some(5e-5),
+        ..Options::default()
+    };
+    let r = tune::tune(&s, &opts, &quiet).unwrap();
+    let tune::Objective::ShortestMoveTime { range_s, .. } = r.objective else {
+        panic!("objective")
+    };
+    assert!((range_s.0 - 0.6).abs() < 1e-12 && (range_s.1 - 9.0).abs() < 1e-12);
+    let best = &r.rows[r.recommended.unwrap()];
+    assert!(best.feasible && best.residual_rms() <= 5e-5);
+    assert!(best.move_time_s >= range_s.0 && best.move_time_s <= range_s.1);
+    // The numbers are those of its scenario, at its own move time.
+    let sum = summarize(&best.scenario.validate().unwrap()).unwrap();
+    assert_eq!(sum.rms, best.rms);
+    assert_eq!(sum.move_time_s, best.move_time_s);
+    // Feasible rows meet the bound; the others are flagged.
+    for x in &r.rows {
+        assert_eq!(x.feasible, x.residual_rms() <= 5e-5, "{}", x.label);
+    }
+}
+
+#[test]
+fn bad_options_and_scenarios_name_the_field() {
+    let s = coarse();
+    let cases: Vec<(Options, &str)> = vec![
+        (
+            Options {
+                move_time: Some(0.0),
+                ..Options::default()
+            },
+            "move_time",
+        ),
+        (
+            Options {
+                kinds: vec![],
+                ..Options::default()
+            },
+            "kinds",
+        ),
+        (
+            Options {
+                payload_range: (1.2, 0.8),
+                ..Options::default()
+            },
+            "payload_range",
+        ),
+        (
+            Options {
+                max_residual: Some(-1e-3),
+                ..Options::default()
+            },
+            "max_residual",
+        ),
+    ];
+    for (o, field) in cases {
+        match tune::tune(&s, &o, &quiet) {
+            Err(moving_mass::Error::Input(e)) => assert_eq!(e.field, field),
+            other => panic!("{field}: {other:?}"),
+        }
+    }
+    let mut no_residual = coarse();
+    no_residual.profile.residual_time = None;
+    match tune::tune(&no_residual, &Options::default(), &quiet) {
+        Err(moving_mass::Error::Input(e)) => assert_eq!(e.field, "profile.residual_time"),
+        other => panic!("{other:?}"),
+    }
+}
