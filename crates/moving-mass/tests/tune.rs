@@ -32,11 +32,17 @@ fn stop_mode_matches_the_exact_point_mass_frequency() {
     assert!((mode.frequency_hz - 1.58297).abs() < 2e-5, "{}", mode.frequency_hz);
     assert!((mode.period_s - 0.6317).abs() < 1e-4);
     assert_eq!(mode.damping_ratio, 0.0);
-    // Bare beam: f1 = (π/2L²)√(EI/ρA) = 2.74555 Hz.
+    // A moving force adds no inertia: the bare beam, f1 = (π/2L²)√(EI/ρA) = 2.74555 Hz.
     let mut s = common::scenario("midspan-stop");
     s.load.model = Some("force".into());
-    let f = tune::first_frequency_at(&s.validate().unwrap(), 5.0).unwrap();
+    let f = tune::stop_mode(&s.validate().unwrap()).unwrap().frequency_hz;
     assert!((f - 2.74555).abs() < 1e-4, "{f}");
+    // Rayleigh damping gives the modal ratio ζ = η/(2ω) + βω/2.
+    let mut s = common::scenario("midspan-stop");
+    s.damping.mass_coefficient = 0.2;
+    let mode = tune::stop_mode(&s.validate().unwrap()).unwrap();
+    let w = 2.0 * std::f64::consts::PI * mode.frequency_hz;
+    assert!((mode.damping_ratio - 0.1 / w).abs() < 1e-15);
 }
 
 #[test]

@@ -50,11 +50,10 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::analysis::{self, Levels, Summary};
-use crate::assembly::{BeamMatrices, BlockTerms, Coupling, Placement};
-use crate::banded::TwistedFactor;
 use crate::error::{Error, InputError, Result};
-use crate::model::{LoadModel, Model, Scheme};
-use crate::profile::{Kinematics, Shaper, peak_velocity_and_acceleration};
+use crate::modal;
+use crate::model::{Model, Scheme};
+use crate::profile::{Shaper, peak_velocity_and_acceleration};
 use crate::scenario::{ProfileSection, Scenario};
 
 /// The jerk-time ratios r = t_j/t_a of the s-curve grid.
@@ -565,94 +564,22 @@ pub enum Event {
     Simulated(usize),
 }
 
-/// f_1 (Hz) of the beam with the model's mass at rest at `position`, by inverse iteration on
-/// the bending band system K φ = ω² (M₀ + ΔM) φ (ΔM placed as the scheme places the mass).
-pub fn first_frequency_at(model: &Model, position: f64) -> Result<f64> {
-    // TODO(modal): replace by `modal::modes_at(model, position, 1)` once `modal` is merged.
-    let matrices = BeamMatrices::assemble(&model.beam, model.load.gravity);
-    let placement = match model.scheme {
-        Scheme::Nodal { .. } => Placement::Nodal,
-        Scheme::Continuous { .. } => Placement::Continuous,
-    };
-    let coupling = Coupling::at(
-        &matrices,
-        model.load.model,
-        placement,
-        if model.load.model == LoadModel::Force {
-            0.0
-        } else {
-            model.load.mass
-        },
-        model.load.gravity,
-        Kinematics {
-            position,
-            velocity: 0.0,
-            acceleration: 0.0,
-        },
-    );
-    let sys = &matrices.bending;
-    let k = &sys.stiffness;
-    let factor = TwistedFactor::new(k)?;
-    let n = sys.n();
-    let mesh = &matrices.mesh;
-    let l = model.beam.length;
-    let mut x: Vec<f64> = (0..n)
-        .map(|i| {
-            let xi = (i / 2) as f64 * mesh.h;
-            let s = std::f64::consts::PI / l;
-            if sys.is_fixed(i) {
-                0.0
-            } else if i % 2 == 0 {
-                (s * xi).sin()
-            } else {
-                s * (s * xi).cos()
-            }
-        })
-        .collect();
-    let b = &coupling.bending;
-    let mass_mul = |x: &[f64], y: &mut [f64]| {
-        sys.mass.mul_vec(x, y);
-        BlockTerms::apply(&b.mass, b.size, b.start, x, y);
-    };
-    // x ← K⁻¹ M x / ‖·‖; the Rayleigh quotient of K⁻¹M in the M inner product,
-    // θ = xᵀMK⁻¹Mx / xᵀMx, estimates 1/ω² without the cancellation of xᵀKx.
-    let mut y = vec![0.0; n];
-    let mut z = vec![0.0; n];
-    let mut lambda = f64::NAN;
-    for _ in 0..500 {
-        mass_mul(&x, &mut y);
-        z.copy_from_slice(&y);
-        factor.solve_in_place(&mut z);
-        let xy: f64 = x.iter().zip(&y).map(|(a, b)| a * b).sum();
-        let zy: f64 = z.iter().zip(&y).map(|(a, b)| a * b).sum();
-        let next = xy / zy;
-        if !next.is_finite() || next <= 0.0 {
-            return Err(Error::Numerical(format!(
-                "inverse iteration for f_1 gave ω² = {next}"
-            )));
-        }
-        let done = (next - lambda).abs() <= 1e-13 * next;
-        lambda = next;
-        if done {
-            return Ok(lambda.sqrt() / (2.0 * std::f64::consts::PI));
-        }
-        let norm = z.iter().map(|v| v * v).sum::<f64>().sqrt();
-        x.iter_mut().zip(&z).for_each(|(a, b)| *a = b / norm);
-    }
-    Err(Error::Numerical(
-        "inverse iteration for f_1 did not converge".into(),
-    ))
-}
-
 /// Mode 1 at the model's stop, with its Rayleigh damping ratio.
+/// It is the lowest bending mode among the three lowest modes of [`crate::modal::modes_at`]
+/// (the axial modes of a beam are far higher).
 pub fn stop_mode(model: &Model) -> Result<StopMode> {
-    let f = first_frequency_at(model, model.load.stop)?;
-    let omega = 2.0 * std::f64::consts::PI * f;
+    let modes = modal::modes_at(model, model.load.stop, 3)?;
+    let mode = modes
+        .into_iter()
+        .find(|m| m.family == modal::Family::Bending)
+        .ok_or_else(|| {
+            Error::Numerical("the lowest mode at the stop is not a bending mode".into())
+        })?;
     Ok(StopMode {
         position_m: model.load.stop,
-        frequency_hz: f,
-        period_s: 1.0 / f,
-        damping_ratio: model.damping.ratio_at(omega),
+        frequency_hz: mode.frequency_hz,
+        period_s: 1.0 / mode.frequency_hz,
+        damping_ratio: model.damping.ratio_at(mode.angular),
     })
 }
 
