@@ -329,7 +329,7 @@ fn write_outputs(name: &str, r: &Report, dir: &Path) -> Result<(), CliError> {
         .par_iter()
         .map(|row| {
             let model = row.scenario.validate()?;
-            Ok(analysis::simulate(&model)?)
+            analysis::simulate(&model)
         })
         .collect::<Result<_, moving_mass::Error>>()?;
     output::ensure_dir(dir)?;
@@ -343,7 +343,12 @@ fn write_outputs(name: &str, r: &Report, dir: &Path) -> Result<(), CliError> {
 
 /// Dynamic deflection at the sensor against time for the unshaped, rule and recommended
 /// profiles: the whole run, and Region-2 alone; t_m marked.
-fn residual_plot(name: &str, rows: &[&Row], sims: &[Simulation], stem: &Path) -> anyhow::Result<()> {
+fn residual_plot(
+    name: &str,
+    rows: &[&Row],
+    sims: &[Simulation],
+    stem: &Path,
+) -> anyhow::Result<()> {
     let mut markers: Vec<Marker> = Vec::new();
     for row in rows {
         if !markers.iter().any(|m| m.x == row.move_time_s) {
@@ -383,8 +388,14 @@ fn residual_plot(name: &str, rows: &[&Row], sims: &[Simulation], stem: &Path) ->
             })
             .collect()
     };
-    let end = sims.iter().map(|s| s.summary.end_time_s).fold(0.0, f64::max);
-    let t_stop = rows.iter().map(|r| r.move_time_s).fold(f64::INFINITY, f64::min);
+    let end = sims
+        .iter()
+        .map(|s| s.summary.end_time_s)
+        .fold(0.0, f64::max);
+    let t_stop = rows
+        .iter()
+        .map(|r| r.move_time_s)
+        .fold(f64::INFINITY, f64::min);
     let whole = Panel {
         title: "Dynamic deflection at the sensor (total − static)".into(),
         x_label: "time (s)".into(),

@@ -36,7 +36,10 @@ fn paper_case_recommended_profile_is_reproduced_by_simulate() {
         .unwrap();
     let stdout = String::from_utf8(run.stdout).unwrap();
     assert!(run.status.success(), "{stdout}");
-    assert!(stdout.contains("f_1m = 1.5830 Hz, T_1m = 0.6317 s"), "{stdout}");
+    assert!(
+        stdout.contains("f_1m = 1.5830 Hz, T_1m = 0.6317 s"),
+        "{stdout}"
+    );
     assert!(stdout.contains("* recommended: "), "{stdout}");
     assert!(stdout.contains("recommendation rule: "), "{stdout}");
     for f in [

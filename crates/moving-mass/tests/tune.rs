@@ -29,13 +29,19 @@ fn stop_mode_matches_the_exact_point_mass_frequency() {
     // paper-notes: 70 kg at mid-span of the Example-1 beam, f1 = 1.58297 Hz (exact equation).
     let m = common::model("midspan-stop");
     let mode = tune::stop_mode(&m).unwrap();
-    assert!((mode.frequency_hz - 1.58297).abs() < 2e-5, "{}", mode.frequency_hz);
+    assert!(
+        (mode.frequency_hz - 1.58297).abs() < 2e-5,
+        "{}",
+        mode.frequency_hz
+    );
     assert!((mode.period_s - 0.6317).abs() < 1e-4);
     assert_eq!(mode.damping_ratio, 0.0);
     // A moving force adds no inertia: the bare beam, f1 = (π/2L²)√(EI/ρA) = 2.74555 Hz.
     let mut s = common::scenario("midspan-stop");
     s.load.model = Some("force".into());
-    let f = tune::stop_mode(&s.validate().unwrap()).unwrap().frequency_hz;
+    let f = tune::stop_mode(&s.validate().unwrap())
+        .unwrap()
+        .frequency_hz;
     assert!((f - 2.74555).abs() < 1e-4, "{f}");
     // Rayleigh damping gives the modal ratio ζ = η/(2ω) + βω/2.
     let mut s = common::scenario("midspan-stop");
@@ -102,13 +108,7 @@ fn paper_case_recommendation_beats_the_rule_and_the_unshaped_move() {
         assert_eq!(band.worst_reduction, min);
     }
     // The unshaped row is its own reference in every case.
-    assert!(
-        unshaped
-            .robustness
-            .cases
-            .iter()
-            .all(|c| c.reduction == 0.0)
-    );
+    assert!(unshaped.robustness.cases.iter().all(|c| c.reduction == 0.0));
     // Shapers are designed at f_1m and stay frozen there in the perturbed cases.
     for label in ["shaped-zv", "shaped-zvd", "shaped-ei"] {
         let p = &row(&r, label).scenario.profile;

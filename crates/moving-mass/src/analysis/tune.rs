@@ -84,7 +84,12 @@ pub enum Kind {
 
 impl Kind {
     /// All kinds, in table order.
-    pub const ALL: [Kind; 4] = [Kind::Trapezoidal, Kind::SCurve, Kind::Shaped, Kind::Cycloidal];
+    pub const ALL: [Kind; 4] = [
+        Kind::Trapezoidal,
+        Kind::SCurve,
+        Kind::Shaped,
+        Kind::Cycloidal,
+    ];
 
     /// The scenario spelling.
     pub fn name(self) -> &'static str {
@@ -339,7 +344,10 @@ impl Options {
         let bad = |f: &str, m: String| Err(InputError::new(f, m));
         if let Some(t) = self.move_time {
             if !(t.is_finite() && t > 0.0) {
-                return bad("move_time", format!("must be a finite number > 0 s (got {t})"));
+                return bad(
+                    "move_time",
+                    format!("must be a finite number > 0 s (got {t})"),
+                );
             }
         }
         if self.kinds.is_empty() {
@@ -383,7 +391,10 @@ impl Options {
             return bad("grid_periods", "must be > 0".into());
         }
         if self.min_grid < 3 || self.brackets == 0 {
-            return bad("min_grid", "min_grid ≥ 3 and brackets ≥ 1 are needed".into());
+            return bad(
+                "min_grid",
+                "min_grid ≥ 3 and brackets ≥ 1 are needed".into(),
+            );
         }
         if !(self.tolerance.is_finite() && self.tolerance > 0.0) {
             return bad("tolerance", "must be > 0 s".into());
@@ -857,7 +868,11 @@ fn search_scurve(runner: &Runner, opts: &Options, period: f64, tm: f64) -> Resul
     let mut starts: Vec<(usize, usize)> = Vec::new();
     for j in 0..nr {
         let col: Vec<f64> = (0..n).map(|i| values[i * nr + j]).collect();
-        starts.extend(local_minima(&col, starts_wanted).into_iter().map(|i| (i, j)));
+        starts.extend(
+            local_minima(&col, starts_wanted)
+                .into_iter()
+                .map(|i| (i, j)),
+        );
     }
     starts.sort_by(|a, b| {
         values[a.0 * nr + a.1]
@@ -874,7 +889,11 @@ fn search_scurve(runner: &Runner, opts: &Options, period: f64, tm: f64) -> Resul
             let xb = xs[(i + 1).min(n - 1)];
             let r0 = SCURVE_RATIOS[j];
             let (x1, v1, s1) = refine(runner, tm, &|x| make(x, r0), (xa, xb), tol, &mut evals)?;
-            let ra = if j == 0 { 0.5 * r0 } else { SCURVE_RATIOS[j - 1] };
+            let ra = if j == 0 {
+                0.5 * r0
+            } else {
+                SCURVE_RATIOS[j - 1]
+            };
             let rb = SCURVE_RATIOS[(j + 1).min(nr - 1)];
             let (r1, v2, s2) =
                 refine(runner, tm, &|r| make(x1, r), (ra, rb), tol / x1, &mut evals)?;
@@ -972,12 +991,14 @@ fn optimise(
                     format!("{tm} s is shorter than the {} shaper", s.name()),
                 )));
             }
-            search_1d(runner, opts, period, tm, (0.0, 0.5 * tb), &|x| Design::Shaped {
-                shaper: s,
-                accel_time: x,
-                decel_time: x,
-                shaper_frequency: f,
-                shaper_damping: z,
+            search_1d(runner, opts, period, tm, (0.0, 0.5 * tb), &|x| {
+                Design::Shaped {
+                    shaper: s,
+                    accel_time: x,
+                    decel_time: x,
+                    shaper_frequency: f,
+                    shaper_damping: z,
+                }
             })
         }
         Family::Cycloidal => fixed(runner, Design::Cycloidal, tm),
@@ -1163,8 +1184,7 @@ pub fn tune(
                             _ => unreachable!(),
                         }
                     };
-                    let (t, found, ok) =
-                        shortest(opts, &best_at, (lo, range.1), bound)?;
+                    let (t, found, ok) = shortest(opts, &best_at, (lo, range.1), bound)?;
                     Ok((label, role, t, found, ok))
                 })
                 .collect::<Result<_>>()?;
