@@ -160,7 +160,7 @@ fn flag_error(e: &moving_mass::InputError) -> String {
 }
 
 fn mm(x: Option<f64>) -> String {
-    x.map_or("-".into(), |v| format!("{:.4}", v * 1e3))
+    x.map_or("-".into(), |v| format!("{:.5}", v * 1e3))
 }
 
 fn num(x: Option<f64>, digits: usize) -> String {
@@ -168,7 +168,7 @@ fn num(x: Option<f64>, digits: usize) -> String {
 }
 
 fn pct(x: f64) -> String {
-    format!("{:.1} %", 100.0 * x)
+    format!("{:.2} %", 100.0 * x)
 }
 
 /// Prints the modal line, the rule, the table and the recommendation.
@@ -217,7 +217,7 @@ pub fn print_report(name: &str, r: &Report) {
     );
     println!();
     println!(
-        "  {:<12} {:>8} {:>8} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9}  parameters",
+        "  {:<12} {:>7} {:>8} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>8}  parameters",
         "kind",
         "t_m s",
         "v_pk m/s",
@@ -238,7 +238,7 @@ pub fn print_report(name: &str, r: &Report) {
             " "
         };
         println!(
-            "{mark} {:<12} {:>8.4} {:>8.4} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9}  {}",
+            "{mark} {:<12} {:>7.4} {:>8.4} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>8}  {}",
             row.label,
             row.move_time_s,
             row.peak_velocity_m_s,
@@ -261,7 +261,10 @@ pub fn print_report(name: &str, r: &Report) {
     if r.rows.iter().any(|row| !row.feasible) {
         println!("  ! : does not meet the bound within the range (shown at the longest move time)");
     }
-    println!("  recommendation rule: {}", r.recommendation_rule);
+    println!(
+        "  recommendation rule: {} (closeness = {})",
+        r.recommendation_rule, r.options.closeness
+    );
     match r.recommended {
         Some(i) => {
             let row = &r.rows[i];

@@ -20,12 +20,24 @@
 //!
 //! A 1-D search evaluates a uniform grid of x (spacing at most [`Options::grid_periods`] · T_1m,
 //! at least [`Options::min_grid`] points), takes the [`Options::brackets`] best local minima of
-//! the grid and runs a golden-section search on [x_{i−1}, x_{i+1}] around each, to
-//! [`Options::tolerance`] s; the best point seen wins. The s-curve adds the r levels
-//! [`SCURVE_RATIOS`] to the grid and refines each bracket by golden sections in x, then r, then
-//! x again (each within the grid cell).
+//! the grid and refines each on [x_{i−1}, x_{i+1}] by a bounded Brent search (golden sections
+//! and parabolic steps) on the *squared* rms, to [`Options::tolerance`] s; the best point seen
+//! wins. The residual rms against a timing parameter oscillates (for the paper's case, dips
+//! about 0.25 s apart in t_a = t_d), so several valleys are refined, not just the best grid
+//! point's. The rms near a dip is V-shaped (the modulus of a complex amplitude), its square a
+//! parabola, which the parabolic steps exploit. The s-curve adds the r levels
+//! [`SCURVE_RATIOS`] to the grid and refines ⌈brackets/2⌉ starts by Brent searches in x, then
+//! r, then x again.
 //!
-//! The grid points and brackets run in parallel (rayon); every golden-section chain is
+//! With a residual bound ([`Options::max_residual`]) each kind's move time is scanned
+//! geometrically over [`Options::move_time_range`] × t_m ([`Options::move_time_scan`] points,
+//! in fixed chunks of 4 from the shortest, stopping after the chunk holding the first feasible
+//! one), each scanned t_m running the inner search above; then [`Options::move_time_bisections`]
+//! bisections between the last infeasible and the first feasible scanned t_m. The residual is
+//! not monotone in t_m, so an isolated feasible t_m shorter than the first feasible scan point
+//! can be missed; the reported one is feasible.
+//!
+//! The grid points and brackets run in parallel (rayon); every refinement chain is
 //! sequential, and every choice (best point, best bracket, ties) is made on the collected
 //! results in a fixed order, so the result does not depend on the number of threads.
 //!
