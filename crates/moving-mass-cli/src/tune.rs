@@ -258,6 +258,9 @@ pub fn print_report(name: &str, r: &Report) {
         "  reduction: of the Region-2 deflection rms against the unshaped move (t_a = t_d = 0) of the same t_m; \
          robust: the worst reduction over the cases above (each against its own unshaped move)"
     );
+    for note in &r.skipped {
+        println!("  skipped {note}");
+    }
     if r.rows.iter().any(|row| !row.feasible) {
         println!("  ! : does not meet the bound within the range (shown at the longest move time)");
     }

@@ -150,6 +150,7 @@ fn rule_is_capped_when_twice_t1m_exceeds_the_move_time() {
         ..Options::default()
     };
     let r = tune::tune(&s, &opts, &quiet).unwrap();
+    assert!(r.skipped.is_empty());
     assert!(r.rule.capped);
     assert_eq!(r.rule.accel_time, 0.5);
     assert_eq!(r.move_time_s, 1.0);
@@ -157,6 +158,24 @@ fn rule_is_capped_when_twice_t1m_exceeds_the_move_time() {
     assert_eq!((rule.accel_time, rule.decel_time), (Some(0.5), Some(0.5)));
     assert_eq!(rule.move_time, Some(1.0));
     assert_eq!(r.recommended, Some(2));
+}
+
+#[test]
+fn shapers_longer_than_the_move_are_skipped() {
+    let mut s = coarse();
+    s.beam.elements = 20;
+    s.solver.time_step = Some(5e-3);
+    // T_1m = 0.632 s: ZV lasts T/2 and fits in 0.5 s, ZVD and EI (about T) do not.
+    let opts = Options {
+        move_time: Some(0.5),
+        kinds: vec![Kind::Shaped],
+        ..Options::default()
+    };
+    let r = tune::tune(&s, &opts, &quiet).unwrap();
+    let labels: Vec<&str> = r.rows.iter().map(|x| x.label.as_str()).collect();
+    assert_eq!(labels, ["unshaped", "rule", "shaped-zv"]);
+    assert_eq!(r.skipped.len(), 2, "{:?}", r.skipped);
+    assert!(r.skipped[0].starts_with("shaped-zvd: the shaper lasts"));
 }
 
 #[test]

@@ -574,6 +574,8 @@ pub struct Report {
     pub cases: Vec<Perturbation>,
     /// Simulations run in all.
     pub evaluations: usize,
+    /// Rows left out, with the reason (a shaper longer than the move).
+    pub skipped: Vec<String>,
     /// The settings.
     pub options: Options,
 }
@@ -1128,6 +1130,24 @@ pub fn tune(
             Kind::Cycloidal => families.push(Family::Cycloidal),
         }
     }
+    // Shapers longer than the (longest) move time cannot be used.
+    let longest = tm * opts.max_residual.map_or(1.0, |_| opts.move_time_range.1);
+    let mut skipped = Vec::new();
+    let mut usable = Vec::with_capacity(families.len());
+    for f in families {
+        if let Family::Shaped(s) = f {
+            let d = s.design(mode.frequency_hz, mode.damping_ratio)?.duration();
+            if d * (1.0 + 1e-6) + opts.tolerance >= longest {
+                skipped.push(format!(
+                    "{}: the shaper lasts {d:.4} s, not less than t_m = {longest:.4} s",
+                    f.label()
+                ));
+                continue;
+            }
+        }
+        usable.push(f);
+    }
+    let families = usable;
     let rule = rule_design(tm, mode.period_s);
     let rule_note = RuleNote {
         accel_time: mode.period_s.min(0.5 * tm),
@@ -1317,6 +1337,7 @@ pub fn tune(
         recommendation_rule: RECOMMENDATION_RULE,
         cases,
         evaluations: runner.count.load(Ordering::Relaxed),
+        skipped,
         options: opts.clone(),
     })
 }
