@@ -171,6 +171,15 @@ fn pct(x: f64) -> String {
     format!("{:.2} %", 100.0 * x)
 }
 
+/// "X % below" (or "X % above" for a negative reduction).
+fn below(x: f64) -> String {
+    if x >= 0.0 {
+        format!("{} below", pct(x))
+    } else {
+        format!("{} above", pct(-x))
+    }
+}
+
 /// Prints the modal line, the rule, the table and the recommendation.
 pub fn print_report(name: &str, r: &Report) {
     let m = &r.stop_mode;
@@ -273,12 +282,12 @@ pub fn print_report(name: &str, r: &Report) {
             let row = &r.rows[i];
             let rule = r.rows.iter().find(|x| x.role == Role::Rule);
             println!(
-                "* recommended: {} ({}), t_m = {:.4} s: Region-2 rms {} mm, {} below the unshaped move{}; robust to {}",
+                "* recommended: {} ({}), t_m = {:.4} s: Region-2 rms {} mm, {} the unshaped move{}; robust to {}",
                 row.label,
                 row.design.describe(),
                 row.move_time_s,
                 mm(row.rms.residual.dynamic_deflection_m),
-                pct(row.reduction),
+                below(row.reduction),
                 rule.map_or(String::new(), |x| format!(
                     " (rule: {} mm, {})",
                     mm(x.rms.residual.dynamic_deflection_m),
@@ -296,13 +305,13 @@ pub fn print_report(name: &str, r: &Report) {
 fn header(name: &str, r: &Report, row: &Row) -> String {
     format!(
         "# moving-mass tune: the recommended profile for {name}\n\
-         # {} ({}), t_m = {} s: Region-2 dynamic-deflection rms {} mm, {} below the unshaped move.\n\
+         # {} ({}), t_m = {} s: Region-2 dynamic-deflection rms {} mm, {} the unshaped move.\n\
          # f_1m = {:.6} Hz with the mass at the stop. `moving-mass simulate` on this file reproduces it.\n\n",
         row.label,
         row.design.describe(),
         row.move_time_s,
         mm(row.rms.residual.dynamic_deflection_m),
-        pct(row.reduction),
+        below(row.reduction),
         r.stop_mode.frequency_hz
     )
 }

@@ -826,8 +826,9 @@ fn search_1d(
     make: &(dyn Fn(f64) -> Design + Sync),
 ) -> Result<Found> {
     let n = (((hi - lo) / (opts.grid_periods * period)).ceil() as usize + 1).max(opts.min_grid);
+    // Clamped: the last point is hi exactly (a shaped base with 2x = t_b must not round over).
     let xs: Vec<f64> = (0..n)
-        .map(|i| lo + (hi - lo) * i as f64 / (n - 1) as f64)
+        .map(|i| (lo + (hi - lo) * i as f64 / (n - 1) as f64).min(hi))
         .collect();
     let grid: Vec<(f64, Summary)> = xs
         .par_iter()
@@ -865,7 +866,9 @@ fn search_1d(
 fn search_scurve(runner: &Runner, opts: &Options, period: f64, tm: f64) -> Result<Found> {
     let hi = 0.5 * tm;
     let n = ((hi / (opts.grid_periods * period)).ceil() as usize).max(opts.min_grid);
-    let xs: Vec<f64> = (1..=n).map(|i| hi * i as f64 / n as f64).collect();
+    let xs: Vec<f64> = (1..=n)
+        .map(|i| (hi * i as f64 / n as f64).min(hi))
+        .collect();
     let make = |x: f64, r: f64| Design::SCurve {
         accel_time: x,
         decel_time: x,
