@@ -274,8 +274,8 @@ pub fn print_report(name: &str, r: &Report) {
         println!("  ! : does not meet the bound within the range (shown at the longest move time)");
     }
     println!(
-        "  recommendation rule: {} (closeness = {})",
-        r.recommendation_rule, r.options.closeness
+        "  recommendation rule: {} (closeness = {}, move-time closeness = {})",
+        r.recommendation_rule, r.options.closeness, r.options.move_time_closeness
     );
     match r.recommended {
         Some(i) => {

@@ -54,7 +54,8 @@
 //!
 //! See [`RECOMMENDATION_RULE`]: among the searched kinds, the lowest residual rms (or, with a
 //! residual bound, the shortest feasible move time) wins, unless another kind is within
-//! [`Options::closeness`] of it and has a larger robustness band.
+//! [`Options::closeness`] (rms, default 1.25×) or [`Options::move_time_closeness`] (move time,
+//! default 1.05×) of it and has a larger robustness band.
 
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -76,9 +77,9 @@ pub const PEAK_SAMPLES: usize = 4001;
 
 /// How the recommendation is chosen (printed by the command line tool).
 pub const RECOMMENDATION_RULE: &str = "lowest Region-2 deflection rms among the searched kinds \
-(shortest feasible move time with --max-residual); a kind within the closeness margin of the \
-best (rms ≤ closeness × best, or move time ≤ closeness × shortest) is preferred if its \
-robustness band (worst reduction over the perturbed cases) is larger";
+(shortest feasible move time with --max-residual); of the kinds close to it (rms ≤ closeness × \
+best, or move time ≤ move-time closeness × shortest) the one with the largest robustness band \
+(worst reduction over the perturbed cases) wins";
 
 /// A profile kind that tune searches.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
@@ -324,8 +325,10 @@ pub struct Options {
     pub brackets: usize,
     /// Refinement tolerance on the times, s.
     pub tolerance: f64,
-    /// Closeness margin of the recommendation (a factor ≥ 1).
+    /// Closeness margin of the recommendation on the residual rms (a factor ≥ 1).
     pub closeness: f64,
+    /// Closeness margin of the recommendation on the move time, with a residual bound.
+    pub move_time_closeness: f64,
 }
 
 impl Default for Options {
@@ -345,6 +348,7 @@ impl Default for Options {
             brackets: 4,
             tolerance: 1e-4,
             closeness: 1.25,
+            move_time_closeness: 1.05,
         }
     }
 }
@@ -413,6 +417,9 @@ impl Options {
         }
         if !(self.closeness.is_finite() && self.closeness >= 1.0) {
             return bad("closeness", "must be ≥ 1".into());
+        }
+        if !(self.move_time_closeness.is_finite() && self.move_time_closeness >= 1.0) {
+            return bad("move_time_closeness", "must be ≥ 1".into());
         }
         Ok(())
     }
@@ -1358,7 +1365,11 @@ fn recommend(rows: &[Row], opts: &Options) -> Option<usize> {
         .iter()
         .copied()
         .reduce(|a, b| if score(b) < score(a) { b } else { a })?;
-    let limit = score(best) * opts.closeness;
+    let limit = score(best)
+        * match opts.max_residual {
+            None => opts.closeness,
+            Some(_) => opts.move_time_closeness,
+        };
     searched
         .iter()
         .copied()
