@@ -1,16 +1,21 @@
 //! The `moving-mass` command: scenario files in, CSV/JSON, plots and reports out.
 //!
-//! Exit codes: 0 success, 2 bad input (one line on stderr naming the field), 1 anything else.
+//! Exit codes: 0 success, 2 bad input (one line on stderr naming the field), 3 a sweep ran but
+//! some of its points failed (their rows say why), 1 anything else.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::{Args, Parser, Subcommand};
 
+mod expr;
 mod input;
+mod modal;
 mod output;
 mod plot;
+mod reproduce;
 mod simulate;
+mod sweep;
 mod tune;
 
 /// A failure of the command, sorted by exit code.
@@ -18,6 +23,8 @@ mod tune;
 pub enum CliError {
     /// Bad input: exit code 2.
     Input(String),
+    /// A sweep finished but some points failed: exit code 3.
+    Partial(String),
     /// Anything else: exit code 1.
     Other(anyhow::Error),
 }
@@ -78,6 +85,59 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Run a scenario over a grid of parameter values, in parallel; resumable.
+    ///
+    /// The first --vary varies fastest; rows of DIR/results.csv are in grid order. Exit code 3
+    /// when some points failed (see their `error` column).
+    Sweep {
+        #[command(flatten)]
+        scenario: ScenarioArgs,
+        /// KEY=FROM:TO:STEP (TO included) or KEY=v1,v2,...; repeat for a grid.
+        #[arg(long, value_name = "KEY=VALUES", required = true)]
+        vary: Vec<String>,
+        /// KEY=EXPR: set a key from others (numbers, keys, + - * /, parentheses), in order.
+        #[arg(long, value_name = "KEY=EXPR")]
+        tie: Vec<String>,
+        /// Directory for results.csv, the plots, sweep.json and the journal.
+        #[arg(long, value_name = "DIR")]
+        out: PathBuf,
+        /// Print what the sweep did as JSON on stdout.
+        #[arg(long)]
+        json: bool,
+        /// No progress bar and no progress messages.
+        #[arg(long)]
+        quiet: bool,
+    },
+    /// Rerun the paper's results (Example-1, Fig. 6, Table 2, Figs. 10-12) into DIR with a
+    /// report.md setting our numbers beside the paper's.
+    Reproduce {
+        /// Directory for the plots, CSV files and report.md.
+        #[arg(long, value_name = "DIR")]
+        out: PathBuf,
+        /// No progress bars.
+        #[arg(long)]
+        quiet: bool,
+    },
+    /// Natural frequencies against the mass position (and f_1m, T_1m at the stop).
+    Modal {
+        #[command(flatten)]
+        scenario: ScenarioArgs,
+        /// Number of positions evenly spread from the start to the stop (default 21).
+        #[arg(long, value_name = "N")]
+        positions: Option<usize>,
+        /// One position instead, m from A.
+        #[arg(long, value_name = "X", allow_negative_numbers = true)]
+        at: Option<f64>,
+        /// Number of modes (lowest first, bending and axial merged).
+        #[arg(long, value_name = "K", default_value_t = 3)]
+        modes: usize,
+        /// Print JSON on stdout.
+        #[arg(long)]
+        json: bool,
+        /// Directory for modal.csv, modal.json and the plots.
+        #[arg(long, value_name = "DIR")]
+        out: Option<PathBuf>,
+    },
     /// Design a profile: search each kind's parameters for the least residual vibration (or,
     /// with --max-residual, the shortest move under a bound), with the paper's rule and the
     /// unshaped move as references and a robustness band over payload and stop shifts.
@@ -96,6 +156,37 @@ fn run(cli: Cli) -> Result<(), CliError> {
             out,
             json,
         } => simulate::run(&scenario, out.as_deref(), json),
+        Command::Sweep {
+            scenario,
+            vary,
+            tie,
+            out,
+            json,
+            quiet,
+        } => sweep::run(&sweep::SweepArgs {
+            scenario: &scenario,
+            vary: &vary,
+            tie: &tie,
+            out: &out,
+            json,
+            quiet,
+        }),
+        Command::Reproduce { out, quiet } => reproduce::run(&out, quiet),
+        Command::Modal {
+            scenario,
+            positions,
+            at,
+            modes,
+            json,
+            out,
+        } => modal::run(&modal::ModalArgs {
+            scenario: &scenario,
+            positions,
+            at,
+            modes,
+            json,
+            out: out.as_deref(),
+        }),
         Command::Tune(args) => tune::run(&args),
         Command::Example { name: None } => {
             for (n, d, _) in input::EXAMPLES {
@@ -124,6 +215,10 @@ fn main() -> ExitCode {
         Err(CliError::Input(msg)) => {
             eprintln!("error: {msg}");
             ExitCode::from(2)
+        }
+        Err(CliError::Partial(msg)) => {
+            eprintln!("error: {msg}");
+            ExitCode::from(3)
         }
         Err(CliError::Other(e)) => {
             eprintln!("error: {}", format!("{e:#}").replace('\n', " "));
