@@ -16,6 +16,7 @@ mod plot;
 mod reproduce;
 mod simulate;
 mod sweep;
+mod tune;
 
 /// A failure of the command, sorted by exit code.
 #[derive(Debug)]
@@ -137,6 +138,10 @@ enum Command {
         #[arg(long, value_name = "DIR")]
         out: Option<PathBuf>,
     },
+    /// Design a profile: search each kind's parameters for the least residual vibration (or,
+    /// with --max-residual, the shortest move under a bound), with the paper's rule and the
+    /// unshaped move as references and a robustness band over payload and stop shifts.
+    Tune(tune::TuneArgs),
     /// Print a built-in scenario's TOML, or list them.
     Example {
         /// Example name; omit to list them.
@@ -182,6 +187,7 @@ fn run(cli: Cli) -> Result<(), CliError> {
             json,
             out: out.as_deref(),
         }),
+        Command::Tune(args) => tune::run(&args),
         Command::Example { name: None } => {
             for (n, d, _) in input::EXAMPLES {
                 println!("{n:<16} {d}");
