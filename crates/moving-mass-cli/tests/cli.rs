@@ -233,3 +233,60 @@ fn simulate_summary_has_the_stop_frequency() {
         (f - 1.58297).abs() < 1e-4 && (v["t1_stop_s"].as_f64().unwrap() - 1.0 / f).abs() < 1e-12
     );
 }
+
+/// A measured-drive table sampled from a cycloid reproduces the cycloidal profile's residual
+/// vibration (the spline through 31 samples differs from the cycloid by O(h⁴) in position), and
+/// its CSV file is found relative to the scenario file.
+#[test]
+fn table_profile_from_a_csv_file_matches_the_profile_it_samples() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut csv = String::from("time_s,position_m\n");
+    for i in 0..=30 {
+        let t = 3.0 * i as f64 / 30.0;
+        let u =
+            t / 3.0 - (2.0 * std::f64::consts::PI * t / 3.0).sin() / (2.0 * std::f64::consts::PI);
+        csv.push_str(&format!("{t},{}\n", 5.0 * u));
+    }
+    std::fs::write(dir.path().join("drive.csv"), csv).unwrap();
+    let base = example("midspan-stop");
+    let strip = |s: &str| {
+        s.lines()
+            .filter(|l| {
+                !l.starts_with("move_time")
+                    && !l.starts_with("accel_time")
+                    && !l.starts_with("decel_time")
+            })
+            .collect::<Vec<_>>()
+            .join("\n")
+    };
+    let table = strip(&base).replace(
+        "kind = \"trapezoidal\"",
+        "kind = \"table\"\nfile = \"drive.csv\"",
+    );
+    let cyc = strip(&base).replace(
+        "kind = \"trapezoidal\"",
+        "kind = \"cycloidal\"\nmove_time = 3.0",
+    );
+    std::fs::write(dir.path().join("table.toml"), table).unwrap();
+    std::fs::write(dir.path().join("cyc.toml"), cyc).unwrap();
+    let rms2 = |name: &str| {
+        let o = cmd()
+            .current_dir("/")
+            .arg("simulate")
+            .arg(dir.path().join(name))
+            .arg("--json")
+            .output()
+            .unwrap();
+        assert!(
+            o.status.success(),
+            "{name}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        v["rms"]["residual"]["dynamic_deflection_m"]
+            .as_f64()
+            .unwrap()
+    };
+    let (t, c) = (rms2("table.toml"), rms2("cyc.toml"));
+    assert!((t - c).abs() < 0.05 * c, "table {t} vs cycloidal {c}");
+}
