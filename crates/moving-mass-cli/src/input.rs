@@ -103,7 +103,6 @@ impl Source {
 }
 
 /// Deserializes a scenario from an (edited) TOML table, as sweeps do.
-#[allow(dead_code)]
 pub fn scenario_from_table(name: &str, table: toml::Table) -> Result<Scenario, CliError> {
     Scenario::deserialize(toml::Value::Table(table))
         .map_err(|e| CliError::Input(format!("{name}: {}", e.message().replace('\n', " "))))
