@@ -1168,19 +1168,20 @@ pub fn tune(
     type Entry = (String, Role, f64, Found, bool);
     let entries: Vec<Entry>;
     let objective;
+    // The unshaped move and the rule are evaluated as given; every family is searched.
+    let mut jobs: Vec<(String, Role, Option<Family>)> = vec![
+        ("unshaped".into(), Role::Unshaped, None),
+        ("rule".into(), Role::Rule, None),
+    ];
+    jobs.extend(
+        families
+            .iter()
+            .map(|&f| (f.label(), Role::Searched(f.kind()), Some(f))),
+    );
     match opts.max_residual {
         None => {
             objective = Objective::MinResidual { move_time_s: tm };
             observer(Event::Stage("searching"));
-            let mut jobs: Vec<(String, Role, Option<Family>)> = vec![
-                ("unshaped".into(), Role::Unshaped, None),
-                ("rule".into(), Role::Rule, None),
-            ];
-            jobs.extend(
-                families
-                    .iter()
-                    .map(|&f| (f.label(), Role::Searched(f.kind()), Some(f))),
-            );
             entries = jobs
                 .into_par_iter()
                 .map(|(label, role, fam)| {
@@ -1201,15 +1202,6 @@ pub fn tune(
                 range_s: range,
             };
             observer(Event::Stage("searching move times"));
-            let mut jobs: Vec<(String, Role, Option<Family>)> = vec![
-                ("unshaped".into(), Role::Unshaped, None),
-                ("rule".into(), Role::Rule, None),
-            ];
-            jobs.extend(
-                families
-                    .iter()
-                    .map(|&f| (f.label(), Role::Searched(f.kind()), Some(f))),
-            );
             entries = jobs
                 .into_par_iter()
                 .map(|(label, role, fam)| {
