@@ -596,18 +596,13 @@ impl Plan {
     fn metrics(&self, table: toml::Table) -> Result<[Option<f64>; 6], String> {
         let model = self.model_of(table).map_err(cli_message)?;
         let s = analysis::summarize(&model).map_err(|e| e.to_string())?;
-        let f1 = match s.f1_stop_hz {
-            Some(f) => Some(f),
-            None => stop_frequency(&model)?,
-        };
-        let t1 = s.t1_stop_s.or_else(|| f1.map(|f| 1.0 / f));
         Ok([
             s.rms.motion.dynamic_deflection_m,
             s.rms.motion.acceleration_m_s2,
             s.rms.residual.dynamic_deflection_m,
             s.rms.residual.acceleration_m_s2,
-            f1,
-            t1,
+            s.f1_stop_hz,
+            s.t1_stop_s,
         ])
     }
 
@@ -638,26 +633,12 @@ impl Plan {
     }
 }
 
-/// f_1 with the mass at rest at the stop, Hz, when the library's summary does not give it.
-fn stop_frequency(model: &Model) -> Result<Option<f64>, String> {
-    frequency_at(model, model.load.stop)
-}
-
 /// The FE model's first bending frequency with the mass at rest at `x` (m from A), Hz, placed
-/// as the model's scheme places it ([`moving_mass::modal::modes_at`]).
+/// as the model's scheme places it ([`moving_mass::modal::first_bending_at`]).
 pub fn frequency_at(model: &Model, x: f64) -> Result<Option<f64>, String> {
-    let first_bending = |count: usize| -> Result<Option<f64>, String> {
-        let modes = modal::modes_at(model, x, count).map_err(|e| e.to_string())?;
-        Ok(modes
-            .iter()
-            .find(|m| m.family == modal::Family::Bending)
-            .map(|m| m.frequency_hz))
-    };
-    match first_bending(1)? {
-        Some(f) => Ok(Some(f)),
-        // Bending mode 1 is the lowest of all but for pathological inputs; look further.
-        None => first_bending(4),
-    }
+    modal::first_bending_at(model, x)
+        .map(|m| Some(m.frequency_hz))
+        .map_err(|e| e.to_string())
 }
 
 fn one_line(s: &str) -> String {

@@ -318,6 +318,31 @@ pub fn natural_modes(
     ModalSolver::new(matrices)?.modes(coupling, count)
 }
 
+/// Mode 1 of the beam: the lowest bending mode among the lowest three of [`natural_modes`]
+/// (the axial modes of a beam are far higher; this looks past one or two in odd cases). This is
+/// the f_1m of every summary, of shaper design and of `tune`.
+///
+/// # Errors
+/// As [`natural_modes`]; [`Error::Numerical`] if none of the three is a bending mode.
+pub fn first_bending(matrices: &BeamMatrices, coupling: Option<&Coupling>) -> Result<Mode> {
+    let count = 3.min(free_dofs(matrices));
+    natural_modes(matrices, coupling, count)?
+        .into_iter()
+        .find(|m| m.family == Family::Bending)
+        .ok_or_else(|| Error::Numerical("no bending mode among the lowest three".into()))
+}
+
+/// [`first_bending`] with the model's mass at rest at `position` (m from A), placed as the
+/// model's scheme places it.
+///
+/// # Errors
+/// As [`modes_at`].
+pub fn first_bending_at(model: &Model, position: f64) -> Result<Mode> {
+    let matrices = BeamMatrices::assemble(&model.beam, model.load.gravity);
+    let coupling = mass_coupling(model, &matrices, position)?;
+    first_bending(&matrices, coupling.as_ref())
+}
+
 /// The placement of the mass used by a model's scheme: the nodal scheme lumps it on the nearest
 /// node, the continuous one couples it by the shape functions at its exact position.
 pub fn placement(scheme: &Scheme) -> Placement {

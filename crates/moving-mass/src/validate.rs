@@ -173,13 +173,8 @@ impl Scenario {
                     kin,
                 )
             });
-            let first = crate::modal::natural_modes(&matrices, coupling.as_ref(), 2)
-                .ok()
-                .and_then(|m| {
-                    m.into_iter()
-                        .find(|m| m.family == crate::modal::Family::Bending)
-                })
-                .ok_or_else(|| {
+            let first =
+                crate::modal::first_bending(&matrices, coupling.as_ref()).map_err(|_| {
                     InputError::new(
                         "profile.shaper_frequency",
                         "could not be found by modal analysis at the stop; give it (Hz > 0)",

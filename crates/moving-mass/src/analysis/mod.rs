@@ -210,18 +210,28 @@ pub struct Simulation {
     pub stop_index: usize,
 }
 
-/// Runs a model and keeps every sample.
-pub fn simulate(model: &Model) -> Result<Simulation> {
+/// Runs a model, handing each sample to `each` as well as to the summary, and adds f_1m from
+/// the same matrices.
+fn run_summarized(model: &Model, each: &mut dyn FnMut(&Sample)) -> Result<(Summary, RunInfo)> {
     let grid = integrate::TimeGrid::of(model);
-    let mut samples = Vec::with_capacity(grid.times.len());
-    let mut summary = SummaryObserver::new(grid.stop_index);
     let matrices = crate::assembly::BeamMatrices::assemble(&model.beam, model.load.gravity);
+    let mut summary = SummaryObserver::new(grid.stop_index);
     let info = integrate::run_on(model, &matrices, &grid, &mut |s: &Sample| {
         summary.observe(s);
-        samples.push(*s);
+        each(s);
     })?;
     let mut summary = summary.finish(model, &info);
-    add_stop_frequency(model, &mut summary)?;
+    let coupling = crate::modal::mass_coupling(model, &matrices, model.load.stop)?;
+    let f = crate::modal::first_bending(&matrices, coupling.as_ref())?.frequency_hz;
+    summary.f1_stop_hz = Some(f);
+    summary.t1_stop_s = Some(1.0 / f);
+    Ok((summary, info))
+}
+
+/// Runs a model and keeps every sample.
+pub fn simulate(model: &Model) -> Result<Simulation> {
+    let mut samples = Vec::with_capacity(integrate::TimeGrid::of(model).times.len());
+    let (summary, info) = run_summarized(model, &mut |s| samples.push(*s))?;
     Ok(Simulation {
         samples,
         summary,
@@ -231,28 +241,11 @@ pub fn simulate(model: &Model) -> Result<Simulation> {
 
 /// The first bending mode with the mass at rest at the stop: f_1m, Hz, and ω, rad/s.
 pub fn stop_frequency(model: &Model) -> Result<(f64, f64)> {
-    let modes = crate::modal::modes_at(model, model.load.stop, 2)?;
-    let first = modes
-        .into_iter()
-        .find(|m| m.family == crate::modal::Family::Bending)
-        .ok_or_else(|| crate::Error::Numerical("no bending mode among the lowest two".into()))?;
-    Ok((first.frequency_hz, first.angular))
-}
-
-fn add_stop_frequency(model: &Model, summary: &mut Summary) -> Result<()> {
-    let (f, _) = stop_frequency(model)?;
-    summary.f1_stop_hz = Some(f);
-    summary.t1_stop_s = Some(1.0 / f);
-    Ok(())
+    let m = crate::modal::first_bending_at(model, model.load.stop)?;
+    Ok((m.frequency_hz, m.angular))
 }
 
 /// Runs a model and keeps only the summary (for sweeps: no time series in memory).
 pub fn summarize(model: &Model) -> Result<Summary> {
-    let grid = integrate::TimeGrid::of(model);
-    let mut summary = SummaryObserver::new(grid.stop_index);
-    let matrices = crate::assembly::BeamMatrices::assemble(&model.beam, model.load.gravity);
-    let info = integrate::run_on(model, &matrices, &grid, &mut summary)?;
-    let mut summary = summary.finish(model, &info);
-    add_stop_frequency(model, &mut summary)?;
-    Ok(summary)
+    Ok(run_summarized(model, &mut |_| {})?.0)
 }

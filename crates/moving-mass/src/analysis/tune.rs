@@ -597,16 +597,9 @@ pub enum Event {
 }
 
 /// Mode 1 at the model's stop, with its Rayleigh damping ratio.
-/// It is the lowest bending mode among the three lowest modes of [`crate::modal::modes_at`]
-/// (the axial modes of a beam are far higher).
+/// It is [`crate::modal::first_bending_at`] the stop, the f_1m of every summary.
 pub fn stop_mode(model: &Model) -> Result<StopMode> {
-    let modes = modal::modes_at(model, model.load.stop, 3)?;
-    let mode = modes
-        .into_iter()
-        .find(|m| m.family == modal::Family::Bending)
-        .ok_or_else(|| {
-            Error::Numerical("the lowest mode at the stop is not a bending mode".into())
-        })?;
+    let mode = modal::first_bending_at(model, model.load.stop)?;
     Ok(StopMode {
         position_m: model.load.stop,
         frequency_hz: mode.frequency_hz,
