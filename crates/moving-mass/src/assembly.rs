@@ -351,21 +351,10 @@ mod tests {
     use super::*;
     use crate::banded::TwistedFactor;
 
-    fn example1_beam(elements: usize) -> Beam {
-        Beam {
-            length: 10.0,
-            elements,
-            youngs_modulus: 206.8e9,
-            density: 7820.0,
-            area: 0.007646 * 0.11774,
-            second_moment: 1.04e-6,
-        }
-    }
-
     /// 5 q L⁴ / (384 EI) at mid-span: FE with consistent loads is exact at the nodes.
     #[test]
     fn self_weight_midspan_deflection_is_exact() {
-        let beam = example1_beam(200);
+        let beam = Beam::example1(200);
         let m = BeamMatrices::assemble(&beam, 9.81);
         let f = TwistedFactor::new(&m.bending.stiffness).unwrap();
         let mut d = m.bending.load.clone();
@@ -379,7 +368,7 @@ mod tests {
 
     #[test]
     fn total_translational_mass_is_rho_a_l() {
-        let beam = example1_beam(10);
+        let beam = Beam::example1(10);
         let m = BeamMatrices::assemble(&beam, 9.81);
         // The axial system keeps every node but u_0, whose row and column were removed: add
         // back what it held.
@@ -395,7 +384,7 @@ mod tests {
 
     #[test]
     fn continuous_coupling_at_a_node_matches_nodal() {
-        let beam = example1_beam(20);
+        let beam = Beam::example1(20);
         let m = BeamMatrices::assemble(&beam, 9.81);
         let kin = Kinematics {
             position: 3.5,
@@ -417,7 +406,7 @@ mod tests {
 
     #[test]
     fn coupling_vanishes_on_fixed_dofs() {
-        let beam = example1_beam(10);
+        let beam = Beam::example1(10);
         let m = BeamMatrices::assemble(&beam, 9.81);
         let kin = Kinematics {
             position: 0.0,

@@ -494,17 +494,6 @@ mod tests {
     use super::*;
     use crate::model::Beam;
 
-    fn beam(elements: usize) -> Beam {
-        Beam {
-            length: 10.0,
-            elements,
-            youngs_modulus: 206.8e9,
-            density: 7820.0,
-            area: 9.0024e-4,
-            second_moment: 1.04e-6,
-        }
-    }
-
     fn quad(a: &BandMatrix, x: &[f64]) -> f64 {
         let mut y = vec![0.0; x.len()];
         a.mul_vec(x, &mut y);
@@ -515,7 +504,7 @@ mod tests {
     /// constant linear system; only rounding (~1e-13 per step) may accumulate.
     #[test]
     fn undamped_free_vibration_conserves_energy() {
-        let m = BeamMatrices::assemble(&beam(20), 9.81);
+        let m = BeamMatrices::assemble(&Beam::example1(20), 9.81);
         let mut sys = m.bending.clone();
         let k = TwistedFactor::new(&sys.stiffness).unwrap();
         let mut d = sys.load.clone();
@@ -558,7 +547,7 @@ mod tests {
     /// With γ > 0 the scheme dissipates: the energy must decrease, not grow.
     #[test]
     fn positive_gamma_dissipates() {
-        let m = BeamMatrices::assemble(&beam(10), 9.81);
+        let m = BeamMatrices::assemble(&Beam::example1(10), 9.81);
         let sys = m.bending.clone();
         let k = TwistedFactor::new(&sys.stiffness).unwrap();
         let mut d = sys.load.clone();
@@ -588,7 +577,7 @@ mod tests {
     /// A point load P at mid-span: FE nodal deflections are exact, PL³/(48EI).
     #[test]
     fn midspan_point_load_deflection_is_exact() {
-        let b = beam(20);
+        let b = Beam::example1(20);
         let m = BeamMatrices::assemble(&b, 0.0);
         let k = TwistedFactor::new(&m.bending.stiffness).unwrap();
         let p = 1000.0;

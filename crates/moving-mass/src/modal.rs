@@ -883,17 +883,6 @@ mod tests {
     use super::*;
     use crate::model::Beam;
 
-    fn example1_beam(elements: usize) -> Beam {
-        Beam {
-            length: 10.0,
-            elements,
-            youngs_modulus: 206.8e9,
-            density: 7820.0,
-            area: 0.007646 * 0.11774,
-            second_moment: 1.04e-6,
-        }
-    }
-
     #[test]
     fn tql2_matches_faer_on_a_random_tridiagonal() {
         let m = 37;
@@ -944,7 +933,7 @@ mod tests {
 
     #[test]
     fn bare_beam_first_modes_match_the_closed_form() {
-        let beam = example1_beam(100);
+        let beam = Beam::example1(100);
         let m = BeamMatrices::assemble(&beam, 9.81);
         let modes = natural_modes(&m, None, 4).unwrap();
         for (k, mode) in modes.iter().enumerate() {
@@ -971,7 +960,7 @@ mod tests {
     #[test]
     fn the_whole_spectrum_of_a_small_beam_matches_faer() {
         // 3 elements: 6 bending + 3 axial free DOFs; compare with a dense generalized solve.
-        let beam = example1_beam(3);
+        let beam = Beam::example1(3);
         let m = BeamMatrices::assemble(&beam, 9.81);
         let kin = Kinematics {
             position: 4.2,
@@ -1032,7 +1021,7 @@ mod tests {
 
     #[test]
     fn results_are_reproducible_bit_for_bit() {
-        let beam = example1_beam(50);
+        let beam = Beam::example1(50);
         let m = BeamMatrices::assemble(&beam, 9.81);
         let kin = Kinematics {
             position: 3.3,
@@ -1047,7 +1036,7 @@ mod tests {
 
     #[test]
     fn count_is_checked() {
-        let m = BeamMatrices::assemble(&example1_beam(4), 9.81);
+        let m = BeamMatrices::assemble(&Beam::example1(4), 9.81);
         assert_eq!(free_dofs(&m), 12);
         for bad in [0, 13] {
             match natural_modes(&m, None, bad) {

@@ -56,6 +56,21 @@ impl Beam {
     }
 }
 
+#[cfg(test)]
+impl Beam {
+    /// The paper's Example-1 beam (0.007646 m × 0.11774 m steel, L = 10 m), for unit tests.
+    pub(crate) fn example1(elements: usize) -> Self {
+        Beam {
+            length: 10.0,
+            elements,
+            youngs_modulus: 206.8e9,
+            density: 7820.0,
+            area: 0.007646 * 0.11774,
+            second_moment: 1.04e-6,
+        }
+    }
+}
+
 /// How the moving mass acts on the beam.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum LoadModel {
