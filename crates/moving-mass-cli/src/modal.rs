@@ -2,34 +2,11 @@
 
 use std::path::Path;
 
-use moving_mass::modal::{self, Family, Mode};
-use serde::Serialize;
+use moving_mass::modal::{self, Family, FrequencyTable, Mode};
 
 use crate::output::{self, write_atomic};
 use crate::plot::{Figure, LineStyle, Marker, Panel, Series};
 use crate::{CliError, ScenarioArgs, input};
-
-/// One position's frequencies, as printed in JSON.
-#[derive(Serialize)]
-struct PositionModes {
-    position_m: f64,
-    frequencies_hz: Vec<f64>,
-    families: Vec<&'static str>,
-}
-
-#[derive(Serialize)]
-struct ModalReport {
-    stop: PositionModes,
-    positions: Vec<PositionModes>,
-}
-
-fn row(position: f64, modes: &[Mode]) -> PositionModes {
-    PositionModes {
-        position_m: position,
-        frequencies_hz: modes.iter().map(|m| m.frequency_hz).collect(),
-        families: modes.iter().map(|m| m.family.name()).collect(),
-    }
-}
 
 /// What `modal` was asked for.
 pub struct ModalArgs<'a> {
@@ -72,34 +49,17 @@ pub fn run(a: &ModalArgs) -> Result<(), CliError> {
             }
             vec![x]
         }
-        (None, n) => {
-            let n = n.unwrap_or(21);
-            if !(2..=100_000).contains(&n) {
-                return Err(CliError::Input(format!(
-                    "--positions: must be a whole number in [2, 100000] (got {n})"
-                )));
+        (None, n) => modal::travel_positions(&model, n.unwrap_or(21))
+            .map_err(|e| CliError::Input(format!("--positions: {}", e.message)))?,
+    };
+    let (report, stop_modes) =
+        modal::frequency_table(&model, &positions, a.modes).map_err(|e| match e {
+            moving_mass::Error::Input(i) if i.field == "modes" => {
+                CliError::Input(format!("--modes: {}", i.message))
             }
-            (0..n)
-                .map(|i| start + (stop - start) * i as f64 / (n - 1) as f64)
-                .collect()
-        }
-    };
-    let mut all = positions.clone();
-    all.push(stop);
-    let results = modal::frequency_sweep(&model, &all, a.modes).map_err(|e| match e {
-        moving_mass::Error::Input(i) if i.field == "modes" => {
-            CliError::Input(format!("--modes: {}", i.message))
-        }
-        other => other.into(),
-    })?;
-    let (stop_pos, stop_modes) = results.last().expect("the stop was added");
-    let report = ModalReport {
-        stop: row(*stop_pos, stop_modes),
-        positions: results[..positions.len()]
-            .iter()
-            .map(|(x, m)| row(*x, m))
-            .collect(),
-    };
+            other => other.into(),
+        })?;
+    let stop_modes = &stop_modes;
     let first_bending = |m: &[Mode]| {
         m.iter()
             .find(|m| m.family == Family::Bending)
@@ -173,7 +133,7 @@ pub fn run(a: &ModalArgs) -> Result<(), CliError> {
 
 fn plots(
     name: &str,
-    r: &ModalReport,
+    r: &FrequencyTable,
     stop_modes: &[Mode],
     f1m: Option<f64>,
     length: f64,

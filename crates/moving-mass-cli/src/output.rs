@@ -5,7 +5,7 @@ use std::io::Write;
 use std::path::Path;
 
 use anyhow::Context;
-use moving_mass::analysis::Simulation;
+use moving_mass::analysis::{self, Simulation};
 
 /// Writes `bytes` to `path` atomically.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
@@ -38,32 +38,9 @@ pub fn ensure_dir(dir: &Path) -> anyhow::Result<()> {
 /// The `timeseries.csv` of a simulation.
 pub fn timeseries_csv(sim: &Simulation) -> anyhow::Result<Vec<u8>> {
     let mut w = csv::Writer::from_writer(Vec::new());
-    w.write_record([
-        "time_s",
-        "mass_position_m",
-        "mass_velocity_m_s",
-        "mass_acceleration_m_s2",
-        "deflection_m",
-        "static_deflection_m",
-        "dynamic_deflection_m",
-        "acceleration_m_s2",
-    ])?;
+    w.write_record(analysis::TIMESERIES_COLUMNS)?;
     for s in &sim.samples {
-        let k = s.kinematics;
-        w.write_record(
-            [
-                s.time,
-                k.position,
-                k.velocity,
-                k.acceleration,
-                s.deflection,
-                s.static_deflection,
-                s.dynamic_deflection(),
-                s.acceleration,
-            ]
-            .iter()
-            .map(|v| v.to_string()),
-        )?;
+        w.write_record(analysis::timeseries_row(s).iter().map(|v| v.to_string()))?;
     }
     Ok(w.into_inner()?)
 }

@@ -60,6 +60,7 @@
 //! beam.
 
 use rayon::prelude::*;
+use serde::Serialize;
 
 use crate::assembly::{BeamMatrices, BlockTerms, Coupling, Mesh, Placement, Subsystem};
 use crate::banded::{BandMatrix, TwistedFactor};
@@ -436,6 +437,81 @@ pub fn frequency_sweep(
         .zip(results)
         .map(|(&x, r)| r.map(|m| (x, m)))
         .collect()
+}
+
+/// Most positions of a [`FrequencyTable`] spread over the travel.
+pub const MAX_TRAVEL_POSITIONS: usize = 100_000;
+
+/// One position's lowest modes, as a row of the frequency table (`modal --json`).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct PositionModes {
+    /// Position of the mass, m from A.
+    pub position_m: f64,
+    /// The frequencies, Hz, lowest first (bending and axial merged).
+    pub frequencies_hz: Vec<f64>,
+    /// Each mode's [`Family::name`].
+    pub families: Vec<&'static str>,
+}
+
+impl PositionModes {
+    fn of(position: f64, modes: &[Mode]) -> Self {
+        Self {
+            position_m: position,
+            frequencies_hz: modes.iter().map(|m| m.frequency_hz).collect(),
+            families: modes.iter().map(|m| m.family.name()).collect(),
+        }
+    }
+}
+
+/// Natural frequencies with the mass at rest at each of several positions and at the stop:
+/// the content of `modal --json`.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct FrequencyTable {
+    /// The mass at the stop (L_AD).
+    pub stop: PositionModes,
+    /// The requested positions, in order.
+    pub positions: Vec<PositionModes>,
+}
+
+/// `n` positions evenly spread from the start to the stop of the travel, both included.
+///
+/// # Errors
+/// [`InputError`] on `positions` unless 2 ≤ n ≤ [`MAX_TRAVEL_POSITIONS`].
+pub fn travel_positions(model: &Model, n: usize) -> Result<Vec<f64>, InputError> {
+    if !(2..=MAX_TRAVEL_POSITIONS).contains(&n) {
+        return Err(InputError::new(
+            "positions",
+            format!("must be a whole number in [2, {MAX_TRAVEL_POSITIONS}] (got {n})"),
+        ));
+    }
+    let (start, stop) = (model.load.start, model.load.stop);
+    Ok((0..n)
+        .map(|i| start + (stop - start) * i as f64 / (n - 1) as f64)
+        .collect())
+}
+
+/// The [`FrequencyTable`] of `count` modes at `positions` (m from A) and at the stop, solved
+/// by one [`frequency_sweep`]; also the stop's modes (for shapes and f_1m).
+///
+/// # Errors
+/// As [`frequency_sweep`].
+pub fn frequency_table(
+    model: &Model,
+    positions: &[f64],
+    count: usize,
+) -> Result<(FrequencyTable, Vec<Mode>)> {
+    let mut all = positions.to_vec();
+    all.push(model.load.stop);
+    let mut results = frequency_sweep(model, &all, count)?;
+    let (stop_position, stop_modes) = results.pop().expect("the stop was added");
+    let table = FrequencyTable {
+        stop: PositionModes::of(stop_position, &stop_modes),
+        positions: results
+            .iter()
+            .map(|(x, m)| PositionModes::of(*x, m))
+            .collect(),
+    };
+    Ok((table, stop_modes))
 }
 
 /// One subsystem's eigenproblem.

@@ -210,6 +210,48 @@ pub struct Simulation {
     pub stop_index: usize,
 }
 
+/// The columns of the time series (`timeseries.csv`), units in the names; see
+/// [`timeseries_row`] for the values.
+pub const TIMESERIES_COLUMNS: [&str; 8] = [
+    "time_s",
+    "mass_position_m",
+    "mass_velocity_m_s",
+    "mass_acceleration_m_s2",
+    "deflection_m",
+    "static_deflection_m",
+    "dynamic_deflection_m",
+    "acceleration_m_s2",
+];
+
+/// One sample as a row of the time series, in the order of [`TIMESERIES_COLUMNS`]: t, s(t),
+/// ṡ(t), s̈(t), then the deflection, static and dynamic deflection and acceleration at the sensor.
+pub fn timeseries_row(s: &Sample) -> [f64; 8] {
+    let k = s.kinematics;
+    [
+        s.time,
+        k.position,
+        k.velocity,
+        k.acceleration,
+        s.deflection,
+        s.static_deflection,
+        s.dynamic_deflection(),
+        s.acceleration,
+    ]
+}
+
+impl Simulation {
+    /// The time series as named columns (`timeseries.csv` by column), in the order of
+    /// [`TIMESERIES_COLUMNS`].
+    pub fn columns(&self) -> Vec<(&'static str, Vec<f64>)> {
+        let rows: Vec<[f64; 8]> = self.samples.iter().map(timeseries_row).collect();
+        TIMESERIES_COLUMNS
+            .iter()
+            .enumerate()
+            .map(|(j, &name)| (name, rows.iter().map(|r| r[j]).collect()))
+            .collect()
+    }
+}
+
 /// Runs a model, handing each sample to `each` as well as to the summary, and adds f_1m from
 /// the same matrices.
 fn run_summarized(model: &Model, each: &mut dyn FnMut(&Sample)) -> Result<(Summary, RunInfo)> {

@@ -1,0 +1,150 @@
+//! The analyses: `simulate`, `modal`, `sweep`, `tune`, each one library call.
+
+use moving_mass::analysis::{self, tune as design};
+use moving_mass::modal as modes;
+use numpy::PyArray1;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+use crate::scenario::Scenario;
+use crate::{argument_error, interrupt, to_py};
+
+/// The result of `simulate`: `.summary` (the keys of `summary.json`) and `.timeseries` (the
+/// columns of `timeseries.csv`, numpy float64 arrays).
+#[pyclass(module = "moving_mass", frozen)]
+pub struct Simulation {
+    /// The summary, as a dict with the keys of `summary.json`.
+    #[pyo3(get)]
+    summary: Py<PyDict>,
+    /// The time series: column name (unit in the name) → numpy float64 array.
+    #[pyo3(get)]
+    timeseries: Py<PyDict>,
+}
+
+#[pymethods]
+impl Simulation {
+    fn __repr__(&self, py: Python<'_>) -> String {
+        let steps = self
+            .summary
+            .bind(py)
+            .get_item("steps")
+            .ok()
+            .flatten()
+            .map_or_else(|| "?".to_string(), |v| v.to_string());
+        format!("Simulation(steps={steps}, summary=..., timeseries=...)")
+    }
+}
+
+/// Runs one simulation of the scenario (the GIL is released while it runs).
+#[pyfunction]
+pub fn simulate(py: Python<'_>, scenario: &Scenario) -> PyResult<Simulation> {
+    let model = scenario.model()?;
+    let sim = py.detach(|| analysis::simulate(&model)).map_err(to_py)?;
+    let summary = pythonize::pythonize(py, &sim.summary)?
+        .cast_into::<PyDict>()?
+        .unbind();
+    let timeseries = PyDict::new(py);
+    for (name, column) in sim.columns() {
+        timeseries.set_item(name, PyArray1::from_vec(py, column))?;
+    }
+    Ok(Simulation {
+        summary,
+        timeseries: timeseries.unbind(),
+    })
+}
+
+/// Natural frequencies with the mass at rest along its travel and at the stop (a dict with the
+/// structure of `modal --json`). `positions` is a count of positions evenly spread from the
+/// start to the stop, or a sequence of positions in m from A.
+#[pyfunction]
+#[pyo3(signature = (scenario, positions = None, modes = 3))]
+pub fn modal<'py>(
+    py: Python<'py>,
+    scenario: &Scenario,
+    positions: Option<&Bound<'py, PyAny>>,
+    modes: usize,
+) -> PyResult<Bound<'py, PyAny>> {
+    let model = scenario.model()?;
+    let xs: Vec<f64> = match positions {
+        None => modes::travel_positions(&model, 21).map_err(|e| crate::input_error(&e))?,
+        Some(p) if p.is_instance_of::<pyo3::types::PyInt>() => {
+            modes::travel_positions(&model, p.extract()?).map_err(|e| crate::input_error(&e))?
+        }
+        Some(p) => p.extract().map_err(|_| {
+            argument_error(
+                "positions",
+                "must be a whole number in [2, 100000] or a sequence of positions in m",
+            )
+        })?,
+    };
+    let (table, _) = py
+        .detach(|| modes::frequency_table(&model, &xs, modes))
+        .map_err(to_py)?;
+    Ok(pythonize::pythonize(py, &table)?)
+}
+
+/// Runs the scenario over a grid of values (a dict of numpy columns = `results.csv`).
+#[pyfunction]
+#[pyo3(signature = (scenario, vary, tie = None, threads = None))]
+pub fn sweep<'py>(
+    py: Python<'py>,
+    scenario: &Scenario,
+    vary: &Bound<'py, PyDict>,
+    tie: Option<&Bound<'py, PyDict>>,
+    threads: Option<usize>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let _ = (py, scenario, vary, tie, threads);
+    Err(pyo3::exceptions::PyNotImplementedError::new_err(
+        "sweep: waiting for the library's study module",
+    ))
+}
+
+/// Searches profile kinds for the least residual vibration (a dict with the structure of
+/// `tune.json`, plus `recommended_toml`: the recommended scenario as TOML, or None).
+#[pyfunction]
+#[pyo3(signature = (scenario, kinds = None, move_time = None, payload_range = None, max_residual = None, threads = None))]
+pub fn tune<'py>(
+    py: Python<'py>,
+    scenario: &Scenario,
+    kinds: Option<Vec<String>>,
+    move_time: Option<f64>,
+    payload_range: Option<(f64, f64)>,
+    max_residual: Option<f64>,
+    threads: Option<usize>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let base = scenario.resolved()?;
+    let mut opts = design::Options {
+        move_time,
+        max_residual,
+        ..Default::default()
+    };
+    if let Some(r) = payload_range {
+        opts.payload_range = r;
+    }
+    if let Some(names) = kinds {
+        opts.kinds = names
+            .iter()
+            .map(|n| {
+                design::Kind::parse(n).ok_or_else(|| {
+                    argument_error(
+                        "kinds",
+                        format!(
+                            "unknown kind \"{n}\" (one of: trapezoidal, s-curve, shaped, cycloidal)"
+                        ),
+                    )
+                })
+            })
+            .collect::<PyResult<_>>()?;
+    }
+    let report = interrupt::run(py, threads, |cancel| {
+        design::tune(&base, &opts, &|_| interrupt::stop_if(cancel))
+    })?
+    .map_err(to_py)?;
+    let recommended = match report.recommended {
+        Some(i) => Some(crate::scenario::toml_text(&report.rows[i].scenario)?),
+        None => None,
+    };
+    let out = pythonize::pythonize(py, &report)?;
+    out.set_item("recommended_toml", recommended)?;
+    Ok(out)
+}

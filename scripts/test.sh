@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# The one test command: the Rust test suite, then the Python package `moving_mass` built from
+# this clone into a fresh virtual environment (target/py-venv) and its pytest tests, which
+# compare it with the command line tool built by the first step.
+#
+# Needs cargo, and python3 ≥ 3.9 with the venv module; maturin, pytest and numpy come from PyPI.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+step() { printf '== %s\n' "$*"; }
+fail() {
+  printf 'scripts/test.sh: %s\n' "$*" >&2
+  exit 1
+}
+
+step "cargo test --release --workspace"
+cargo test --release --workspace
+
+step "the command line tool the Python tests compare against"
+cargo build --release -p moving-mass-cli
+
+command -v python3 >/dev/null || fail "python3 is not installed (Debian: apt-get install python3 python3-venv)"
+python3 -c 'import sys; sys.exit(0 if sys.version_info >= (3, 9) else 1)' \
+  || fail "Python >= 3.9 is needed (found $(python3 --version 2>&1))"
+
+venv=target/py-venv
+step "fresh virtual environment $venv"
+rm -rf "$venv"
+python3 -m venv "$venv" || fail "cannot create a virtual environment (Debian: apt-get install python3-venv)"
+py="$venv/bin/python"
+"$py" -m pip install --quiet --disable-pip-version-check maturin pytest numpy \
+  || fail "cannot install maturin, pytest and numpy from PyPI"
+
+step "pip install ./crates/moving-mass-py (the wheel, built by maturin)"
+start=$SECONDS
+"$py" -m pip install --quiet --disable-pip-version-check ./crates/moving-mass-py \
+  || fail "building or installing the Python package failed (see above)"
+echo "wheel built and installed in $((SECONDS - start)) s"
+
+step "pytest crates/moving-mass-py/tests"
+cd crates/moving-mass-py/tests
+"../../../$py" -m pytest -q -p no:cacheprovider .
