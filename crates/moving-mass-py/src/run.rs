@@ -9,6 +9,14 @@ use pyo3::types::PyDict;
 use crate::scenario::Scenario;
 use crate::{argument_error, interrupt, to_py};
 
+/// A value as Python objects with the structure of its JSON file (tuples become lists, as in
+/// the command line tool's `--json` output).
+fn json_like<'py, T: serde::Serialize>(py: Python<'py>, value: &T) -> PyResult<Bound<'py, PyAny>> {
+    let tree = serde_json::to_value(value)
+        .map_err(|e| pyo3::exceptions::PyRuntimeError::new_err(e.to_string()))?;
+    Ok(pythonize::pythonize(py, &tree)?)
+}
+
 /// The result of `simulate`: `.summary` (the keys of `summary.json`) and `.timeseries` (the
 /// columns of `timeseries.csv`, numpy float64 arrays).
 #[pyclass(module = "moving_mass", frozen)]
@@ -40,9 +48,7 @@ impl Simulation {
 pub fn simulate(py: Python<'_>, scenario: &Scenario) -> PyResult<Simulation> {
     let model = scenario.model()?;
     let sim = py.detach(|| analysis::simulate(&model)).map_err(to_py)?;
-    let summary = pythonize::pythonize(py, &sim.summary)?
-        .cast_into::<PyDict>()?
-        .unbind();
+    let summary = json_like(py, &sim.summary)?.cast_into::<PyDict>()?.unbind();
     let timeseries = PyDict::new(py);
     for (name, column) in sim.columns() {
         timeseries.set_item(name, PyArray1::from_vec(py, column))?;
@@ -80,7 +86,7 @@ pub fn modal<'py>(
     let (table, _) = py
         .detach(|| modes::frequency_table(&model, &xs, modes))
         .map_err(to_py)?;
-    Ok(pythonize::pythonize(py, &table)?)
+    json_like(py, &table)
 }
 
 /// Runs the scenario over a grid of values (a dict of numpy columns = `results.csv`).
@@ -144,7 +150,7 @@ pub fn tune<'py>(
         Some(i) => Some(crate::scenario::toml_text(&report.rows[i].scenario)?),
         None => None,
     };
-    let out = pythonize::pythonize(py, &report)?;
+    let out = json_like(py, &report)?;
     out.set_item("recommended_toml", recommended)?;
     Ok(out)
 }

@@ -1,0 +1,97 @@
+"""simulate, modal and tune equal the CLI's JSON/CSV for the same scenario, to the last bit.
+
+Both sides print floats as the shortest text that reads back to the same f64 (Rust's
+formatting, serde_json), so parsing the CLI's files gives the exact values: every comparison
+here is `==` (tolerance 0)."""
+
+import csv
+import json
+
+import numpy as np
+import pytest
+
+import moving_mass as mm
+
+
+def scenario_file(tmp_path, s, name="s.toml"):
+    path = tmp_path / name
+    path.write_text(s.to_toml())
+    return path
+
+
+def read_csv_columns(path):
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    header, body = rows[0], rows[1:]
+    return {h: [r[j] for r in body] for j, h in enumerate(header)}
+
+
+@pytest.mark.parametrize("name", ["example1", "midspan-stop"])
+def test_simulate_equals_the_cli(cli, tmp_path, name):
+    s = mm.Scenario.example(name)
+    s["profile.residual_time"] = 0.5
+    out = tmp_path / "out"
+    cli("simulate", scenario_file(tmp_path, s), "--out", out)
+    r = mm.simulate(s)
+    assert r.summary == json.loads((out / "summary.json").read_text())
+    columns = read_csv_columns(out / "timeseries.csv")
+    assert list(r.timeseries) == list(columns)
+    for key, text in columns.items():
+        a = r.timeseries[key]
+        assert a.dtype == np.float64 and a.shape == (len(text),)
+        assert np.array_equal(a, np.array([float(v) for v in text])), key
+
+
+def test_modal_equals_the_cli(cli, tmp_path):
+    s = mm.Scenario.example("midspan-stop")
+    path = scenario_file(tmp_path, s)
+    assert mm.modal(s, positions=7, modes=4) == json.loads(
+        cli("modal", path, "--positions", 7, "--modes", 4, "--json").stdout
+    )
+    assert mm.modal(s) == json.loads(cli("modal", path, "--json").stdout)
+    at = mm.modal(s, positions=[2.5], modes=2)
+    assert at == json.loads(cli("modal", path, "--at", 2.5, "--modes", 2, "--json").stdout)
+
+
+def test_modal_arguments_are_input_errors():
+    s = mm.Scenario.example("midspan-stop")
+    with pytest.raises(mm.InputError) as e:
+        mm.modal(s, positions=1)
+    assert e.value.field == "positions"
+    with pytest.raises(mm.InputError) as e:
+        mm.modal(s, modes=0)
+    assert e.value.field == "modes"
+    with pytest.raises(mm.InputError) as e:
+        mm.modal(s, positions=[11.0])
+    assert e.value.field == "position"
+
+
+def coarse():
+    """A small continuous scenario for tune: n_fe = 10, a short residual window."""
+    s = mm.Scenario.example("midspan-stop")
+    s["beam.elements"] = 10
+    s["profile.residual_time"] = 1.0
+    return s
+
+
+def test_tune_equals_the_cli(cli, tmp_path):
+    s = coarse()
+    out = tmp_path / "tune"
+    p = cli("tune", scenario_file(tmp_path, s), "--kinds", "trapezoidal", "--json", "--out", out)
+    rec = mm.tune(s, kinds=["trapezoidal"])
+    recommended = rec.pop("recommended_toml")
+    assert rec == json.loads(p.stdout)
+    assert rec["recommended"] is not None
+    cli_toml = (out / "recommended.toml").read_text()
+    # The CLI's file is a comment header and then the same scenario text.
+    assert cli_toml.endswith(recommended)
+    assert mm.Scenario.from_toml(recommended) == mm.Scenario.from_toml(cli_toml)
+
+
+def test_tune_arguments_are_input_errors():
+    with pytest.raises(mm.InputError) as e:
+        mm.tune(coarse(), kinds=["zigzag"])
+    assert e.value.field == "kinds"
+    with pytest.raises(mm.InputError) as e:
+        mm.tune(coarse(), kinds=["trapezoidal"], threads=0)
+    assert e.value.field == "threads"
