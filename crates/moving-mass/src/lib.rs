@@ -19,6 +19,6 @@ pub mod modal;
 pub mod model;
 pub mod profile;
 pub mod scenario;
-pub mod validate;
 
 pub use error::{Error, InputError, Result};
+pub use scenario::validate;

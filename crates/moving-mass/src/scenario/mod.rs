@@ -4,6 +4,8 @@
 //!
 //! All sections reject unknown keys, so a misspelt key is an error, never silently ignored.
 
+pub mod validate;
+
 use serde::{Deserialize, Serialize};
 
 /// A whole scenario file.

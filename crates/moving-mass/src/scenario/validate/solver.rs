@@ -1,0 +1,157 @@
+//! The `[solver]` section: the Newmark parameter, the initial state and the time-integration
+//! scheme with its time grid (which also takes `profile.residual_step` for the nodal scheme).
+
+use super::{DEFAULT_GAMMA, DEFAULT_RESIDUAL_STEP, in_range, not_allowed, positive};
+use crate::error::InputError;
+use crate::model::{Beam, Initial, Load, LoadModel, MAX_STEPS, Scheme, TimeStepBasis};
+use crate::scenario::{ProfileSection, SolverSection};
+
+/// γ, the Newmark amplitude decay factor, in [0, 0.5] (default 0.005).
+pub(super) fn gamma(s: &SolverSection) -> Result<f64, InputError> {
+    in_range(
+        "solver.gamma",
+        s.gamma.unwrap_or(DEFAULT_GAMMA),
+        0.0,
+        0.5,
+        "",
+    )
+}
+
+/// `solver.initial`: `"static"` (default) or `"undeformed"`.
+pub(super) fn initial(s: &SolverSection) -> Result<Initial, InputError> {
+    match s.initial.as_deref().unwrap_or("static") {
+        "static" => Ok(Initial::Static),
+        "undeformed" => Ok(Initial::Undeformed),
+        other => Err(InputError::new(
+            "solver.initial",
+            format!("must be \"static\" or \"undeformed\" (got \"{other}\")"),
+        )),
+    }
+}
+
+/// `solver.scheme` as written, `"continuous"` by default (checked by [`scheme`]).
+pub(super) fn scheme_name(s: &SolverSection) -> &str {
+    s.scheme.as_deref().unwrap_or("continuous")
+}
+
+/// The validated inputs the time grid depends on.
+pub(super) struct GridInputs<'a> {
+    /// The beam.
+    pub beam: &'a Beam,
+    /// The load.
+    pub load: &'a Load,
+    /// t_m, s.
+    pub move_time: f64,
+    /// t_r, s.
+    pub residual_time: f64,
+}
+
+/// Checks the scheme and its time grid against the step limit.
+pub(super) fn scheme(
+    s: &SolverSection,
+    p: &ProfileSection,
+    g: &GridInputs,
+) -> Result<Scheme, InputError> {
+    match scheme_name(s) {
+        "nodal" => nodal(s, p, g),
+        "continuous" => continuous(s, p, g),
+        other => Err(InputError::new(
+            "solver.scheme",
+            format!("must be \"continuous\" or \"nodal\" (got \"{other}\")"),
+        )),
+    }
+}
+
+/// The paper's node-synchronous scheme: start and stop on nodes, Δt_r in the residual region.
+fn nodal(s: &SolverSection, p: &ProfileSection, g: &GridInputs) -> Result<Scheme, InputError> {
+    if s.time_step.is_some() {
+        return Err(not_allowed(
+            "solver.time_step",
+            "by the nodal scheme (its steps follow the mesh; see profile.residual_step)",
+        ));
+    }
+    if g.load.model == LoadModel::MassNoConvective {
+        return Err(InputError::new(
+            "load.model",
+            "\"mass-no-convective\" needs solver.scheme = \"continuous\" (the nodal scheme has no convective terms; use \"mass\")",
+        ));
+    }
+    let residual_step = positive(
+        "profile.residual_step",
+        p.residual_step.unwrap_or(DEFAULT_RESIDUAL_STEP),
+        "s",
+    )?;
+    let h = g.beam.element_length();
+    for (field, x) in [("load.start", g.load.start), ("load.stop", g.load.stop)] {
+        check_on_node(field, x, h, g.beam.elements)?;
+    }
+    let travelled = ((g.load.stop - g.load.start).abs() / h).round() as usize;
+    let residual_steps = (g.residual_time / residual_step).round() as usize;
+    check_steps(travelled + residual_steps)?;
+    Ok(Scheme::Nodal { residual_step })
+}
+
+/// The continuous scheme: a fixed step that divides t_m.
+fn continuous(s: &SolverSection, p: &ProfileSection, g: &GridInputs) -> Result<Scheme, InputError> {
+    if p.residual_step.is_some() {
+        return Err(not_allowed(
+            "profile.residual_step",
+            "by the continuous scheme (it uses solver.time_step throughout)",
+        ));
+    }
+    let (tm, residual_time) = (g.move_time, g.residual_time);
+    let (target, basis) = match s.time_step {
+        Some(dt) => (positive("solver.time_step", dt, "s")?, TimeStepBasis::User),
+        None => {
+            let f = g.beam.bare_frequency(4);
+            (
+                (1.0 / (20.0 * f)).min(tm / 100.0),
+                TimeStepBasis::Automatic { frequency_hz: f },
+            )
+        }
+    };
+    let n1 = (tm / target).ceil();
+    let n2 = residual_time / (tm / n1.max(1.0));
+    if !(n1 + n2).is_finite() || n1 + n2 > MAX_STEPS as f64 {
+        return Err(InputError::new(
+            "solver.time_step",
+            format!(
+                "gives {:.3e} steps; at most {MAX_STEPS} are allowed (a step of at least {:.3e} s)",
+                n1 + n2,
+                (tm + residual_time) / MAX_STEPS as f64
+            ),
+        ));
+    }
+    let time_step = tm / n1.max(1.0);
+    Ok(Scheme::Continuous { time_step, basis })
+}
+
+fn check_on_node(field: &str, x: f64, h: f64, elements: usize) -> Result<(), InputError> {
+    let k = x / h;
+    let j = k.round();
+    if (k - j).abs() > 1e-9 {
+        let lo = k.floor().max(0.0);
+        let hi = k.ceil().min(elements as f64);
+        return Err(InputError::new(
+            field,
+            format!(
+                "{x} m is not on a node, as the nodal scheme needs (h = {h} m); nearest nodes: {} m (node {}) and {} m (node {}); or use solver.scheme = \"continuous\"",
+                lo * h,
+                lo as usize,
+                hi * h,
+                hi as usize
+            ),
+        ));
+    }
+    Ok(())
+}
+
+fn check_steps(n: usize) -> Result<(), InputError> {
+    if n > MAX_STEPS {
+        return Err(InputError::new(
+            "profile.residual_step",
+            format!("gives {n} steps; at most {MAX_STEPS} are allowed"),
+        ));
+    }
+    Ok(())
+}
