@@ -22,19 +22,45 @@ print("finished", flush=True)
 """
 
 
-def test_ctrl_c_stops_a_tune_within_a_second():
-    p = subprocess.Popen([sys.executable, "-c", LONG_TUNE], stdout=subprocess.PIPE, text=True)
+LONG_SWEEP = """
+import sys, numpy as np, moving_mass as mm
+s = mm.Scenario.example("table2-unshaped")
+print("started", flush=True)
+try:
+    mm.sweep(s, vary={"profile.decel_time": np.linspace(0, 1.4, 2000)}, threads=1)
+except KeyboardInterrupt:
+    print("interrupted", flush=True)
+    sys.exit(0)
+print("finished", flush=True)
+"""
+
+
+def interrupt_after_start(script):
+    """Runs `script`, sends SIGINT 0.5 s after it says "started"; (rest of stdout, seconds from
+    the signal to the exit)."""
+    p = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, text=True)
     try:
         assert p.stdout.readline().strip() == "started"
         time.sleep(0.5)
         sent = time.monotonic()
         p.send_signal(signal.SIGINT)
-        rest = p.communicate(timeout=10)[0]
+        rest = p.communicate(timeout=30)[0]
         elapsed = time.monotonic() - sent
     finally:
         p.kill()
-    assert rest.strip() == "interrupted"
     assert p.returncode == 0
+    return rest.strip(), elapsed
+
+
+def test_ctrl_c_stops_a_tune_within_a_second():
+    rest, elapsed = interrupt_after_start(LONG_TUNE)
+    assert rest == "interrupted"
+    assert elapsed < 1.0, f"took {elapsed:.2f} s to stop"
+
+
+def test_ctrl_c_stops_a_sweep_within_a_second():
+    rest, elapsed = interrupt_after_start(LONG_SWEEP)
+    assert rest == "interrupted"
     assert elapsed < 1.0, f"took {elapsed:.2f} s to stop"
 
 

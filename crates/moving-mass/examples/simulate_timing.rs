@@ -15,8 +15,12 @@ use moving_mass::scenario::Scenario;
 
 fn main() {
     let mut args = std::env::args().skip(1);
-    let path = args.next().unwrap_or_else(|| "scenarios/example1.toml".into());
-    let repeats: usize = args.next().map_or(51, |r| r.parse().expect("REPEATS: a count"));
+    let path = args
+        .next()
+        .unwrap_or_else(|| "scenarios/example1.toml".into());
+    let repeats: usize = args
+        .next()
+        .map_or(51, |r| r.parse().expect("REPEATS: a count"));
     let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
     let scenario: Scenario = toml::from_str(&text).unwrap_or_else(|e| panic!("{path}: {e}"));
     let run = |s: &Scenario| {
