@@ -32,6 +32,8 @@ py="$venv/bin/python"
   || fail "cannot install maturin, pytest and numpy from PyPI"
 
 step "pip install ./crates/moving-mass-py (the wheel, built by maturin)"
+# A `maturin develop` leaves the module in the source tree; the wheel must hold a fresh build.
+rm -f crates/moving-mass-py/python/moving_mass/*.so
 start=$SECONDS
 "$py" -m pip install --quiet --disable-pip-version-check ./crates/moving-mass-py \
   || fail "building or installing the Python package failed (see above)"
