@@ -1,13 +1,25 @@
 """Type stubs of moving_mass (the Rust extension moving_mass._native)."""
 
 from os import PathLike
-from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union
+from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union, final
 
 import numpy as np
 import numpy.typing as npt
 
-Value = Union[float, int, str]
-Array = npt.NDArray[np.float64]
+__all__ = [
+    "InputError",
+    "NumericalError",
+    "Scenario",
+    "Simulation",
+    "examples",
+    "modal",
+    "simulate",
+    "sweep",
+    "tune",
+]
+
+_Value = Union[float, int, str]
+_Array = npt.NDArray[np.float64]
 
 class InputError(ValueError):
     """Bad input. The message is the command line tool's one line."""
@@ -21,6 +33,7 @@ class NumericalError(RuntimeError):
 def examples() -> List[str]:
     """The names of the built-in example scenarios (``example1``, ``midspan-stop``, ...)."""
 
+@final
 class Scenario:
     """A scenario: the inputs of a scenario file, in SI units.
 
@@ -40,9 +53,9 @@ class Scenario:
     @staticmethod
     def from_dict(d: Mapping[str, Any]) -> Scenario:
         """A scenario from a dict shaped like the TOML file."""
-    def __getitem__(self, key: str) -> Value:
+    def __getitem__(self, key: str, /) -> _Value:
         """The value at a key path, e.g. ``"beam.length"`` (m)."""
-    def __setitem__(self, key: str, value: Value) -> None:
+    def __setitem__(self, key: str, value: _Value, /) -> None:
         """Sets the value at a key path; raises :class:`InputError` for an unknown key."""
     def to_toml(self) -> str:
         """The scenario as TOML text."""
@@ -50,8 +63,11 @@ class Scenario:
         """The scenario as a dict shaped like the TOML file."""
     def copy(self) -> Scenario:
         """An independent copy."""
-    def __eq__(self, other: object) -> bool: ...
+    def __copy__(self) -> Scenario: ...
+    def __deepcopy__(self, _memo: Any) -> Scenario: ...
+    def __eq__(self, other: object, /) -> bool: ...
 
+@final
 class Simulation:
     """The result of :func:`simulate`."""
 
@@ -59,7 +75,7 @@ class Simulation:
     def summary(self) -> Dict[str, Any]:
         """The summary: a dict with the keys of ``summary.json``."""
     @property
-    def timeseries(self) -> Dict[str, Array]:
+    def timeseries(self) -> Dict[str, _Array]:
         """The columns of ``timeseries.csv`` (``time_s``, ``dynamic_deflection_m``, ...)."""
 
 def simulate(scenario: Scenario) -> Simulation:
@@ -78,10 +94,10 @@ def modal(
 
 def sweep(
     scenario: Scenario,
-    vary: Mapping[str, Union[Sequence[Value], npt.ArrayLike]],
+    vary: Mapping[str, Union[Sequence[_Value], npt.ArrayLike]],
     tie: Optional[Mapping[str, str]] = None,
     threads: Optional[int] = None,
-) -> Dict[str, Union[Array, List[Any]]]:
+) -> Dict[str, Union[_Array, List[Any]]]:
     """Runs the scenario over a grid (the first key of ``vary`` varies fastest).
 
     ``tie`` sets keys from expressions of others (``{"profile.accel_time": "profile.decel_time"}``).
