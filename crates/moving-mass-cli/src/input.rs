@@ -4,6 +4,7 @@
 use std::path::{Path, PathBuf};
 
 use moving_mass::model::Model;
+use moving_mass::profile::ProfileSpec;
 use moving_mass::scenario::Scenario;
 use serde::Deserialize;
 
@@ -110,10 +111,19 @@ pub fn scenario_from_table(name: &str, table: toml::Table) -> Result<Scenario, C
 
 /// Reads the table profile's CSV file, if the scenario names one, into `times`/`positions`.
 pub fn resolve_table_file(scenario: &mut Scenario, dir: &Path) -> Result<(), CliError> {
-    let Some(file) = scenario.profile.file.take() else {
+    let ProfileSpec::Table {
+        times,
+        positions,
+        file,
+        ..
+    } = &mut scenario.profile.spec
+    else {
         return Ok(());
     };
-    if scenario.profile.times.is_some() || scenario.profile.positions.is_some() {
+    let Some(file) = file.take() else {
+        return Ok(());
+    };
+    if times.is_some() || positions.is_some() {
         return Err(CliError::Input(
             "profile.file: give either file or times/positions, not both".into(),
         ));
@@ -144,8 +154,8 @@ pub fn resolve_table_file(scenario: &mut Scenario, dir: &Path) -> Result<(), Cli
         t.push(num(0)?);
         x.push(num(1)?);
     }
-    scenario.profile.times = Some(t);
-    scenario.profile.positions = Some(x);
+    *times = Some(t);
+    *positions = Some(x);
     Ok(())
 }
 

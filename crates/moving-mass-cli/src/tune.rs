@@ -5,8 +5,9 @@
 use std::path::{Path, PathBuf};
 
 use clap::Args;
-use moving_mass::analysis::tune::{self, Event, Kind, Objective, Options, Report, Role, Row};
 use moving_mass::analysis::{self, Simulation};
+use moving_mass::design::{self as tune, Event, Objective, Options, Report, Role, Row};
+use moving_mass::profile::ProfileKind;
 use rayon::prelude::*;
 
 use crate::output::{self, write_atomic};
@@ -59,19 +60,21 @@ pub fn options(args: &TuneArgs) -> Result<Options, CliError> {
         o.move_time = Some(v);
     }
     if let Some(list) = &args.kinds {
-        let mut kinds = Vec::new();
+        let mut asked = Vec::new();
         for name in list.split(',').map(str::trim) {
-            let k = Kind::parse(name).ok_or_else(|| {
-                CliError::Input(format!(
-                    "--kinds: unknown kind \"{name}\" (one of: trapezoidal, s-curve, shaped, cycloidal)"
-                ))
-            })?;
-            if !kinds.contains(&k) {
-                kinds.push(k);
-            }
+            let k = ProfileKind::parse(name)
+                .filter(|k| tune::SEARCHABLE.contains(k))
+                .ok_or_else(|| {
+                    CliError::Input(format!(
+                        "--kinds: unknown kind \"{name}\" (one of: trapezoidal, s-curve, shaped, cycloidal)"
+                    ))
+                })?;
+            asked.push(k);
         }
-        kinds.sort();
-        o.kinds = kinds;
+        o.kinds = tune::SEARCHABLE
+            .into_iter()
+            .filter(|k| asked.contains(k))
+            .collect();
     }
     if let Some(r) = &args.payload_range {
         let (lo, hi) = r.split_once(':').ok_or_else(|| {

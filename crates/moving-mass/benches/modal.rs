@@ -9,7 +9,7 @@ use std::time::{Duration, Instant};
 
 use moving_mass::modal;
 use moving_mass::model::Model;
-use moving_mass::scenario::{BeamSection, LoadSection, ProfileSection, Scenario};
+use moving_mass::scenario::{BeamSection, LoadSection, ProfileSection, ProfileSpec, Scenario};
 
 const ELEMENTS: u64 = 2000;
 const POSITIONS: usize = 101;
@@ -34,8 +34,11 @@ fn model() -> Model {
             model: None,
         },
         profile: ProfileSection {
-            kind: "trapezoidal".into(),
-            move_time: Some(3.0),
+            spec: ProfileSpec::Trapezoidal {
+                move_time: Some(3.0),
+                accel_time: None,
+                decel_time: None,
+            },
             ..Default::default()
         },
         ..Default::default()

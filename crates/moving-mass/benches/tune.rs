@@ -9,7 +9,8 @@
 
 use std::time::Instant;
 
-use moving_mass::analysis::{summarize, tune};
+use moving_mass::analysis::summarize;
+use moving_mass::design as tune;
 use moving_mass::scenario::Scenario;
 
 const REPEATS: usize = 3;

@@ -12,6 +12,7 @@
 pub mod analysis;
 pub mod assembly;
 pub mod banded;
+pub mod design;
 pub mod element;
 pub mod error;
 pub mod integrate;

@@ -1,16 +1,11 @@
 //! Turning a [`Scenario`] into a [`Model`]: every range check happens here, once.
 
-use std::sync::Arc;
-
 use crate::assembly::{BeamMatrices, Coupling, Placement};
 use crate::error::InputError;
 use crate::model::{
     Beam, Damping, Initial, Load, LoadModel, MAX_ELEMENTS, MAX_STEPS, Model, Scheme, TimeStepBasis,
 };
-use crate::profile::{
-    BaseShape, Cycloidal, Kinematics, Motion, ProfileError, SCurve, Shaped, Shaper, TableProfile,
-    Trapezoidal, UnitMotion,
-};
+use crate::profile::{DesignPoint, Kinematics};
 use crate::scenario::{Scenario, SensorSpec};
 
 /// Default g, m/s².
@@ -42,7 +37,13 @@ pub(crate) fn non_negative(field: &str, v: f64, unit: &str) -> Result<f64, Input
     }
 }
 
-fn in_range(field: &str, v: f64, lo: f64, hi: f64, unit: &str) -> Result<f64, InputError> {
+pub(crate) fn in_range(
+    field: &str,
+    v: f64,
+    lo: f64,
+    hi: f64,
+    unit: &str,
+) -> Result<f64, InputError> {
     if v.is_finite() && v >= lo && v <= hi {
         Ok(v)
     } else {
@@ -53,7 +54,7 @@ fn in_range(field: &str, v: f64, lo: f64, hi: f64, unit: &str) -> Result<f64, In
     }
 }
 
-fn not_allowed(field: &str, why: &str) -> InputError {
+pub(crate) fn not_allowed(field: &str, why: &str) -> InputError {
     InputError::new(field, format!("is not used {why}; remove it"))
 }
 
@@ -149,40 +150,20 @@ impl Scenario {
         };
 
         let scheme_name = s.scheme.as_deref().unwrap_or("continuous");
-        // f_1 and the modal damping ratio with the mass at rest at the stop: the default design
-        // point of an input shaper.
-        let stop_mode = || -> Result<(f64, f64), InputError> {
+        let design_point = if self.profile.spec.needs_design_point() {
             let placement = if scheme_name == "nodal" {
                 Placement::Nodal
             } else {
                 Placement::Continuous
             };
-            let matrices = BeamMatrices::assemble(&beam, load.gravity);
-            let kin = Kinematics {
-                position: load.stop,
-                velocity: 0.0,
-                acceleration: 0.0,
-            };
-            let coupling = (load.model != LoadModel::Force).then(|| {
-                Coupling::at(
-                    &matrices,
-                    load.model,
-                    placement,
-                    load.mass,
-                    load.gravity,
-                    kin,
-                )
-            });
-            let first =
-                crate::modal::first_bending(&matrices, coupling.as_ref()).map_err(|_| {
-                    InputError::new(
-                        "profile.shaper_frequency",
-                        "could not be found by modal analysis at the stop; give it (Hz > 0)",
-                    )
-                })?;
-            Ok((first.frequency_hz, damping.ratio_at(first.angular)))
+            Some(shaper_design_point(&beam, &load, &damping, placement)?)
+        } else {
+            None
         };
-        let motion = self.build_motion(&load, &stop_mode)?;
+        let motion = self
+            .profile
+            .spec
+            .motion(load.start, load.stop, design_point)?;
         let tm = motion.move_time();
         let residual_time = non_negative(
             "profile.residual_time",
@@ -291,233 +272,42 @@ impl Scenario {
             sensor,
         })
     }
-
-    fn build_motion(
-        &self,
-        load: &Load,
-        stop_mode: &dyn Fn() -> Result<(f64, f64), InputError>,
-    ) -> Result<Motion, InputError> {
-        let p = &self.profile;
-        let kind = p.kind.as_str();
-        let kinds = "\"trapezoidal\", \"s-curve\", \"cycloidal\", \"shaped\" or \"table\"";
-        let why = format!("by kind = \"{kind}\"");
-        let forbid = |fields: &[(&str, bool)]| -> Result<(), InputError> {
-            match fields.iter().find(|(_, present)| *present) {
-                Some((f, _)) => Err(not_allowed(f, &why)),
-                None => Ok(()),
-            }
-        };
-        let shaper_keys = [
-            ("profile.base", p.base.is_some()),
-            ("profile.shaper", p.shaper.is_some()),
-            ("profile.shaper_frequency", p.shaper_frequency.is_some()),
-            ("profile.shaper_damping", p.shaper_damping.is_some()),
-        ];
-        let table_keys = [
-            ("profile.times", p.times.is_some()),
-            ("profile.positions", p.positions.is_some()),
-            ("profile.file", p.file.is_some()),
-        ];
-        if kind == "table" {
-            forbid(&shaper_keys)?;
-            forbid(&[
-                ("profile.accel_time", p.accel_time.is_some()),
-                ("profile.decel_time", p.decel_time.is_some()),
-                ("profile.jerk_time", p.jerk_time.is_some()),
-            ])?;
-            let (Some(t), Some(x)) = (&p.times, &p.positions) else {
-                return Err(InputError::new(
-                    "profile.times",
-                    "a table profile needs profile.times and profile.positions (or profile.file, a CSV of time_s, position_m)",
-                ));
-            };
-            if t.len() != x.len() {
-                return Err(InputError::new(
-                    "profile.positions",
-                    format!(
-                        "must have as many entries as profile.times ({} vs {})",
-                        x.len(),
-                        t.len()
-                    ),
-                ));
-            }
-            let samples: Vec<(f64, f64)> = t.iter().copied().zip(x.iter().copied()).collect();
-            let table = TableProfile::new(&samples).map_err(profile_error)?;
-            for (field, given, table_value) in [
-                ("load.start", load.start, table.start()),
-                ("load.stop", load.stop, table.stop()),
-            ] {
-                if (given - table_value).abs()
-                    > 1e-9 * load.start.abs().max(load.stop.abs()).max(1.0)
-                {
-                    return Err(InputError::new(
-                        field,
-                        format!(
-                            "must equal the table's {} position {table_value} m (got {given} m)",
-                            &field[5..]
-                        ),
-                    ));
-                }
-            }
-            if let Some(tm) = p.move_time {
-                if (tm - table.motion().move_time()).abs() > 1e-12 * tm.abs() {
-                    return Err(InputError::new(
-                        "profile.move_time",
-                        format!(
-                            "must equal the table's last time {} s, or be left out (got {tm} s)",
-                            table.motion().move_time()
-                        ),
-                    ));
-                }
-            }
-            return Ok(table.motion());
-        }
-        forbid(&table_keys)?;
-        let tm = positive(
-            "profile.move_time",
-            p.move_time
-                .ok_or_else(|| InputError::new("profile.move_time", "is required (t_m, s > 0)"))?,
-            "s",
-        )?;
-        let jerk = || {
-            p.jerk_time.ok_or_else(|| {
-                InputError::new(
-                    "profile.jerk_time",
-                    "is required by an s-curve (t_j, s, in (0, min(t_a, t_d)/2])",
-                )
-            })
-        };
-        let shape: Arc<dyn UnitMotion> = match kind {
-            "trapezoidal" => {
-                forbid(&shaper_keys)?;
-                forbid(&[("profile.jerk_time", p.jerk_time.is_some())])?;
-                Arc::new(trapezoid(p.accel_time, p.decel_time, tm)?)
-            }
-            "s-curve" => {
-                forbid(&shaper_keys)?;
-                let t = trapezoid(p.accel_time, p.decel_time, tm)?;
-                Arc::new(
-                    SCurve::new(tm, t.accel_time, t.decel_time, jerk()?).map_err(profile_error)?,
-                )
-            }
-            "cycloidal" => {
-                forbid(&shaper_keys)?;
-                forbid(&[
-                    ("profile.accel_time", p.accel_time.is_some()),
-                    ("profile.decel_time", p.decel_time.is_some()),
-                    ("profile.jerk_time", p.jerk_time.is_some()),
-                ])?;
-                Arc::new(Cycloidal::new(tm).map_err(profile_error)?)
-            }
-            "shaped" => {
-                let base = match p.base.as_deref().unwrap_or("trapezoidal") {
-                    "trapezoidal" => {
-                        forbid(&[("profile.jerk_time", p.jerk_time.is_some())])?;
-                        let (ta, td) = (p.accel_time.unwrap_or(0.0), p.decel_time.unwrap_or(0.0));
-                        non_negative("profile.accel_time", ta, "s")?;
-                        non_negative("profile.decel_time", td, "s")?;
-                        BaseShape::Trapezoidal {
-                            accel_time: ta,
-                            decel_time: td,
-                        }
-                    }
-                    "s-curve" => BaseShape::SCurve {
-                        accel_time: non_negative(
-                            "profile.accel_time",
-                            p.accel_time.unwrap_or(0.0),
-                            "s",
-                        )?,
-                        decel_time: non_negative(
-                            "profile.decel_time",
-                            p.decel_time.unwrap_or(0.0),
-                            "s",
-                        )?,
-                        jerk_time: jerk()?,
-                    },
-                    other => {
-                        return Err(InputError::new(
-                            "profile.base",
-                            format!("must be \"trapezoidal\" or \"s-curve\" (got \"{other}\")"),
-                        ));
-                    }
-                };
-                let (f, zeta) = match (p.shaper_frequency, p.shaper_damping) {
-                    (Some(f), Some(z)) => (f, z),
-                    (f, z) => {
-                        let (f0, z0) = stop_mode()?;
-                        (f.unwrap_or(f0), z.unwrap_or(z0))
-                    }
-                };
-                let f = positive("profile.shaper_frequency", f, "Hz")?;
-                let zeta = in_range("profile.shaper_damping", zeta, 0.0, 0.99, "")?;
-                let shaper = match p.shaper.as_deref() {
-                    Some("zv") => Shaper::zv(f, zeta),
-                    Some("zvd") => Shaper::zvd(f, zeta),
-                    Some("ei") => Shaper::ei(f, zeta, Shaper::EI_DEFAULT_TOLERANCE),
-                    Some(other) => {
-                        return Err(InputError::new(
-                            "profile.shaper",
-                            format!("must be \"zv\", \"zvd\" or \"ei\" (got \"{other}\")"),
-                        ));
-                    }
-                    None => {
-                        return Err(InputError::new(
-                            "profile.shaper",
-                            "is required by kind = \"shaped\" (\"zv\", \"zvd\" or \"ei\")",
-                        ));
-                    }
-                }
-                .map_err(profile_error)?;
-                Arc::new(Shaped::new(tm, base, shaper).map_err(profile_error)?)
-            }
-            other => {
-                return Err(InputError::new(
-                    "profile.kind",
-                    format!("must be {kinds} (got \"{other}\")"),
-                ));
-            }
-        };
-        Ok(Motion::new(load.start, load.stop, shape))
-    }
 }
 
-/// A profile construction error as an input error on the scenario key it is about.
-fn profile_error(e: ProfileError) -> InputError {
-    let field = match &e {
-        ProfileError::OutOfRange { name, .. } => match *name {
-            "f_hz" => "profile.shaper_frequency".to_string(),
-            "zeta" => "profile.shaper_damping".to_string(),
-            n => format!("profile.{n}"),
-        },
-        ProfileError::ShaperTooLong { .. } => "profile.move_time".into(),
-        ProfileError::InvalidBase { source, .. } => return profile_error((**source).clone()),
-        ProfileError::EiNotConverged { .. } => "profile.shaper_damping".into(),
-        ProfileError::NonMonotonePosition { .. } | ProfileError::ZeroTravel { .. } => {
-            "profile.positions".into()
-        }
-        _ => "profile.times".into(),
+/// f_1 and the modal damping ratio of mode 1 with the mass at rest at the stop: the default
+/// design point of an input shaper. A separate step of validation, run only for a shaped
+/// profile that leaves its design frequency or damping out.
+fn shaper_design_point(
+    beam: &Beam,
+    load: &Load,
+    damping: &Damping,
+    placement: Placement,
+) -> Result<DesignPoint, InputError> {
+    let matrices = BeamMatrices::assemble(beam, load.gravity);
+    let kin = Kinematics {
+        position: load.stop,
+        velocity: 0.0,
+        acceleration: 0.0,
     };
-    InputError::new(field, e.to_string())
-}
-
-/// Validates (t_a, t_d) against t_m and builds the trapezoid.
-fn trapezoid(ta: Option<f64>, td: Option<f64>, tm: f64) -> Result<Trapezoidal, InputError> {
-    let ta = non_negative("profile.accel_time", ta.unwrap_or(0.0), "s")?;
-    let td = non_negative("profile.decel_time", td.unwrap_or(0.0), "s")?;
-    if ta + td > tm * (1.0 + 1e-12) {
-        return Err(InputError::new(
-            "profile.decel_time",
-            format!(
-                "t_a + t_d = {} s must not exceed t_m = {tm} s (t_d in [0, {}] s with t_a = {ta} s)",
-                ta + td,
-                (tm - ta).max(0.0)
-            ),
-        ));
-    }
-    Ok(Trapezoidal {
-        move_time: tm,
-        accel_time: ta,
-        decel_time: td.min(tm - ta),
+    let coupling = (load.model != LoadModel::Force).then(|| {
+        Coupling::at(
+            &matrices,
+            load.model,
+            placement,
+            load.mass,
+            load.gravity,
+            kin,
+        )
+    });
+    let first = crate::modal::first_bending(&matrices, coupling.as_ref()).map_err(|_| {
+        InputError::new(
+            "profile.shaper_frequency",
+            "could not be found by modal analysis at the stop; give it (Hz > 0)",
+        )
+    })?;
+    Ok(DesignPoint {
+        frequency_hz: first.frequency_hz,
+        damping_ratio: damping.ratio_at(first.angular),
     })
 }
 
@@ -572,14 +362,19 @@ mod tests {
                 ..Default::default()
             },
             profile: ProfileSection {
-                kind: "trapezoidal".into(),
-                move_time: Some(3.0),
-                accel_time: Some(0.3),
-                decel_time: Some(0.3),
+                spec: trapezoid(Some(3.0), Some(0.3), Some(0.3)),
                 residual_time: Some(1.0),
-                ..Default::default()
+                residual_step: None,
             },
             ..Default::default()
+        }
+    }
+
+    fn trapezoid(tm: Option<f64>, ta: Option<f64>, td: Option<f64>) -> ProfileSpec {
+        ProfileSpec::Trapezoidal {
+            move_time: tm,
+            accel_time: ta,
+            decel_time: td,
         }
     }
 
@@ -615,15 +410,14 @@ mod tests {
         rejects("load.stop", |s| s.load.stop = 0.0);
         rejects("load.gravity", |s| s.load.gravity = Some(f64::NAN));
         rejects("load.model", |s| s.load.model = Some("masss".into()));
-        rejects("profile.move_time", |s| s.profile.move_time = Some(0.0));
-        rejects("profile.move_time", |s| s.profile.move_time = None);
-        rejects("profile.accel_time", |s| s.profile.accel_time = Some(-0.1));
-        rejects("profile.decel_time", |s| s.profile.decel_time = Some(2.8));
+        let trap = |tm, ta, td| move |s: &mut Scenario| s.profile.spec = trapezoid(tm, ta, td);
+        rejects("profile.move_time", trap(Some(0.0), Some(0.3), Some(0.3)));
+        rejects("profile.move_time", trap(None, Some(0.3), Some(0.3)));
+        rejects("profile.accel_time", trap(Some(3.0), Some(-0.1), Some(0.3)));
+        rejects("profile.decel_time", trap(Some(3.0), Some(0.3), Some(2.8)));
         rejects("profile.residual_time", |s| {
             s.profile.residual_time = Some(-1.0)
         });
-        rejects("profile.kind", |s| s.profile.kind = "trapezoid".into());
-        rejects("profile.jerk_time", |s| s.profile.jerk_time = Some(0.1));
         rejects("profile.residual_step", |s| {
             s.profile.residual_step = Some(0.01)
         });
@@ -674,101 +468,5 @@ mod tests {
         };
         let n = 3.0 / time_step;
         assert!((n - n.round()).abs() < 1e-9 && time_step <= 0.0007);
-    }
-
-    #[test]
-    fn profile_kinds_check_their_keys() {
-        let with = |kind: &str, edit: &dyn Fn(&mut ProfileSection)| {
-            let mut s = base();
-            s.profile.kind = kind.into();
-            edit(&mut s.profile);
-            s.validate()
-        };
-        assert!(with("s-curve", &|p| p.jerk_time = Some(0.1)).is_ok());
-        assert_eq!(
-            with("s-curve", &|_| ()).unwrap_err().field,
-            "profile.jerk_time"
-        );
-        assert_eq!(
-            with("s-curve", &|p| p.jerk_time = Some(0.2))
-                .unwrap_err()
-                .field,
-            "profile.jerk_time"
-        );
-        assert_eq!(
-            with("cycloidal", &|_| ()).unwrap_err().field,
-            "profile.accel_time"
-        );
-        let cyc = |p: &mut ProfileSection| {
-            p.accel_time = None;
-            p.decel_time = None;
-        };
-        assert!(with("cycloidal", &cyc).is_ok());
-        let shaped = |p: &mut ProfileSection| {
-            p.shaper = Some("zvd".into());
-            p.shaper_frequency = Some(1.58);
-            p.shaper_damping = Some(0.0);
-        };
-        let m = with("shaped", &shaped).unwrap();
-        assert!((m.motion.at(3.0).position - 5.0).abs() < 1e-12);
-        assert_eq!(
-            with("shaped", &|p| {
-                shaped(p);
-                p.shaper = None
-            })
-            .unwrap_err()
-            .field,
-            "profile.shaper"
-        );
-        assert_eq!(
-            with("shaped", &|p| {
-                shaped(p);
-                p.shaper_frequency = Some(0.1)
-            })
-            .unwrap_err()
-            .field,
-            "profile.move_time"
-        );
-        assert_eq!(
-            with("trapezoidal", &|p| p.shaper = Some("zv".into()))
-                .unwrap_err()
-                .field,
-            "profile.shaper"
-        );
-        let table = |p: &mut ProfileSection| {
-            cyc(p);
-            p.move_time = None;
-            p.times = Some(vec![0.0, 1.0, 2.0, 3.0]);
-            p.positions = Some(vec![0.0, 1.0, 4.0, 5.0]);
-        };
-        let m = with("table", &table).unwrap();
-        assert_eq!(m.move_time(), 3.0);
-        assert_eq!(
-            with("table", &|p| {
-                table(p);
-                p.positions = Some(vec![0.0, 1.0, 4.0, 6.0])
-            })
-            .unwrap_err()
-            .field,
-            "load.stop"
-        );
-        assert_eq!(
-            with("table", &|p| {
-                table(p);
-                p.times = Some(vec![0.0, 1.0, 1.0, 3.0])
-            })
-            .unwrap_err()
-            .field,
-            "profile.times"
-        );
-        assert_eq!(
-            with("table", &|p| {
-                table(p);
-                p.positions = Some(vec![0.0, 2.0, 1.0, 5.0])
-            })
-            .unwrap_err()
-            .field,
-            "profile.positions"
-        );
     }
 }

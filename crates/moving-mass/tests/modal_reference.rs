@@ -4,7 +4,9 @@
 use moving_mass::assembly::BeamMatrices;
 use moving_mass::modal::{self, Family, Mode};
 use moving_mass::model::{Beam, Model};
-use moving_mass::scenario::{BeamSection, LoadSection, ProfileSection, Scenario, SolverSection};
+use moving_mass::scenario::{
+    BeamSection, LoadSection, ProfileSection, ProfileSpec, Scenario, SolverSection,
+};
 use moving_mass::{Error, InputError};
 
 // Example-1 of the paper.
@@ -46,8 +48,11 @@ fn model(length: f64, elements: u64, mass: f64, scheme: &str, load_model: Option
             model: load_model.map(String::from),
         },
         profile: ProfileSection {
-            kind: "trapezoidal".into(),
-            move_time: Some(3.0),
+            spec: ProfileSpec::Trapezoidal {
+                move_time: Some(3.0),
+                accel_time: None,
+                decel_time: None,
+            },
             ..Default::default()
         },
         solver: SolverSection {

@@ -1,4 +1,4 @@
-//! `analysis::tune`: the stop mode, the searches, the robustness band and the recommendation.
+//! `design` (tune): the stop mode, the searches, the robustness band and the recommendation.
 //!
 //! The paper's case (L = 10 m, stop at mid-span, t_m = 3 s) runs here on a coarser model
 //! (50 elements, Δt = 2 ms) to keep the suite quick; the full model (100 elements, 1 ms) is
@@ -6,8 +6,9 @@
 
 mod common;
 
-use moving_mass::analysis::tune::{self, Kind, Options, Report, Role};
 use moving_mass::analysis::{simulate, summarize};
+use moving_mass::design::{self as tune, Options, Report, Role};
+use moving_mass::profile::{ProfileKind as Kind, ProfileSpec};
 use moving_mass::scenario::Scenario;
 
 /// The paper's case on a coarser mesh and step.
@@ -111,9 +112,16 @@ fn paper_case_recommendation_beats_the_rule_and_the_unshaped_move() {
     assert!(unshaped.robustness.cases.iter().all(|c| c.reduction == 0.0));
     // Shapers are designed at f_1m and stay frozen there in the perturbed cases.
     for label in ["shaped-zv", "shaped-zvd", "shaped-ei"] {
-        let p = &row(&r, label).scenario.profile;
-        assert_eq!(p.shaper_frequency, Some(r.stop_mode.frequency_hz));
-        assert_eq!(p.shaper_damping, Some(0.0));
+        let ProfileSpec::Shaped {
+            shaper_frequency,
+            shaper_damping,
+            ..
+        } = row(&r, label).scenario.profile.spec
+        else {
+            panic!("{label} is not shaped")
+        };
+        assert_eq!(shaper_frequency, Some(r.stop_mode.frequency_hz));
+        assert_eq!(shaper_damping, Some(0.0));
     }
 }
 
@@ -154,9 +162,14 @@ fn rule_is_capped_when_twice_t1m_exceeds_the_move_time() {
     assert!(r.rule.capped);
     assert_eq!(r.rule.accel_time, 0.5);
     assert_eq!(r.move_time_s, 1.0);
-    let rule = &row(&r, "rule").scenario.profile;
-    assert_eq!((rule.accel_time, rule.decel_time), (Some(0.5), Some(0.5)));
-    assert_eq!(rule.move_time, Some(1.0));
+    assert_eq!(
+        row(&r, "rule").scenario.profile.spec,
+        ProfileSpec::Trapezoidal {
+            move_time: Some(1.0),
+            accel_time: Some(0.5),
+            decel_time: Some(0.5),
+        }
+    );
     assert_eq!(r.recommended, Some(2));
 }
 

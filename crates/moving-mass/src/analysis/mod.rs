@@ -1,7 +1,5 @@
 //! Reductions of a run: vibration levels by region, extremes, and the full time series.
 
-pub mod tune;
-
 use serde::Serialize;
 
 use crate::error::Result;

@@ -15,6 +15,8 @@
 //!   so that the move leaves no residual vibration at a design frequency;
 //! - [`TableProfile`]: a clamped cubic spline through user samples (time, position).
 //!
+//! [`ProfileSpec`] is the scenario's `[profile]` section, which builds a [`Motion`].
+//!
 //! Constructors validate their parameters and return [`ProfileError`] naming the parameter
 //! and its allowed range.
 
@@ -23,6 +25,7 @@ mod error;
 mod scurve;
 mod shaped;
 mod shaper;
+pub mod spec;
 mod table;
 mod trapezoidal;
 
@@ -34,6 +37,7 @@ pub use error::ProfileError;
 pub use scurve::SCurve;
 pub use shaped::{BaseShape, Shaped};
 pub use shaper::Shaper;
+pub use spec::{BaseKind, DesignPoint, ProfileKind, ProfileSpec, ShaperKind};
 pub use table::TableProfile;
 pub use trapezoidal::Trapezoidal;
 

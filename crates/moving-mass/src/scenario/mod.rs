@@ -6,6 +6,8 @@
 
 use serde::{Deserialize, Serialize};
 
+pub use crate::profile::ProfileSpec;
+
 /// A whole scenario file.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -63,52 +65,22 @@ pub struct LoadSection {
     pub model: Option<String>,
 }
 
-/// `[profile]`: the motion of the mass. Which keys apply depends on `kind`.
+/// `[profile]`: the motion of the mass. The kind and its keys are one typed value
+/// ([`ProfileSpec`]); `residual_time` and `residual_step` apply to every kind. In TOML the keys
+/// sit side by side (`kind = "s-curve"`, `move_time = 3.0`, ...); a key the kind does not use
+/// is refused.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(
+    try_from = "crate::profile::spec::ProfileTable",
+    into = "crate::profile::spec::ProfileTable"
+)]
 pub struct ProfileSection {
-    /// `"trapezoidal"`, `"s-curve"`, `"cycloidal"`, `"shaped"` or `"table"`.
-    pub kind: String,
-    /// t_m, s.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub move_time: Option<f64>,
-    /// t_a, s.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub accel_time: Option<f64>,
-    /// t_d, s.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub decel_time: Option<f64>,
-    /// t_j, s: duration of each constant-jerk corner of an s-curve.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub jerk_time: Option<f64>,
+    /// `kind` and the keys of that kind.
+    pub spec: ProfileSpec,
     /// t_r, s: time simulated after the mass stops.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub residual_time: Option<f64>,
     /// Δt_r, s: step of the residual region in the nodal scheme.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub residual_step: Option<f64>,
-    /// Shaped profiles: the base command, `"trapezoidal"` (default) or `"s-curve"`.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub base: Option<String>,
-    /// Shaped profiles: `"zv"`, `"zvd"` or `"ei"`.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub shaper: Option<String>,
-    /// Shaped profiles: design frequency, Hz (default: f_1 with the mass at the stop).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub shaper_frequency: Option<f64>,
-    /// Shaped profiles: design damping ratio (default: the modal damping of mode 1 at the stop).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub shaper_damping: Option<f64>,
-    /// Table profiles: sample times, s (strictly increasing from 0).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub times: Option<Vec<f64>>,
-    /// Table profiles: sample positions, m from A (monotone).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub positions: Option<Vec<f64>>,
-    /// Table profiles: a CSV file of `time_s, position_m` (read by the command line tool,
-    /// relative to the scenario file).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub file: Option<String>,
 }
 
 /// `[damping]`: Rayleigh damping C = η M(t) + β K.

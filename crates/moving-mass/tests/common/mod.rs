@@ -60,12 +60,13 @@ pub fn constant_speed_crossing(
             model: Some(load_model.into()),
         },
         profile: ProfileSection {
-            kind: "trapezoidal".into(),
-            move_time: Some(move_time),
-            accel_time: Some(0.0),
-            decel_time: Some(0.0),
+            spec: ProfileSpec::Trapezoidal {
+                move_time: Some(move_time),
+                accel_time: Some(0.0),
+                decel_time: Some(0.0),
+            },
             residual_time: Some(residual_time),
-            ..Default::default()
+            residual_step: None,
         },
         damping: DampingSection::default(),
         solver: SolverSection {

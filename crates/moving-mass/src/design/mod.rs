@@ -1,0 +1,825 @@
+//! Designing a motion profile by simulation: for each profile kind, the parameters that leave
+//! the least residual vibration (Region-2 rms of the dynamic deflection at the sensor) at a
+//! given move time, or the shortest move time that keeps it under a bound; with the paper's
+//! rule t_a = t_d = T_1m and the unshaped move (t_a = t_d = 0) as references, and a
+//! robustness band over payload and stop-point perturbations.
+//!
+//! # Searches
+//!
+//! Every candidate is a complete [`Scenario`]: the user's scenario with its `[profile]`
+//! replaced (`residual_time` and `residual_step` kept), validated and run by
+//! [`crate::analysis::summarize`]. So the numbers of a row are exactly those of simulating
+//! [`Row::scenario`].
+//!
+//! - trapezoidal: x = t_a = t_d ∈ [0, t_m/2];
+//! - s-curve: x = t_a = t_d ∈ (0, t_m/2] and r = t_j/t_a ∈ (0, 1/2] (2-D);
+//! - shaped: for each shaper (ZV, ZVD, EI with 5 % tolerance) designed at f_1m with the modal
+//!   damping ratio of mode 1 at the stop, a trapezoidal base with x = t_a = t_d ∈
+//!   [0, (t_m − t_last)/2] (the base runs for t_m − t_last);
+//! - cycloidal: no free parameter at a fixed move time.
+//!
+//! A 1-D search evaluates a uniform grid of x (spacing at most [`Options::grid_periods`] · T_1m,
+//! at least [`Options::min_grid`] points), takes the [`Options::brackets`] best local minima of
+//! the grid and refines each on [x_{i−1}, x_{i+1}] by a bounded Brent search (golden sections
+//! and parabolic steps) on the *squared* rms, to [`Options::tolerance`] s; the best point seen
+//! wins. The residual rms against a timing parameter oscillates (for the paper's case, dips
+//! about 0.25 s apart in t_a = t_d), so several valleys are refined, not just the best grid
+//! point's. The rms near a dip is V-shaped (the modulus of a complex amplitude), its square a
+//! parabola, which the parabolic steps exploit. The s-curve adds the r levels
+//! [`SCURVE_RATIOS`] to the grid and refines ⌈brackets/2⌉ starts by Brent searches in x, then
+//! r, then x again.
+//!
+//! With a residual bound ([`Options::max_residual`]) each kind's move time is scanned
+//! geometrically over [`Options::move_time_range`] × t_m ([`Options::move_time_scan`] points,
+//! in fixed chunks of 4 from the shortest, stopping after the chunk holding the first feasible
+//! one), each scanned t_m running the inner search above; then [`Options::move_time_bisections`]
+//! bisections between the last infeasible and the first feasible scanned t_m. The residual is
+//! not monotone in t_m, so an isolated feasible t_m shorter than the first feasible scan point
+//! can be missed; the reported one is feasible.
+//!
+//! The grid points and brackets run in parallel (rayon); every refinement chain is
+//! sequential, and every choice (best point, best bracket, ties) is made on the collected
+//! results in a fixed order, so the result does not depend on the number of threads.
+//!
+//! # Robustness
+//!
+//! Each row's profile is frozen at its nominal design (the shaper frequency too) and run again
+//! with the payload scaled by [`Options::payload_factors`] (nominal stop) and the stop moved by
+//! the factors 1 ± [`Options::stop_shift`] (nominal payload; clamped to the beam; in the nodal
+//! scheme snapped to the nearest node). Each perturbed case is compared against the unshaped
+//! move of the same perturbed case; the robustness band is the smallest reduction over all
+//! cases, the nominal one included.
+//!
+//! # Recommendation
+//!
+//! See [`RECOMMENDATION_RULE`]: among the searched kinds, the lowest residual rms (or, with a
+//! residual bound, the shortest feasible move time) wins, unless another kind is within
+//! [`Options::closeness`] (rms, default 1.25×) or [`Options::move_time_closeness`] (move time,
+//! default 1.05×) of it and has a larger robustness band.
+
+mod recommend;
+mod robustness;
+mod search;
+
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use crate::analysis::{self, Levels, Summary};
+use crate::error::{Error, InputError, Result};
+use crate::modal;
+use crate::model::{Model, Scheme};
+use crate::profile::{
+    BaseKind, ProfileKind, ProfileSpec, ShaperKind, peak_velocity_and_acceleration,
+};
+use crate::scenario::Scenario;
+
+pub use recommend::RECOMMENDATION_RULE;
+pub use robustness::{CaseResult, Perturbation, Robustness};
+use search::{DesignSpace, Found};
+
+/// The profile kinds tune can search, in table order (the default of [`Options::kinds`]).
+pub const SEARCHABLE: [ProfileKind; 4] = [
+    ProfileKind::Trapezoidal,
+    ProfileKind::SCurve,
+    ProfileKind::Shaped,
+    ProfileKind::Cycloidal,
+];
+
+/// The jerk-time ratios r = t_j/t_a of the s-curve grid.
+pub const SCURVE_RATIOS: [f64; 2] = [0.25, 0.5];
+
+/// Samples used for the peak velocity and acceleration of a profile.
+pub const PEAK_SAMPLES: usize = 4001;
+
+/// The free parameters of one searched profile (all times in s); with a move time it is a
+/// [`ProfileSpec`] ([`Design::spec`]).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "kebab-case")]
+pub enum Design {
+    /// Trapezoidal velocity.
+    Trapezoidal {
+        /// t_a, s.
+        accel_time: f64,
+        /// t_d, s.
+        decel_time: f64,
+    },
+    /// S-curve.
+    SCurve {
+        /// t_a, s.
+        accel_time: f64,
+        /// t_d, s.
+        decel_time: f64,
+        /// t_j, s.
+        jerk_time: f64,
+    },
+    /// Input-shaped trapezoid.
+    Shaped {
+        /// The shaper family.
+        shaper: ShaperKind,
+        /// t_a of the base, s.
+        accel_time: f64,
+        /// t_d of the base, s.
+        decel_time: f64,
+        /// Design frequency, Hz.
+        shaper_frequency: f64,
+        /// Design damping ratio.
+        shaper_damping: f64,
+    },
+    /// Cycloidal.
+    Cycloidal,
+}
+
+impl Design {
+    /// The profile of this design with move time `move_time` (s).
+    pub fn spec(&self, move_time: f64) -> ProfileSpec {
+        let move_time = Some(move_time);
+        match *self {
+            Design::Trapezoidal {
+                accel_time,
+                decel_time,
+            } => ProfileSpec::Trapezoidal {
+                move_time,
+                accel_time: Some(accel_time),
+                decel_time: Some(decel_time),
+            },
+            Design::SCurve {
+                accel_time,
+                decel_time,
+                jerk_time,
+            } => ProfileSpec::SCurve {
+                move_time,
+                accel_time: Some(accel_time),
+                decel_time: Some(decel_time),
+                jerk_time: Some(jerk_time),
+            },
+            Design::Shaped {
+                shaper,
+                accel_time,
+                decel_time,
+                shaper_frequency,
+                shaper_damping,
+            } => ProfileSpec::Shaped {
+                move_time,
+                accel_time: Some(accel_time),
+                decel_time: Some(decel_time),
+                jerk_time: None,
+                base: Some(BaseKind::Trapezoidal),
+                shaper: Some(shaper),
+                shaper_frequency: Some(shaper_frequency),
+                shaper_damping: Some(shaper_damping),
+            },
+            Design::Cycloidal => ProfileSpec::Cycloidal { move_time },
+        }
+    }
+
+    /// A short text of the parameters, e.g. `t_a = t_d = 0.532 s`.
+    pub fn describe(&self) -> String {
+        let ad = |a: f64, d: f64| {
+            if a == d {
+                format!("t_a = t_d = {a:.4} s")
+            } else {
+                format!("t_a = {a:.4} s, t_d = {d:.4} s")
+            }
+        };
+        match *self {
+            Design::Trapezoidal {
+                accel_time,
+                decel_time,
+            } => ad(accel_time, decel_time),
+            Design::SCurve {
+                accel_time,
+                decel_time,
+                jerk_time,
+            } => format!("{}, t_j = {jerk_time:.4} s", ad(accel_time, decel_time)),
+            Design::Shaped {
+                shaper,
+                accel_time,
+                decel_time,
+                shaper_frequency,
+                shaper_damping,
+            } => format!(
+                "{} at {shaper_frequency:.4} Hz, ζ = {shaper_damping:.4}; base {}",
+                shaper.name().to_uppercase(),
+                ad(accel_time, decel_time)
+            ),
+            Design::Cycloidal => "-".into(),
+        }
+    }
+
+    /// Whether the velocity jumps (a trapezoid with t_a = 0 or t_d = 0, shaped or not): its
+    /// acceleration is then unbounded (impulses) in theory.
+    pub fn has_velocity_jumps(&self) -> bool {
+        match *self {
+            Design::Trapezoidal {
+                accel_time,
+                decel_time,
+            }
+            | Design::Shaped {
+                accel_time,
+                decel_time,
+                ..
+            } => accel_time == 0.0 || decel_time == 0.0,
+            _ => false,
+        }
+    }
+}
+
+/// Settings of a tune run. [`Options::default`] gives the documented defaults; in JSON every
+/// key may be left out (its default is used), unknown keys are refused.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Options {
+    /// t_m, s (None: the scenario's).
+    pub move_time: Option<f64>,
+    /// The kinds to search, in table order (any of [`SEARCHABLE`]).
+    pub kinds: Vec<ProfileKind>,
+    /// Payload factors (LO, HI) of the robustness band; 0 < LO ≤ HI.
+    pub payload_range: (f64, f64),
+    /// Number of payload factors, evenly spaced over the range (1 if LO = HI).
+    pub payload_cases: usize,
+    /// Relative shift of the stop point in the robustness band (0.05: stop × {0.95, 1.05}).
+    pub stop_shift: f64,
+    /// A bound on the residual rms, m: the objective becomes the shortest move time.
+    pub max_residual: Option<f64>,
+    /// Move-time search range with a residual bound, as factors of the nominal t_m.
+    pub move_time_range: (f64, f64),
+    /// Number of move times scanned (geometrically spaced) before the bisection.
+    pub move_time_scan: usize,
+    /// Bisection steps between the last infeasible and the first feasible scanned move time.
+    pub move_time_bisections: usize,
+    /// Largest grid spacing, in periods T_1m.
+    pub grid_periods: f64,
+    /// Fewest grid points of a 1-D search.
+    pub min_grid: usize,
+    /// Number of grid local minima refined (the s-curve refines half as many).
+    pub brackets: usize,
+    /// Refinement tolerance on the times, s.
+    pub tolerance: f64,
+    /// Closeness margin of the recommendation on the residual rms (a factor ≥ 1).
+    pub closeness: f64,
+    /// Closeness margin of the recommendation on the move time, with a residual bound.
+    pub move_time_closeness: f64,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Self {
+            move_time: None,
+            kinds: SEARCHABLE.to_vec(),
+            payload_range: (0.8, 1.2),
+            payload_cases: 5,
+            stop_shift: 0.05,
+            max_residual: None,
+            move_time_range: (0.2, 3.0),
+            move_time_scan: 12,
+            move_time_bisections: 5,
+            grid_periods: 0.1,
+            min_grid: 12,
+            brackets: 4,
+            tolerance: 1e-4,
+            closeness: 1.25,
+            move_time_closeness: 1.05,
+        }
+    }
+}
+
+impl Options {
+    /// Checks the settings; errors name the option (`move_time`, `kinds`, `payload_range`,
+    /// `max_residual`, ...).
+    pub fn check(&self) -> Result<(), InputError> {
+        let bad = |f: &str, m: String| Err(InputError::new(f, m));
+        if let Some(t) = self.move_time {
+            if !(t.is_finite() && t > 0.0) {
+                return bad(
+                    "move_time",
+                    format!("must be a finite number > 0 s (got {t})"),
+                );
+            }
+        }
+        if self.kinds.is_empty() {
+            return bad("kinds", "must name at least one kind".into());
+        }
+        if let Some(k) = self.kinds.iter().find(|k| !SEARCHABLE.contains(k)) {
+            return bad(
+                "kinds",
+                format!(
+                    "\"{}\" cannot be searched (trapezoidal, s-curve, shaped or cycloidal)",
+                    k.name()
+                ),
+            );
+        }
+        let (lo, hi) = self.payload_range;
+        if !(lo.is_finite() && hi.is_finite() && lo > 0.0 && lo <= hi) {
+            return bad(
+                "payload_range",
+                format!("must be LO:HI with 0 < LO ≤ HI (got {lo}:{hi})"),
+            );
+        }
+        if self.payload_cases == 0 {
+            return bad("payload_cases", "must be at least 1".into());
+        }
+        if !(self.stop_shift.is_finite() && (0.0..1.0).contains(&self.stop_shift)) {
+            return bad(
+                "stop_shift",
+                format!("must be in [0, 1) (got {})", self.stop_shift),
+            );
+        }
+        if let Some(x) = self.max_residual {
+            if !(x.is_finite() && x > 0.0) {
+                return bad(
+                    "max_residual",
+                    format!("must be a finite number > 0 m (got {x})"),
+                );
+            }
+        }
+        let (a, b) = self.move_time_range;
+        if !(a.is_finite() && b.is_finite() && a > 0.0 && a < b) {
+            return bad(
+                "move_time_range",
+                format!("must have 0 < LO < HI (got {a}:{b})"),
+            );
+        }
+        if self.move_time_scan < 2 {
+            return bad("move_time_scan", "must be at least 2".into());
+        }
+        if !(self.grid_periods.is_finite() && self.grid_periods > 0.0) {
+            return bad("grid_periods", "must be > 0".into());
+        }
+        if self.min_grid < 3 || self.brackets == 0 {
+            return bad(
+                "min_grid",
+                "min_grid ≥ 3 and brackets ≥ 1 are needed".into(),
+            );
+        }
+        if !(self.tolerance.is_finite() && self.tolerance > 0.0) {
+            return bad("tolerance", "must be > 0 s".into());
+        }
+        if !(self.closeness.is_finite() && self.closeness >= 1.0) {
+            return bad("closeness", "must be ≥ 1".into());
+        }
+        if !(self.move_time_closeness.is_finite() && self.move_time_closeness >= 1.0) {
+            return bad("move_time_closeness", "must be ≥ 1".into());
+        }
+        Ok(())
+    }
+
+    /// The payload factors of the robustness band.
+    pub fn payload_factors(&self) -> Vec<f64> {
+        let (lo, hi) = self.payload_range;
+        if lo == hi || self.payload_cases == 1 {
+            return vec![if lo == hi { lo } else { 0.5 * (lo + hi) }];
+        }
+        let n = self.payload_cases;
+        (0..n)
+            .map(|i| lo + (hi - lo) * i as f64 / (n - 1) as f64)
+            .collect()
+    }
+}
+
+/// The first bending mode with the mass at rest at its stop.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct StopMode {
+    /// L_AD, m.
+    pub position_m: f64,
+    /// f_1m, Hz.
+    pub frequency_hz: f64,
+    /// T_1m = 1/f_1m, s.
+    pub period_s: f64,
+    /// Modal (Rayleigh) damping ratio of the mode, ζ = η/(2ω) + βω/2.
+    pub damping_ratio: f64,
+}
+
+/// What a row is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Role {
+    /// The unshaped reference, t_a = t_d = 0.
+    Unshaped,
+    /// The paper's rule t_a = t_d = T_1m.
+    Rule,
+    /// A searched kind.
+    Searched(ProfileKind),
+}
+
+/// One row of the table.
+#[derive(Clone, Debug, Serialize)]
+pub struct Row {
+    /// E.g. `unshaped`, `rule`, `trapezoidal`, `s-curve`, `shaped-zvd`, `cycloidal`.
+    pub label: String,
+    /// What the row is.
+    pub role: Role,
+    /// The profile's free parameters.
+    pub design: Design,
+    /// t_m, s.
+    pub move_time_s: f64,
+    /// Peak |ṡ| of the mass, m/s.
+    pub peak_velocity_m_s: f64,
+    /// Peak |s̈| of the mass, m/s² (None: unbounded, the velocity jumps).
+    pub peak_acceleration_m_s2: Option<f64>,
+    /// Region-1 and Region-2 rms.
+    pub rms: Levels,
+    /// Region-2 deflection rms reduction against the unshaped move of the same move time.
+    pub reduction: f64,
+    /// Robustness band.
+    pub robustness: Robustness,
+    /// With a residual bound: whether the move time meets it (otherwise the row is the best
+    /// design at the longest move time of the range). Always true without a bound.
+    pub feasible: bool,
+    /// Simulations spent on this row's search.
+    pub evaluations: usize,
+    /// The full scenario of this row (simulating it reproduces the row's numbers).
+    #[serde(skip)]
+    pub scenario: Scenario,
+}
+
+impl Row {
+    /// Region-2 deflection rms, m.
+    pub fn residual_rms(&self) -> f64 {
+        self.rms.residual.dynamic_deflection_m.unwrap_or(f64::NAN)
+    }
+
+    /// Whether every number of the row is finite (a row that is not is never recommended).
+    pub fn is_finite(&self) -> bool {
+        let levels = [self.rms.motion, self.rms.residual]
+            .into_iter()
+            .flat_map(|l| [l.dynamic_deflection_m, l.acceleration_m_s2]);
+        let band = self
+            .robustness
+            .cases
+            .iter()
+            .flat_map(|c| [c.residual_rms_m, c.unshaped_residual_rms_m, c.reduction]);
+        [
+            self.move_time_s,
+            self.peak_velocity_m_s,
+            self.peak_acceleration_m_s2.unwrap_or(0.0),
+            self.reduction,
+            self.robustness.worst_reduction,
+        ]
+        .into_iter()
+        .chain(levels.map(|v| v.unwrap_or(0.0)))
+        .chain(band)
+        .all(f64::is_finite)
+    }
+}
+
+/// The paper's rule profile.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct RuleNote {
+    /// t_a = t_d used, s.
+    pub accel_time: f64,
+    /// Whether 2 T_1m > t_m, so t_a = t_d was capped at t_m/2.
+    pub capped: bool,
+}
+
+/// The objective of the search.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[serde(tag = "objective", rename_all = "kebab-case")]
+pub enum Objective {
+    /// Lowest Region-2 deflection rms at the move time.
+    MinResidual {
+        /// t_m, s.
+        move_time_s: f64,
+    },
+    /// Shortest move time keeping the Region-2 deflection rms ≤ the bound.
+    ShortestMoveTime {
+        /// The bound, m.
+        max_residual_m: f64,
+        /// Move times searched, s.
+        range_s: (f64, f64),
+    },
+}
+
+/// The result of a tune run.
+#[derive(Clone, Debug, Serialize)]
+pub struct Report {
+    /// Mode 1 with the mass at the stop (nominal case).
+    pub stop_mode: StopMode,
+    /// The nominal move time, s.
+    pub move_time_s: f64,
+    /// The rule profile at the nominal move time.
+    pub rule: RuleNote,
+    /// The objective.
+    pub objective: Objective,
+    /// unshaped, rule, then the searched kinds (shaped: one row per shaper).
+    pub rows: Vec<Row>,
+    /// Index of the recommended row (None: no searched kind meets the residual bound).
+    pub recommended: Option<usize>,
+    /// The rule that chose it.
+    pub recommendation_rule: &'static str,
+    /// The perturbed cases of the robustness band (nominal first).
+    pub cases: Vec<Perturbation>,
+    /// Simulations run in all.
+    pub evaluations: usize,
+    /// Rows left out, with the reason (a shaper longer than the move).
+    pub skipped: Vec<String>,
+    /// The settings.
+    pub options: Options,
+}
+
+/// Progress of a run, for a progress bar.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Event {
+    /// A stage began.
+    Stage(&'static str),
+    /// One more simulation finished; the total so far.
+    Simulated(usize),
+}
+
+/// Mode 1 at the model's stop, with its Rayleigh damping ratio.
+/// It is [`crate::modal::first_bending_at`] the stop, the f_1m of every summary.
+pub fn stop_mode(model: &Model) -> Result<StopMode> {
+    let mode = modal::first_bending_at(model, model.load.stop)?;
+    Ok(StopMode {
+        position_m: model.load.stop,
+        frequency_hz: mode.frequency_hz,
+        period_s: 1.0 / mode.frequency_hz,
+        damping_ratio: model.damping.ratio_at(mode.angular),
+    })
+}
+
+/// The shared state of a run: the base scenario and the simulation counter.
+struct Runner<'a> {
+    base: &'a Scenario,
+    nodal_h: Option<f64>,
+    count: AtomicUsize,
+    observer: &'a (dyn Fn(Event) + Sync),
+}
+
+impl Runner<'_> {
+    /// The scenario of a design at move time `tm` in case `case`.
+    fn scenario(&self, design: &Design, tm: f64, case: Option<&Perturbation>) -> Scenario {
+        let mut s = self.base.clone();
+        s.profile.spec = design.spec(tm);
+        if let Some(c) = case {
+            s.load.mass = self.base.load.mass * c.payload_factor;
+            s.load.stop = c.stop_m;
+        }
+        s
+    }
+
+    fn summary(&self, scenario: &Scenario) -> Result<Summary> {
+        let model = scenario.validate()?;
+        let s = analysis::summarize(&model)?;
+        let n = self.count.fetch_add(1, Ordering::Relaxed) + 1;
+        (self.observer)(Event::Simulated(n));
+        Ok(s)
+    }
+
+    /// Region-2 deflection rms of a design, m.
+    fn residual(&self, design: &Design, tm: f64, case: Option<&Perturbation>) -> Result<f64> {
+        Ok(self.eval(design, tm, case)?.0)
+    }
+
+    /// Region-2 deflection rms (m) and the summary of a design.
+    fn eval(
+        &self,
+        design: &Design,
+        tm: f64,
+        case: Option<&Perturbation>,
+    ) -> Result<(f64, Summary)> {
+        let s = self.summary(&self.scenario(design, tm, case))?;
+        let r = s.rms.residual.dynamic_deflection_m.ok_or_else(|| {
+            Error::Input(InputError::new(
+                "profile.residual_time",
+                "must be > 0 s for tune (the objective is the residual rms)",
+            ))
+        })?;
+        Ok((r, s))
+    }
+
+    /// The stop of a perturbed case: clamped to the beam, on a node for the nodal scheme.
+    fn shifted_stop(&self, factor: f64) -> f64 {
+        let l = self.base.beam.length;
+        let x = (self.base.load.stop * factor).clamp(0.0, l);
+        match self.nodal_h {
+            Some(h) => {
+                let mut j = (x / h).round();
+                if (j * h - self.base.load.start).abs() < 0.5 * h {
+                    j += if factor > 1.0 { 1.0 } else { -1.0 };
+                }
+                (j * h).clamp(0.0, l)
+            }
+            None => x,
+        }
+    }
+}
+
+/// Designs the profiles of `scenario` (see the module docs). `observer` receives progress
+/// events from any thread.
+///
+/// # Errors
+/// [`Error::Input`] for invalid options (the field names the option) or a scenario without a
+/// residual region (`profile.residual_time`); the scenario's own validation errors.
+pub fn tune(
+    scenario: &Scenario,
+    opts: &Options,
+    observer: &(dyn Fn(Event) + Sync),
+) -> Result<Report> {
+    opts.check()?;
+    let (base, base_model, tm) = unshaped_base(scenario, opts)?;
+    observer(Event::Stage("modal analysis at the stop"));
+    let mode = stop_mode(&base_model)?;
+    let runner = Runner {
+        base: &base,
+        nodal_h: match base_model.scheme {
+            Scheme::Nodal { .. } => Some(base_model.beam.element_length()),
+            Scheme::Continuous { .. } => None,
+        },
+        count: AtomicUsize::new(0),
+        observer,
+    };
+    let (spaces, skipped) = usable_spaces(opts, &mode, tm)?;
+    let (objective, entries) = search_all(&runner, opts, &mode, &spaces, tm)?;
+    observer(Event::Stage("robustness band"));
+    let cases = robustness::cases(&runner, opts);
+    let bands = robustness::bands(&runner, &entries, &cases)?;
+    let rows = entries
+        .into_iter()
+        .zip(bands)
+        .map(|(entry, band)| build_row(&runner, entry, band))
+        .collect::<Result<Vec<_>>>()?;
+    let recommended = recommend::recommend(&rows, opts);
+    Ok(Report {
+        stop_mode: mode,
+        move_time_s: tm,
+        rule: RuleNote {
+            accel_time: mode.period_s.min(0.5 * tm),
+            capped: 2.0 * mode.period_s > tm,
+        },
+        objective,
+        rows,
+        recommended,
+        recommendation_rule: RECOMMENDATION_RULE,
+        cases,
+        evaluations: runner.count.load(Ordering::Relaxed),
+        skipped,
+        options: opts.clone(),
+    })
+}
+
+/// The scenario with its profile replaced by the unshaped move at the nominal move time, its
+/// model, and that move time (s).
+fn unshaped_base(scenario: &Scenario, opts: &Options) -> Result<(Scenario, Model, f64)> {
+    let model = scenario.validate()?;
+    if model.residual_time <= 0.0 {
+        return Err(Error::Input(InputError::new(
+            "profile.residual_time",
+            "must be > 0 s for tune (the objective is the Region-2 rms)",
+        )));
+    }
+    let tm = opts.move_time.unwrap_or_else(|| model.move_time());
+    let mut base = scenario.clone();
+    base.profile.spec = search::UNSHAPED.spec(tm);
+    let base_model = base.validate()?;
+    Ok((base, base_model, tm))
+}
+
+/// The design spaces of the requested kinds (one per shaper for `shaped`), without the shapers
+/// that last as long as the (longest) move; those are listed with the reason.
+fn usable_spaces(
+    opts: &Options,
+    mode: &StopMode,
+    tm: f64,
+) -> Result<(Vec<DesignSpace>, Vec<String>)> {
+    let mut spaces = Vec::new();
+    for &k in &opts.kinds {
+        match k {
+            ProfileKind::Shaped => spaces.extend(ShaperKind::ALL.map(DesignSpace::Shaped)),
+            k => spaces.extend(DesignSpace::of(k)),
+        }
+    }
+    let longest = tm * opts.max_residual.map_or(1.0, |_| opts.move_time_range.1);
+    let mut skipped = Vec::new();
+    let mut usable = Vec::with_capacity(spaces.len());
+    for space in spaces {
+        if let DesignSpace::Shaped(s) = space {
+            let d = search::shaper(s, mode)?.duration();
+            if d * (1.0 + 1e-6) + opts.tolerance >= longest {
+                skipped.push(format!(
+                    "{}: the shaper lasts {d:.4} s, not less than t_m = {longest:.4} s",
+                    space.label()
+                ));
+                continue;
+            }
+        }
+        usable.push(space);
+    }
+    Ok((usable, skipped))
+}
+
+/// A row before its robustness band: label, role, move time (s), the design found, and whether
+/// it meets the residual bound.
+struct Entry {
+    label: String,
+    role: Role,
+    move_time: f64,
+    found: Found,
+    feasible: bool,
+}
+
+/// The unshaped move and the rule, evaluated as given, and the best design of every space, at
+/// the nominal move time or (with a residual bound) at the shortest feasible one.
+fn search_all(
+    runner: &Runner,
+    opts: &Options,
+    mode: &StopMode,
+    spaces: &[DesignSpace],
+    tm: f64,
+) -> Result<(Objective, Vec<Entry>)> {
+    let mut jobs: Vec<(String, Role, Option<DesignSpace>)> = vec![
+        ("unshaped".into(), Role::Unshaped, None),
+        ("rule".into(), Role::Rule, None),
+    ];
+    jobs.extend(
+        spaces
+            .iter()
+            .map(|&f| (f.label(), Role::Searched(f.kind()), Some(f))),
+    );
+    let best_at = |role: Role, space: Option<DesignSpace>, t: f64| -> Result<Found> {
+        match (role, space) {
+            (Role::Unshaped, _) => search::fixed(runner, search::UNSHAPED, t),
+            (Role::Rule, _) => search::fixed(runner, search::rule_design(t, mode.period_s), t),
+            (_, Some(f)) => search::optimise(runner, opts, mode, f, t),
+            _ => unreachable!("a searched role has a space"),
+        }
+    };
+    let entry = |label, role, move_time, found, feasible| Entry {
+        label,
+        role,
+        move_time,
+        found,
+        feasible,
+    };
+    match opts.max_residual {
+        None => {
+            (runner.observer)(Event::Stage("searching"));
+            let entries = jobs
+                .into_par_iter()
+                .map(|(label, role, space)| {
+                    Ok(entry(label, role, tm, best_at(role, space, tm)?, true))
+                })
+                .collect::<Result<_>>()?;
+            Ok((Objective::MinResidual { move_time_s: tm }, entries))
+        }
+        Some(bound) => {
+            let range = (tm * opts.move_time_range.0, tm * opts.move_time_range.1);
+            (runner.observer)(Event::Stage("searching move times"));
+            let entries = jobs
+                .into_par_iter()
+                .map(|(label, role, space)| {
+                    let mut lo = range.0;
+                    if let Some(DesignSpace::Shaped(s)) = space {
+                        let d = search::shaper(s, mode)?.duration();
+                        lo = lo.max(d * (1.0 + 1e-6) + opts.tolerance);
+                    }
+                    let (t, found, ok) =
+                        search::shortest(opts, &|t| best_at(role, space, t), (lo, range.1), bound)?;
+                    Ok(entry(label, role, t, found, ok))
+                })
+                .collect::<Result<_>>()?;
+            let objective = Objective::ShortestMoveTime {
+                max_residual_m: bound,
+                range_s: range,
+            };
+            Ok((objective, entries))
+        }
+    }
+}
+
+/// The row of an entry: its scenario, peaks and band.
+fn build_row(runner: &Runner, e: Entry, robustness: Robustness) -> Result<Row> {
+    let sc = runner.scenario(&e.found.design, e.move_time, None);
+    let m = sc.validate()?;
+    let (pv, pa) = peak_velocity_and_acceleration(m.motion.shape(), PEAK_SAMPLES);
+    let distance = (runner.base.load.stop - runner.base.load.start).abs();
+    Ok(Row {
+        label: e.label,
+        role: e.role,
+        peak_velocity_m_s: pv * distance,
+        peak_acceleration_m_s2: (!e.found.design.has_velocity_jumps()).then_some(pa * distance),
+        design: e.found.design,
+        move_time_s: e.move_time,
+        rms: e.found.summary.rms,
+        reduction: robustness.cases[0].reduction,
+        robustness,
+        feasible: e.feasible,
+        evaluations: e.found.evaluations,
+        scenario: sc,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn payload_factors_span_the_range() {
+        let o = Options::default();
+        let f = o.payload_factors();
+        assert_eq!(f.len(), 5);
+        assert!((f[0] - 0.8).abs() < 1e-15 && (f[2] - 1.0).abs() < 1e-15);
+        assert!((f[4] - 1.2).abs() < 1e-15);
+    }
+}

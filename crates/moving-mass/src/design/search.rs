@@ -1,0 +1,472 @@
+//! The searches: a uniform grid of a timing parameter, the best local minima of the grid
+//! refined by a bounded Brent search on the squared rms (see the module docs of
+//! [`crate::design`]), the 2-D s-curve search, and the move-time scan and bisection under a
+//! residual bound.
+
+use rayon::prelude::*;
+
+use super::{Design, Options, Runner, SCURVE_RATIOS, StopMode};
+use crate::analysis::Summary;
+use crate::error::{Error, InputError, Result};
+use crate::profile::{ProfileKind, Shaper, ShaperKind};
+
+/// A point of a search: the design and its objective.
+#[derive(Clone, Debug)]
+pub(super) struct Found {
+    pub(super) design: Design,
+    pub(super) value: f64,
+    pub(super) summary: Summary,
+    pub(super) evaluations: usize,
+}
+
+/// Bounded Brent minimisation (golden sections and parabolic steps, as in Forsythe, Malcolm
+/// & Moler's `fmin`) of `f` on [a, b] to an x tolerance `xtol`; returns the best (x, f(x))
+/// evaluated. Callers pass the squared rms: near a residual minimum it is smooth (the rms is
+/// |complex amplitude|, V-shaped, its square a parabola), where the parabolic steps converge
+/// fast.
+fn brent(
+    f: &dyn Fn(f64) -> Result<f64>,
+    a: f64,
+    b: f64,
+    xtol: f64,
+    evals: &mut usize,
+) -> Result<(f64, f64)> {
+    let c = 0.5 * (3.0 - 5.0_f64.sqrt());
+    let sqrt_eps = f64::EPSILON.sqrt();
+    let (mut a, mut b) = (a, b);
+    let mut v = a + c * (b - a);
+    let (mut w, mut x) = (v, v);
+    let mut fx = f(x)?;
+    *evals += 1;
+    let (mut fv, mut fw) = (fx, fx);
+    let (mut d, mut e) = (0.0_f64, 0.0_f64);
+    let sign = |y: f64| if y >= 0.0 { 1.0 } else { -1.0 };
+    for _ in 0..200 {
+        let xm = 0.5 * (a + b);
+        let tol1 = sqrt_eps * x.abs() + xtol / 3.0;
+        let tol2 = 2.0 * tol1;
+        if (x - xm).abs() <= tol2 - 0.5 * (b - a) {
+            break;
+        }
+        let mut golden = true;
+        if e.abs() > tol1 {
+            let r = (x - w) * (fx - fv);
+            let mut q = (x - v) * (fx - fw);
+            let mut p = (x - v) * q - (x - w) * r;
+            q = 2.0 * (q - r);
+            if q > 0.0 {
+                p = -p;
+            }
+            q = q.abs();
+            let e_old = e;
+            e = d;
+            if p.abs() < (0.5 * q * e_old).abs() && p > q * (a - x) && p < q * (b - x) {
+                d = p / q;
+                let u = x + d;
+                if u - a < tol2 || b - u < tol2 {
+                    d = tol1 * sign(xm - x);
+                }
+                golden = false;
+            }
+        }
+        if golden {
+            e = if x >= xm { a - x } else { b - x };
+            d = c * e;
+        }
+        let u = x + sign(d) * d.abs().max(tol1);
+        let fu = f(u)?;
+        *evals += 1;
+        if fu <= fx {
+            if u >= x {
+                a = x;
+            } else {
+                b = x;
+            }
+            (v, fv, w, fw, x, fx) = (w, fw, x, fx, u, fu);
+        } else {
+            if u < x {
+                a = u;
+            } else {
+                b = u;
+            }
+            if fu <= fw || w == x {
+                (v, fv, w, fw) = (w, fw, u, fu);
+            } else if fu <= fv || v == x || v == w {
+                (v, fv) = (u, fu);
+            }
+        }
+    }
+    Ok((x, fx))
+}
+
+/// Indices of the `count` best local minima of `values` (ends included), best first; ties by
+/// index.
+fn local_minima(values: &[f64], count: usize) -> Vec<usize> {
+    let n = values.len();
+    let mut idx: Vec<usize> = (0..n)
+        .filter(|&i| {
+            (i == 0 || values[i] <= values[i - 1]) && (i + 1 == n || values[i] <= values[i + 1])
+        })
+        .collect();
+    idx.sort_by(|&a, &b| values[a].total_cmp(&values[b]).then(a.cmp(&b)));
+    idx.truncate(count);
+    idx
+}
+
+/// The best of several results, first one on ties.
+fn best_of(found: Vec<Found>) -> Found {
+    let evaluations = found.iter().map(|f| f.evaluations).sum();
+    let mut best = found
+        .into_iter()
+        .reduce(|a, b| if b.value < a.value { b } else { a })
+        .expect("at least one candidate");
+    best.evaluations = evaluations;
+    best
+}
+
+/// Minimises the residual rms of `make(x)` on [a, b] by [`brent`] on its square; returns
+/// (x, rms).
+fn refine(
+    runner: &Runner,
+    tm: f64,
+    make: &(dyn Fn(f64) -> Design + Sync),
+    (a, b): (f64, f64),
+    xtol: f64,
+    evals: &mut usize,
+) -> Result<(f64, f64, Summary)> {
+    let seen = std::cell::RefCell::new(Vec::new());
+    let f = |x: f64| {
+        let (r, s) = runner.eval(&make(x), tm, None)?;
+        seen.borrow_mut().push((x, s));
+        Ok(r * r)
+    };
+    let (x, v) = brent(&f, a, b, xtol, evals)?;
+    let summary = seen
+        .into_inner()
+        .into_iter()
+        .find(|p| p.0 == x)
+        .expect("brent returns an evaluated point")
+        .1;
+    Ok((x, v.sqrt(), summary))
+}
+
+/// A 1-D search of x ∈ [lo, hi] for `make(x)`: a uniform grid, then [`refine`] on
+/// [x_{i−1}, x_{i+1}] around each of the best `brackets` local minima of the grid.
+fn search_1d(
+    runner: &Runner,
+    opts: &Options,
+    period: f64,
+    tm: f64,
+    (lo, hi): (f64, f64),
+    make: &(dyn Fn(f64) -> Design + Sync),
+) -> Result<Found> {
+    let n = (((hi - lo) / (opts.grid_periods * period)).ceil() as usize + 1).max(opts.min_grid);
+    // Clamped: the last point is hi exactly (a shaped base with 2x = t_b must not round over).
+    let xs: Vec<f64> = (0..n)
+        .map(|i| (lo + (hi - lo) * i as f64 / (n - 1) as f64).min(hi))
+        .collect();
+    let grid: Vec<(f64, Summary)> = xs
+        .par_iter()
+        .map(|&x| runner.eval(&make(x), tm, None))
+        .collect::<Result<_>>()?;
+    let values: Vec<f64> = grid.iter().map(|g| g.0).collect();
+    let refined: Vec<Found> = local_minima(&values, opts.brackets)
+        .into_par_iter()
+        .map(|i| {
+            let mut evals = 0;
+            let bracket = (xs[i.saturating_sub(1)], xs[(i + 1).min(n - 1)]);
+            let (x, v, s) = refine(runner, tm, make, bracket, opts.tolerance, &mut evals)?;
+            let (x, v, summary) = if values[i] <= v {
+                (xs[i], values[i], grid[i].1.clone())
+            } else {
+                (x, v, s)
+            };
+            Ok(Found {
+                design: make(x),
+                value: v,
+                summary,
+                evaluations: evals,
+            })
+        })
+        .collect::<Result<_>>()?;
+    let mut best = best_of(refined);
+    best.evaluations += n;
+    Ok(best)
+}
+
+/// The s-curve search: x = t_a = t_d ∈ (0, t_m/2] and r = t_j/t_a ∈ (0, 1/2]. A grid of x
+/// (as the 1-D searches) at each r of [`SCURVE_RATIOS`]; from each of the best
+/// ⌈brackets/2⌉ local minima in x of the columns, [`refine`] in x (its grid cell), then in r
+/// (between the neighbouring r levels), then in x again (half a cell either side).
+fn search_scurve(runner: &Runner, opts: &Options, period: f64, tm: f64) -> Result<Found> {
+    let hi = 0.5 * tm;
+    let n = ((hi / (opts.grid_periods * period)).ceil() as usize).max(opts.min_grid);
+    let xs: Vec<f64> = (1..=n)
+        .map(|i| (hi * i as f64 / n as f64).min(hi))
+        .collect();
+    let make = |x: f64, r: f64| Design::SCurve {
+        accel_time: x,
+        decel_time: x,
+        jerk_time: r * x,
+    };
+    let nr = SCURVE_RATIOS.len();
+    let cells: Vec<(usize, usize)> = (0..n).flat_map(|i| (0..nr).map(move |j| (i, j))).collect();
+    let grid: Vec<(f64, Summary)> = cells
+        .par_iter()
+        .map(|&(i, j)| runner.eval(&make(xs[i], SCURVE_RATIOS[j]), tm, None))
+        .collect::<Result<_>>()?;
+    let values: Vec<f64> = grid.iter().map(|g| g.0).collect();
+    let starts_wanted = opts.brackets.div_ceil(2);
+    let mut starts: Vec<(usize, usize)> = Vec::new();
+    for j in 0..nr {
+        let col: Vec<f64> = (0..n).map(|i| values[i * nr + j]).collect();
+        starts.extend(
+            local_minima(&col, starts_wanted)
+                .into_iter()
+                .map(|i| (i, j)),
+        );
+    }
+    starts.sort_by(|a, b| {
+        values[a.0 * nr + a.1]
+            .total_cmp(&values[b.0 * nr + b.1])
+            .then(a.cmp(b))
+    });
+    starts.truncate(starts_wanted);
+    let refined: Vec<Found> = starts
+        .into_par_iter()
+        .map(|(i, j)| {
+            let mut evals = 0;
+            let tol = opts.tolerance;
+            let xa = if i == 0 { 0.5 * xs[0] } else { xs[i - 1] };
+            let xb = xs[(i + 1).min(n - 1)];
+            let r0 = SCURVE_RATIOS[j];
+            let (x1, v1, s1) = refine(runner, tm, &|x| make(x, r0), (xa, xb), tol, &mut evals)?;
+            let ra = if j == 0 {
+                0.5 * r0
+            } else {
+                SCURVE_RATIOS[j - 1]
+            };
+            let rb = SCURVE_RATIOS[(j + 1).min(nr - 1)];
+            let (r1, v2, s2) =
+                refine(runner, tm, &|r| make(x1, r), (ra, rb), tol / x1, &mut evals)?;
+            let (r1, v2, s2) = if v1 <= v2 { (r0, v1, s1) } else { (r1, v2, s2) };
+            let dx = 0.5 * (xb - xa);
+            let bracket = ((x1 - 0.5 * dx).max(0.5 * xs[0]), (x1 + 0.5 * dx).min(hi));
+            let (x2, v3, s3) = refine(runner, tm, &|x| make(x, r1), bracket, tol, &mut evals)?;
+            // The best point seen: the grid point and the refinements.
+            let best = [
+                (xs[i], r0, values[i * nr + j], grid[i * nr + j].1.clone()),
+                (x1, r1, v2, s2),
+                (x2, r1, v3, s3),
+            ]
+            .into_iter()
+            .reduce(|a, b| if b.2 < a.2 { b } else { a })
+            .expect("three candidates");
+            Ok(Found {
+                design: make(best.0, best.1),
+                value: best.2,
+                summary: best.3,
+                evaluations: evals,
+            })
+        })
+        .collect::<Result<_>>()?;
+    let mut best = best_of(refined);
+    best.evaluations += cells.len();
+    Ok(best)
+}
+
+/// The space of designs behind one searched row: a profile kind, and for shaped profiles the
+/// shaper.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) enum DesignSpace {
+    Trapezoidal,
+    SCurve,
+    Shaped(ShaperKind),
+    Cycloidal,
+}
+
+impl DesignSpace {
+    /// The space of a kind without a shaper (None for shaped: one space per shaper).
+    pub(super) fn of(kind: ProfileKind) -> Option<Self> {
+        match kind {
+            ProfileKind::Trapezoidal => Some(DesignSpace::Trapezoidal),
+            ProfileKind::SCurve => Some(DesignSpace::SCurve),
+            ProfileKind::Cycloidal => Some(DesignSpace::Cycloidal),
+            ProfileKind::Shaped | ProfileKind::Table => None,
+        }
+    }
+
+    /// The row label, e.g. `shaped-zvd`.
+    pub(super) fn label(self) -> String {
+        match self {
+            DesignSpace::Shaped(s) => format!("shaped-{}", s.name()),
+            DesignSpace::Trapezoidal => "trapezoidal".into(),
+            DesignSpace::SCurve => "s-curve".into(),
+            DesignSpace::Cycloidal => "cycloidal".into(),
+        }
+    }
+    /// The profile kind.
+    pub(super) fn kind(self) -> ProfileKind {
+        match self {
+            DesignSpace::Trapezoidal => ProfileKind::Trapezoidal,
+            DesignSpace::SCurve => ProfileKind::SCurve,
+            DesignSpace::Shaped(_) => ProfileKind::Shaped,
+            DesignSpace::Cycloidal => ProfileKind::Cycloidal,
+        }
+    }
+}
+
+/// The shaper `kind` designed at the stop mode's frequency and damping ratio.
+pub(super) fn shaper(kind: ShaperKind, mode: &StopMode) -> Result<Shaper> {
+    kind.design(mode.frequency_hz, mode.damping_ratio)
+        .map_err(|e| Error::Input(InputError::new("profile.shaper", e.to_string())))
+}
+
+/// The rule's t_a = t_d at move time `tm`: T_1m, capped at t_m/2.
+pub(super) fn rule_design(tm: f64, period: f64) -> Design {
+    let x = period.min(0.5 * tm);
+    Design::Trapezoidal {
+        accel_time: x,
+        decel_time: x,
+    }
+}
+
+pub(super) const UNSHAPED: Design = Design::Trapezoidal {
+    accel_time: 0.0,
+    decel_time: 0.0,
+};
+
+/// The best design of a space at move time `tm`.
+pub(super) fn optimise(
+    runner: &Runner,
+    opts: &Options,
+    mode: &StopMode,
+    space: DesignSpace,
+    tm: f64,
+) -> Result<Found> {
+    let period = mode.period_s;
+    match space {
+        DesignSpace::Trapezoidal => search_1d(runner, opts, period, tm, (0.0, 0.5 * tm), &|x| {
+            Design::Trapezoidal {
+                accel_time: x,
+                decel_time: x,
+            }
+        }),
+        DesignSpace::SCurve => search_scurve(runner, opts, period, tm),
+        DesignSpace::Shaped(s) => {
+            let (f, z) = (mode.frequency_hz, mode.damping_ratio);
+            let tb = tm - shaper(s, mode)?.duration();
+            if tb <= 0.0 {
+                return Err(Error::Input(InputError::new(
+                    "move_time",
+                    format!("{tm} s is shorter than the {} shaper", s.name()),
+                )));
+            }
+            search_1d(runner, opts, period, tm, (0.0, 0.5 * tb), &|x| {
+                Design::Shaped {
+                    shaper: s,
+                    accel_time: x,
+                    decel_time: x,
+                    shaper_frequency: f,
+                    shaper_damping: z,
+                }
+            })
+        }
+        DesignSpace::Cycloidal => fixed(runner, Design::Cycloidal, tm),
+    }
+}
+
+/// A fixed design (the references).
+pub(super) fn fixed(runner: &Runner, design: Design, tm: f64) -> Result<Found> {
+    let (value, summary) = runner.eval(&design, tm, None)?;
+    Ok(Found {
+        value,
+        summary,
+        design,
+        evaluations: 1,
+    })
+}
+
+/// The shortest move time of a space meeting the bound: scan, then bisection.
+pub(super) fn shortest(
+    opts: &Options,
+    best_at: &(dyn Fn(f64) -> Result<Found> + Sync),
+    (lo, hi): (f64, f64),
+    bound: f64,
+) -> Result<(f64, Found, bool)> {
+    let n = opts.move_time_scan;
+    let tms: Vec<f64> = (0..n)
+        .map(|i| lo * (hi / lo).powf(i as f64 / (n - 1) as f64))
+        .collect();
+    const CHUNK: usize = 4;
+    let mut evaluations = 0;
+    let mut last: Option<(f64, Found)> = None;
+    let mut first_ok: Option<usize> = None;
+    for chunk in (0..n).collect::<Vec<_>>().chunks(CHUNK) {
+        let found: Vec<Found> = chunk
+            .par_iter()
+            .map(|&i| best_at(tms[i]))
+            .collect::<Result<_>>()?;
+        for (&i, f) in chunk.iter().zip(found) {
+            evaluations += f.evaluations;
+            if first_ok.is_none() {
+                if f.value <= bound {
+                    first_ok = Some(i);
+                }
+                last = Some((tms[i], f));
+            }
+        }
+        if first_ok.is_some() {
+            break;
+        }
+    }
+    let (mut t_ok, mut f_ok) = last.expect("at least one scan point");
+    let Some(k) = first_ok else {
+        f_ok.evaluations = evaluations;
+        return Ok((t_ok, f_ok, false));
+    };
+    if k > 0 {
+        let mut t_bad = tms[k - 1];
+        for _ in 0..opts.move_time_bisections {
+            let t = (t_bad * t_ok).sqrt();
+            let f = best_at(t)?;
+            evaluations += f.evaluations;
+            if f.value <= bound {
+                t_ok = t;
+                f_ok = f;
+            } else {
+                t_bad = t;
+            }
+        }
+    }
+    f_ok.evaluations = evaluations;
+    Ok((t_ok, f_ok, true))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn brent_finds_minima() {
+        let mut n = 0;
+        let f = |x: f64| Ok((x - 0.3).powi(2) + 1.0);
+        let (x, v) = brent(&f, 0.0, 1.0, 1e-8, &mut n).unwrap();
+        assert!((x - 0.3).abs() < 1e-7 && (v - 1.0).abs() < 1e-14, "{x}");
+        assert!(n < 12, "parabola in {n} evaluations");
+        // A V shape (not smooth) and a minimum at the bound.
+        let f = |x: f64| Ok((x - 0.71).abs());
+        let (x, _) = brent(&f, 0.0, 1.0, 1e-6, &mut n).unwrap();
+        assert!((x - 0.71).abs() < 1e-5, "{x}");
+        let f = |x: f64| Ok(x);
+        let (x, _) = brent(&f, 0.2, 1.0, 1e-6, &mut n).unwrap();
+        assert!(x - 0.2 < 1e-5, "{x}");
+    }
+
+    #[test]
+    fn local_minima_best_first() {
+        let v = [3.0, 1.0, 2.0, 0.5, 0.7, 0.2];
+        assert_eq!(local_minima(&v, 2), vec![5, 3]);
+        assert_eq!(local_minima(&v, 5), vec![5, 3, 1]);
+    }
+}

@@ -1,0 +1,896 @@
+//! The `[profile]` section as one typed value: [`ProfileSpec`] (tagged by `kind`) plus the keys
+//! every kind shares (`residual_time`, `residual_step`), and the step that turns it into a
+//! [`Motion`] with every range checked.
+//!
+//! The TOML form is flat: `kind = "s-curve"`, `move_time = 3.0`, `accel_time = …` side by side.
+//! Reading takes the whole table (unknown keys refused), then gives each kind only the keys it
+//! uses: a key that another kind uses is refused with a message naming the key and the kind.
+//! Writing emits the same keys in the same order as they are read, so a scenario written back
+//! is read again unchanged.
+//!
+//! Building the motion ([`ProfileSpec::motion`]) needs, for a shaped profile without its design
+//! frequency or damping ratio, mode 1 with the mass at rest at the stop ([`DesignPoint`]). That
+//! modal solve is the caller's separate step (validation does it only when
+//! [`ProfileSpec::needs_design_point`] says so).
+
+use std::sync::Arc;
+
+use serde::{Deserialize, Serialize};
+
+use super::{
+    BaseShape, Cycloidal, Motion, ProfileError, SCurve, Shaped, Shaper, TableProfile, Trapezoidal,
+    UnitMotion,
+};
+use crate::error::InputError;
+use crate::validate::{in_range, non_negative, not_allowed, positive};
+
+/// The profile kinds, as spelt by `profile.kind`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ProfileKind {
+    /// Trapezoidal velocity.
+    Trapezoidal,
+    /// Trapezoid with constant-jerk corners.
+    SCurve,
+    /// A base motion convolved with an input shaper.
+    Shaped,
+    /// Cycloidal.
+    Cycloidal,
+    /// A spline through samples.
+    Table,
+}
+
+impl ProfileKind {
+    /// Every kind, in the order the documentation lists them.
+    pub const ALL: [ProfileKind; 5] = [
+        ProfileKind::Trapezoidal,
+        ProfileKind::SCurve,
+        ProfileKind::Cycloidal,
+        ProfileKind::Shaped,
+        ProfileKind::Table,
+    ];
+
+    /// The scenario spelling.
+    pub fn name(self) -> &'static str {
+        match self {
+            ProfileKind::Trapezoidal => "trapezoidal",
+            ProfileKind::SCurve => "s-curve",
+            ProfileKind::Shaped => "shaped",
+            ProfileKind::Cycloidal => "cycloidal",
+            ProfileKind::Table => "table",
+        }
+    }
+
+    /// From the scenario spelling.
+    pub fn parse(s: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|k| k.name() == s)
+    }
+}
+
+/// An input shaper family (`profile.shaper`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ShaperKind {
+    /// Zero vibration (2 impulses over T_d/2).
+    Zv,
+    /// Zero vibration and derivative (3 impulses over T_d).
+    Zvd,
+    /// Extra insensitive, 5 % tolerance (3 impulses over about T_d).
+    Ei,
+}
+
+impl ShaperKind {
+    /// All shapers.
+    pub const ALL: [ShaperKind; 3] = [ShaperKind::Zv, ShaperKind::Zvd, ShaperKind::Ei];
+
+    /// The scenario spelling.
+    pub fn name(self) -> &'static str {
+        match self {
+            ShaperKind::Zv => "zv",
+            ShaperKind::Zvd => "zvd",
+            ShaperKind::Ei => "ei",
+        }
+    }
+
+    /// From the scenario spelling.
+    pub fn parse(s: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|k| k.name() == s)
+    }
+
+    /// The shaper designed at `f_hz` (Hz) and damping ratio `zeta` (EI with
+    /// [`Shaper::EI_DEFAULT_TOLERANCE`]).
+    pub fn design(self, f_hz: f64, zeta: f64) -> Result<Shaper, ProfileError> {
+        match self {
+            ShaperKind::Zv => Shaper::zv(f_hz, zeta),
+            ShaperKind::Zvd => Shaper::zvd(f_hz, zeta),
+            ShaperKind::Ei => Shaper::ei(f_hz, zeta, Shaper::EI_DEFAULT_TOLERANCE),
+        }
+    }
+}
+
+/// The base command of a shaped profile (`profile.base`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum BaseKind {
+    /// Trapezoidal velocity (the default).
+    Trapezoidal,
+    /// S-curve (needs `jerk_time`).
+    SCurve,
+}
+
+impl BaseKind {
+    /// The scenario spelling.
+    pub fn name(self) -> &'static str {
+        match self {
+            BaseKind::Trapezoidal => "trapezoidal",
+            BaseKind::SCurve => "s-curve",
+        }
+    }
+
+    fn parse(s: &str) -> Option<Self> {
+        [BaseKind::Trapezoidal, BaseKind::SCurve]
+            .into_iter()
+            .find(|k| k.name() == s)
+    }
+}
+
+/// The kind-specific keys of `[profile]` (all times in s). Keys are optional where the file may
+/// leave them out; [`ProfileSpec::motion`] reports a missing required key by its name.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ProfileSpec {
+    /// `kind = "trapezoidal"`.
+    Trapezoidal {
+        /// t_m, s (required).
+        move_time: Option<f64>,
+        /// t_a, s (default 0).
+        accel_time: Option<f64>,
+        /// t_d, s (default 0).
+        decel_time: Option<f64>,
+    },
+    /// `kind = "s-curve"`.
+    SCurve {
+        /// t_m, s (required).
+        move_time: Option<f64>,
+        /// t_a, s (default 0).
+        accel_time: Option<f64>,
+        /// t_d, s (default 0).
+        decel_time: Option<f64>,
+        /// t_j, s: each constant-jerk corner (required).
+        jerk_time: Option<f64>,
+    },
+    /// `kind = "cycloidal"`.
+    Cycloidal {
+        /// t_m, s (required).
+        move_time: Option<f64>,
+    },
+    /// `kind = "shaped"`.
+    Shaped {
+        /// t_m, s (required): the whole shaped move.
+        move_time: Option<f64>,
+        /// t_a of the base, s (default 0).
+        accel_time: Option<f64>,
+        /// t_d of the base, s (default 0).
+        decel_time: Option<f64>,
+        /// t_j of an s-curve base, s (required by it, refused by a trapezoidal base).
+        jerk_time: Option<f64>,
+        /// The base command (default trapezoidal).
+        base: Option<BaseKind>,
+        /// The shaper (required).
+        shaper: Option<ShaperKind>,
+        /// Design frequency, Hz (default: f_1 with the mass at the stop).
+        shaper_frequency: Option<f64>,
+        /// Design damping ratio (default: the modal damping of mode 1 at the stop).
+        shaper_damping: Option<f64>,
+    },
+    /// `kind = "table"`.
+    Table {
+        /// t_m, s: if given, must equal the last sample time.
+        move_time: Option<f64>,
+        /// Sample times, s (strictly increasing from 0).
+        times: Option<Vec<f64>>,
+        /// Sample positions, m from A (monotone).
+        positions: Option<Vec<f64>>,
+        /// A CSV file of the samples, resolved by the reader of the scenario file.
+        file: Option<String>,
+    },
+}
+
+impl Default for ProfileSpec {
+    fn default() -> Self {
+        ProfileSpec::Trapezoidal {
+            move_time: None,
+            accel_time: None,
+            decel_time: None,
+        }
+    }
+}
+
+/// Mode 1 with the mass at rest at the stop, the default design point of an input shaper.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DesignPoint {
+    /// f_1, Hz.
+    pub frequency_hz: f64,
+    /// Its modal damping ratio.
+    pub damping_ratio: f64,
+}
+
+impl ProfileSpec {
+    /// The kind.
+    pub fn kind(&self) -> ProfileKind {
+        match self {
+            ProfileSpec::Trapezoidal { .. } => ProfileKind::Trapezoidal,
+            ProfileSpec::SCurve { .. } => ProfileKind::SCurve,
+            ProfileSpec::Cycloidal { .. } => ProfileKind::Cycloidal,
+            ProfileSpec::Shaped { .. } => ProfileKind::Shaped,
+            ProfileSpec::Table { .. } => ProfileKind::Table,
+        }
+    }
+
+    /// t_m as given in the file, s.
+    pub fn move_time(&self) -> Option<f64> {
+        match *self {
+            ProfileSpec::Trapezoidal { move_time, .. }
+            | ProfileSpec::SCurve { move_time, .. }
+            | ProfileSpec::Cycloidal { move_time }
+            | ProfileSpec::Shaped { move_time, .. }
+            | ProfileSpec::Table { move_time, .. } => move_time,
+        }
+    }
+
+    /// Whether [`ProfileSpec::motion`] needs the [`DesignPoint`] at the stop: a shaped profile
+    /// without its design frequency or damping ratio.
+    pub fn needs_design_point(&self) -> bool {
+        matches!(
+            self,
+            ProfileSpec::Shaped { shaper_frequency, shaper_damping, .. }
+                if shaper_frequency.is_none() || shaper_damping.is_none()
+        )
+    }
+
+    /// The motion from `start` to `stop` (m from A, already checked), with every profile key
+    /// range-checked; errors name the scenario key. `design_point` fills a shaper's missing
+    /// frequency or damping ratio (see [`ProfileSpec::needs_design_point`]).
+    pub fn motion(
+        &self,
+        start: f64,
+        stop: f64,
+        design_point: Option<DesignPoint>,
+    ) -> Result<Motion, InputError> {
+        if let ProfileSpec::Table {
+            move_time,
+            times,
+            positions,
+            ..
+        } = self
+        {
+            return table_motion(
+                *move_time,
+                times.as_deref(),
+                positions.as_deref(),
+                start,
+                stop,
+            );
+        }
+        let tm = positive(
+            "profile.move_time",
+            self.move_time()
+                .ok_or_else(|| InputError::new("profile.move_time", "is required (t_m, s > 0)"))?,
+            "s",
+        )?;
+        let shape: Arc<dyn UnitMotion> = match *self {
+            ProfileSpec::Trapezoidal {
+                accel_time,
+                decel_time,
+                ..
+            } => Arc::new(trapezoid(accel_time, decel_time, tm)?),
+            ProfileSpec::SCurve {
+                accel_time,
+                decel_time,
+                jerk_time,
+                ..
+            } => {
+                let t = trapezoid(accel_time, decel_time, tm)?;
+                Arc::new(
+                    SCurve::new(tm, t.accel_time, t.decel_time, required_jerk(jerk_time)?)
+                        .map_err(profile_error)?,
+                )
+            }
+            ProfileSpec::Cycloidal { .. } => Arc::new(Cycloidal::new(tm).map_err(profile_error)?),
+            ProfileSpec::Shaped {
+                accel_time,
+                decel_time,
+                jerk_time,
+                base,
+                shaper,
+                shaper_frequency,
+                shaper_damping,
+                ..
+            } => {
+                let base = base_shape(base, accel_time, decel_time, jerk_time)?;
+                let (f, zeta) = match (shaper_frequency, shaper_damping, design_point) {
+                    (Some(f), Some(z), _) => (f, z),
+                    (f, z, Some(d)) => (f.unwrap_or(d.frequency_hz), z.unwrap_or(d.damping_ratio)),
+                    (_, _, None) => {
+                        return Err(InputError::new(
+                            "profile.shaper_frequency",
+                            "could not be found by modal analysis at the stop; give it (Hz > 0)",
+                        ));
+                    }
+                };
+                let f = positive("profile.shaper_frequency", f, "Hz")?;
+                let zeta = in_range("profile.shaper_damping", zeta, 0.0, 0.99, "")?;
+                let shaper = shaper.ok_or_else(|| {
+                    InputError::new(
+                        "profile.shaper",
+                        "is required by kind = \"shaped\" (\"zv\", \"zvd\" or \"ei\")",
+                    )
+                })?;
+                let shaper = shaper.design(f, zeta).map_err(profile_error)?;
+                Arc::new(Shaped::new(tm, base, shaper).map_err(profile_error)?)
+            }
+            ProfileSpec::Table { .. } => unreachable!("handled above"),
+        };
+        Ok(Motion::new(start, stop, shape))
+    }
+}
+
+fn required_jerk(jerk_time: Option<f64>) -> Result<f64, InputError> {
+    jerk_time.ok_or_else(|| {
+        InputError::new(
+            "profile.jerk_time",
+            "is required by an s-curve (t_j, s, in (0, min(t_a, t_d)/2])",
+        )
+    })
+}
+
+/// The base of a shaped profile, its times checked (its move time is set by [`Shaped::new`]).
+fn base_shape(
+    base: Option<BaseKind>,
+    accel_time: Option<f64>,
+    decel_time: Option<f64>,
+    jerk_time: Option<f64>,
+) -> Result<BaseShape, InputError> {
+    let ta = non_negative("profile.accel_time", accel_time.unwrap_or(0.0), "s")?;
+    let td = non_negative("profile.decel_time", decel_time.unwrap_or(0.0), "s")?;
+    match base.unwrap_or(BaseKind::Trapezoidal) {
+        BaseKind::Trapezoidal => {
+            if jerk_time.is_some() {
+                return Err(not_allowed(
+                    "profile.jerk_time",
+                    "by base = \"trapezoidal\" (an s-curve base uses it)",
+                ));
+            }
+            Ok(BaseShape::Trapezoidal {
+                accel_time: ta,
+                decel_time: td,
+            })
+        }
+        BaseKind::SCurve => Ok(BaseShape::SCurve {
+            accel_time: ta,
+            decel_time: td,
+            jerk_time: required_jerk(jerk_time)?,
+        }),
+    }
+}
+
+/// The table profile's spline; `start`/`stop` must be its first and last positions.
+fn table_motion(
+    move_time: Option<f64>,
+    times: Option<&[f64]>,
+    positions: Option<&[f64]>,
+    start: f64,
+    stop: f64,
+) -> Result<Motion, InputError> {
+    let (Some(t), Some(x)) = (times, positions) else {
+        return Err(InputError::new(
+            "profile.times",
+            "a table profile needs profile.times and profile.positions (or profile.file, a CSV of time_s, position_m)",
+        ));
+    };
+    if t.len() != x.len() {
+        return Err(InputError::new(
+            "profile.positions",
+            format!(
+                "must have as many entries as profile.times ({} vs {})",
+                x.len(),
+                t.len()
+            ),
+        ));
+    }
+    let samples: Vec<(f64, f64)> = t.iter().copied().zip(x.iter().copied()).collect();
+    let table = TableProfile::new(&samples).map_err(profile_error)?;
+    for (field, given, table_value) in [
+        ("load.start", start, table.start()),
+        ("load.stop", stop, table.stop()),
+    ] {
+        if (given - table_value).abs() > 1e-9 * start.abs().max(stop.abs()).max(1.0) {
+            return Err(InputError::new(
+                field,
+                format!(
+                    "must equal the table's {} position {table_value} m (got {given} m)",
+                    &field[5..]
+                ),
+            ));
+        }
+    }
+    if let Some(tm) = move_time {
+        if (tm - table.motion().move_time()).abs() > 1e-12 * tm.abs() {
+            return Err(InputError::new(
+                "profile.move_time",
+                format!(
+                    "must equal the table's last time {} s, or be left out (got {tm} s)",
+                    table.motion().move_time()
+                ),
+            ));
+        }
+    }
+    Ok(table.motion())
+}
+
+/// A profile construction error as an input error on the scenario key it is about.
+fn profile_error(e: ProfileError) -> InputError {
+    let field = match &e {
+        ProfileError::OutOfRange { name, .. } => match *name {
+            "f_hz" => "profile.shaper_frequency".to_string(),
+            "zeta" => "profile.shaper_damping".to_string(),
+            n => format!("profile.{n}"),
+        },
+        ProfileError::ShaperTooLong { .. } => "profile.move_time".into(),
+        ProfileError::InvalidBase { source, .. } => return profile_error((**source).clone()),
+        ProfileError::EiNotConverged { .. } => "profile.shaper_damping".into(),
+        ProfileError::NonMonotonePosition { .. } | ProfileError::ZeroTravel { .. } => {
+            "profile.positions".into()
+        }
+        _ => "profile.times".into(),
+    };
+    InputError::new(field, e.to_string())
+}
+
+/// Validates (t_a, t_d) against t_m and builds the trapezoid.
+fn trapezoid(ta: Option<f64>, td: Option<f64>, tm: f64) -> Result<Trapezoidal, InputError> {
+    let ta = non_negative("profile.accel_time", ta.unwrap_or(0.0), "s")?;
+    let td = non_negative("profile.decel_time", td.unwrap_or(0.0), "s")?;
+    if ta + td > tm * (1.0 + 1e-12) {
+        return Err(InputError::new(
+            "profile.decel_time",
+            format!(
+                "t_a + t_d = {} s must not exceed t_m = {tm} s (t_d in [0, {}] s with t_a = {ta} s)",
+                ta + td,
+                (tm - ta).max(0.0)
+            ),
+        ));
+    }
+    Ok(Trapezoidal {
+        move_time: tm,
+        accel_time: ta,
+        decel_time: td.min(tm - ta),
+    })
+}
+
+/// The flat TOML form of `[profile]`: every key any kind uses, in the order they are written.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct ProfileTable {
+    kind: String,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    move_time: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    accel_time: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    decel_time: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    jerk_time: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    residual_time: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    residual_step: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    base: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    shaper: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    shaper_frequency: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    shaper_damping: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    times: Option<Vec<f64>>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    positions: Option<Vec<f64>>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    file: Option<String>,
+}
+
+impl From<crate::scenario::ProfileSection> for ProfileTable {
+    fn from(p: crate::scenario::ProfileSection) -> Self {
+        let mut t = ProfileTable {
+            kind: p.spec.kind().name().into(),
+            move_time: p.spec.move_time(),
+            residual_time: p.residual_time,
+            residual_step: p.residual_step,
+            ..Default::default()
+        };
+        match p.spec {
+            ProfileSpec::Trapezoidal {
+                accel_time,
+                decel_time,
+                ..
+            } => {
+                t.accel_time = accel_time;
+                t.decel_time = decel_time;
+            }
+            ProfileSpec::SCurve {
+                accel_time,
+                decel_time,
+                jerk_time,
+                ..
+            } => {
+                t.accel_time = accel_time;
+                t.decel_time = decel_time;
+                t.jerk_time = jerk_time;
+            }
+            ProfileSpec::Cycloidal { .. } => {}
+            ProfileSpec::Shaped {
+                accel_time,
+                decel_time,
+                jerk_time,
+                base,
+                shaper,
+                shaper_frequency,
+                shaper_damping,
+                ..
+            } => {
+                t.accel_time = accel_time;
+                t.decel_time = decel_time;
+                t.jerk_time = jerk_time;
+                t.base = base.map(|b| b.name().into());
+                t.shaper = shaper.map(|s| s.name().into());
+                t.shaper_frequency = shaper_frequency;
+                t.shaper_damping = shaper_damping;
+            }
+            ProfileSpec::Table {
+                times,
+                positions,
+                file,
+                ..
+            } => {
+                t.times = times;
+                t.positions = positions;
+                t.file = file;
+            }
+        }
+        t
+    }
+}
+
+impl TryFrom<ProfileTable> for crate::scenario::ProfileSection {
+    type Error = InputError;
+
+    fn try_from(t: ProfileTable) -> Result<Self, InputError> {
+        let kind = ProfileKind::parse(&t.kind).ok_or_else(|| {
+            InputError::new(
+                "profile.kind",
+                format!(
+                    "must be \"trapezoidal\", \"s-curve\", \"cycloidal\", \"shaped\" or \"table\" (got \"{}\")",
+                    t.kind
+                ),
+            )
+        })?;
+        t.refuse_unused(kind)?;
+        let spec = match kind {
+            ProfileKind::Trapezoidal => ProfileSpec::Trapezoidal {
+                move_time: t.move_time,
+                accel_time: t.accel_time,
+                decel_time: t.decel_time,
+            },
+            ProfileKind::SCurve => ProfileSpec::SCurve {
+                move_time: t.move_time,
+                accel_time: t.accel_time,
+                decel_time: t.decel_time,
+                jerk_time: t.jerk_time,
+            },
+            ProfileKind::Cycloidal => ProfileSpec::Cycloidal {
+                move_time: t.move_time,
+            },
+            ProfileKind::Shaped => ProfileSpec::Shaped {
+                move_time: t.move_time,
+                accel_time: t.accel_time,
+                decel_time: t.decel_time,
+                jerk_time: t.jerk_time,
+                base: parse_named(
+                    "profile.base",
+                    t.base.as_deref(),
+                    BaseKind::parse,
+                    "\"trapezoidal\" or \"s-curve\"",
+                )?,
+                shaper: parse_named(
+                    "profile.shaper",
+                    t.shaper.as_deref(),
+                    ShaperKind::parse,
+                    "\"zv\", \"zvd\" or \"ei\"",
+                )?,
+                shaper_frequency: t.shaper_frequency,
+                shaper_damping: t.shaper_damping,
+            },
+            ProfileKind::Table => ProfileSpec::Table {
+                move_time: t.move_time,
+                times: t.times,
+                positions: t.positions,
+                file: t.file,
+            },
+        };
+        Ok(Self {
+            spec,
+            residual_time: t.residual_time,
+            residual_step: t.residual_step,
+        })
+    }
+}
+
+/// A named choice from its spelling; `allowed` lists the spellings for the message.
+fn parse_named<T>(
+    field: &str,
+    given: Option<&str>,
+    parse: impl Fn(&str) -> Option<T>,
+    allowed: &str,
+) -> Result<Option<T>, InputError> {
+    given
+        .map(|s| {
+            parse(s)
+                .ok_or_else(|| InputError::new(field, format!("must be {allowed} (got \"{s}\")")))
+        })
+        .transpose()
+}
+
+impl ProfileTable {
+    /// Refuses the keys that `kind` does not use, naming the key and the kind.
+    fn refuse_unused(&self, kind: ProfileKind) -> Result<(), InputError> {
+        use ProfileKind as K;
+        let keys = [
+            (
+                "accel_time",
+                self.accel_time.is_some(),
+                &[K::Trapezoidal, K::SCurve, K::Shaped][..],
+            ),
+            (
+                "decel_time",
+                self.decel_time.is_some(),
+                &[K::Trapezoidal, K::SCurve, K::Shaped],
+            ),
+            (
+                "jerk_time",
+                self.jerk_time.is_some(),
+                &[K::SCurve, K::Shaped],
+            ),
+            ("base", self.base.is_some(), &[K::Shaped]),
+            ("shaper", self.shaper.is_some(), &[K::Shaped]),
+            (
+                "shaper_frequency",
+                self.shaper_frequency.is_some(),
+                &[K::Shaped],
+            ),
+            (
+                "shaper_damping",
+                self.shaper_damping.is_some(),
+                &[K::Shaped],
+            ),
+            ("times", self.times.is_some(), &[K::Table]),
+            ("positions", self.positions.is_some(), &[K::Table]),
+            ("file", self.file.is_some(), &[K::Table]),
+        ];
+        match keys
+            .iter()
+            .find(|(_, present, users)| *present && !users.contains(&kind))
+        {
+            Some((key, _, _)) => Err(not_allowed(
+                &format!("profile.{key}"),
+                &format!("by kind = \"{}\"", kind.name()),
+            )),
+            None => Ok(()),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenario::Scenario;
+
+    const BEAM: &str = "[beam]\nlength = 10.0\nelements = 20\nyoungs_modulus = 206.8e9\n\
+        density = 7820.0\narea = 9.0024e-4\nsecond_moment = 1.04e-6\n\
+        [load]\nmass = 70.0\nstart = 0.0\nstop = 5.0\n";
+
+    /// The scenario with `profile` as its `[profile]` body.
+    fn read(profile: &str) -> Result<Scenario, String> {
+        toml::from_str(&format!("{BEAM}[profile]\n{profile}\n"))
+            .map_err(|e| e.message().to_string())
+    }
+
+    /// The field of the validation error of `profile`.
+    fn invalid(profile: &str) -> String {
+        read(profile).unwrap().validate().unwrap_err().field
+    }
+
+    const TRAP: &str = "move_time = 3.0\naccel_time = 0.3\ndecel_time = 0.3\nresidual_time = 1.0";
+
+    #[test]
+    fn each_kind_reads_its_keys_and_writes_them_back_unchanged() {
+        for body in [
+            format!("kind = \"trapezoidal\"\n{TRAP}"),
+            format!("kind = \"s-curve\"\n{TRAP}\njerk_time = 0.1"),
+            "kind = \"cycloidal\"\nmove_time = 3.0\nresidual_step = 0.01".into(),
+            format!(
+                "kind = \"shaped\"\n{TRAP}\nbase = \"s-curve\"\njerk_time = 0.1\nshaper = \"ei\"\n\
+                 shaper_frequency = 1.58\nshaper_damping = 0.01"
+            ),
+            "kind = \"table\"\ntimes = [0.0, 1.0, 2.0, 3.0]\npositions = [0.0, 1.0, 4.0, 5.0]"
+                .into(),
+            "kind = \"table\"\nfile = \"log.csv\"".into(),
+        ] {
+            let s = read(&body).unwrap_or_else(|e| panic!("{body}: {e}"));
+            let text = toml::to_string(&s).unwrap();
+            let again: Scenario = toml::from_str(&text).unwrap();
+            assert_eq!(again, s, "{text}");
+        }
+        let s = read(&format!("kind = \"s-curve\"\n{TRAP}\njerk_time = 0.1")).unwrap();
+        assert_eq!(
+            s.profile.spec,
+            ProfileSpec::SCurve {
+                move_time: Some(3.0),
+                accel_time: Some(0.3),
+                decel_time: Some(0.3),
+                jerk_time: Some(0.1),
+            }
+        );
+        assert_eq!(s.profile.residual_time, Some(1.0));
+        // Written in the order of the keys of the old flat section.
+        let text = toml::to_string(&s.profile).unwrap();
+        assert_eq!(
+            text,
+            "kind = \"s-curve\"\nmove_time = 3.0\naccel_time = 0.3\ndecel_time = 0.3\n\
+             jerk_time = 0.1\nresidual_time = 1.0\n"
+        );
+    }
+
+    #[test]
+    fn keys_another_kind_uses_are_refused_naming_the_key_and_the_kind() {
+        for (body, key, kind) in [
+            (
+                format!("kind = \"trapezoidal\"\n{TRAP}\njerk_time = 0.1"),
+                "jerk_time",
+                "trapezoidal",
+            ),
+            (
+                format!("kind = \"trapezoidal\"\n{TRAP}\nshaper = \"zv\""),
+                "shaper",
+                "trapezoidal",
+            ),
+            (
+                format!("kind = \"s-curve\"\n{TRAP}\nbase = \"s-curve\""),
+                "base",
+                "s-curve",
+            ),
+            (
+                format!("kind = \"cycloidal\"\n{TRAP}"),
+                "accel_time",
+                "cycloidal",
+            ),
+            (
+                format!("kind = \"shaped\"\n{TRAP}\ntimes = [0.0]"),
+                "times",
+                "shaped",
+            ),
+            (
+                "kind = \"table\"\njerk_time = 0.1".into(),
+                "jerk_time",
+                "table",
+            ),
+        ] {
+            let e = read(&body).unwrap_err();
+            assert!(
+                e.contains(&format!("profile.{key}")) && e.contains(&format!("kind = \"{kind}\"")),
+                "{body}: {e}"
+            );
+        }
+        let e = read("kind = \"trapezoid\"\nmove_time = 3.0").unwrap_err();
+        assert!(
+            e.starts_with("profile.kind: must be \"trapezoidal\""),
+            "{e}"
+        );
+        let e = read("kind = \"shaped\"\nmove_time = 3.0\nshaper = \"zvdd\"").unwrap_err();
+        assert!(
+            e.starts_with("profile.shaper: must be \"zv\", \"zvd\" or \"ei\""),
+            "{e}"
+        );
+        let e = read("kind = \"shaped\"\nmove_time = 3.0\nbase = \"cycloidal\"").unwrap_err();
+        assert!(e.starts_with("profile.base:"), "{e}");
+        // A key no kind knows is an unknown field, named by serde.
+        let e = read("kind = \"trapezoidal\"\nmove_time = 3.0\nmovetime = 3.0").unwrap_err();
+        assert!(e.contains("unknown field `movetime`"), "{e}");
+    }
+
+    #[test]
+    fn profile_kinds_check_their_values() {
+        let sc = |extra: &str| format!("kind = \"s-curve\"\n{TRAP}\n{extra}");
+        assert!(read(&sc("jerk_time = 0.1")).unwrap().validate().is_ok());
+        assert_eq!(invalid(&sc("")), "profile.jerk_time");
+        assert_eq!(invalid(&sc("jerk_time = 0.2")), "profile.jerk_time");
+        assert_eq!(
+            invalid("kind = \"cycloidal\"\nresidual_time = 1.0"),
+            "profile.move_time"
+        );
+        assert!(
+            read("kind = \"cycloidal\"\nmove_time = 3.0")
+                .unwrap()
+                .validate()
+                .is_ok()
+        );
+        let shaped =
+            format!("kind = \"shaped\"\n{TRAP}\nshaper_frequency = 1.58\nshaper_damping = 0.0");
+        let m = read(&format!("{shaped}\nshaper = \"zvd\""))
+            .unwrap()
+            .validate()
+            .unwrap();
+        assert!((m.motion.at(3.0).position - 5.0).abs() < 1e-12);
+        assert_eq!(invalid(&shaped), "profile.shaper");
+        let too_long = format!(
+            "kind = \"shaped\"\n{TRAP}\nshaper = \"zvd\"\nshaper_frequency = 0.1\nshaper_damping = 0.0"
+        );
+        assert_eq!(invalid(&too_long), "profile.move_time");
+        assert_eq!(
+            invalid(&format!("{shaped}\nshaper = \"zv\"\njerk_time = 0.05")),
+            "profile.jerk_time"
+        );
+        let table = |t: &str, x: &str| format!("kind = \"table\"\ntimes = {t}\npositions = {x}");
+        let m = read(&table("[0.0, 1.0, 2.0, 3.0]", "[0.0, 1.0, 4.0, 5.0]"))
+            .unwrap()
+            .validate()
+            .unwrap();
+        assert_eq!(m.move_time(), 3.0);
+        assert_eq!(
+            invalid(&table("[0.0, 1.0, 2.0, 3.0]", "[0.0, 1.0, 4.0, 6.0]")),
+            "load.stop"
+        );
+        assert_eq!(
+            invalid(&table("[0.0, 1.0, 1.0, 3.0]", "[0.0, 1.0, 4.0, 5.0]")),
+            "profile.times"
+        );
+        assert_eq!(
+            invalid(&table("[0.0, 1.0, 2.0, 3.0]", "[0.0, 2.0, 1.0, 5.0]")),
+            "profile.positions"
+        );
+    }
+
+    #[test]
+    fn a_shaper_without_its_design_point_takes_mode_1_at_the_stop() {
+        let body = format!("kind = \"shaped\"\n{TRAP}\nshaper = \"zv\"");
+        let spec = read(&body).unwrap().profile.spec;
+        assert!(spec.needs_design_point());
+        // Without the modal step the motion cannot be built, and says which key is missing.
+        let e = spec.motion(0.0, 5.0, None).unwrap_err();
+        assert_eq!(e.field, "profile.shaper_frequency");
+        // With it: a ZV shaper at f lasts half a period.
+        let at = DesignPoint {
+            frequency_hz: 1.25,
+            damping_ratio: 0.0,
+        };
+        let m = spec.motion(0.0, 5.0, Some(at)).unwrap();
+        let given = ProfileSpec::Shaped {
+            move_time: Some(3.0),
+            accel_time: Some(0.3),
+            decel_time: Some(0.3),
+            jerk_time: None,
+            base: None,
+            shaper: Some(ShaperKind::Zv),
+            shaper_frequency: Some(1.25),
+            shaper_damping: Some(0.0),
+        };
+        assert!(!given.needs_design_point());
+        let g = given.motion(0.0, 5.0, None).unwrap();
+        for k in 0..=30 {
+            let t = 0.1 * k as f64;
+            assert_eq!(m.at(t), g.at(t), "t = {t}");
+        }
+        // Validation runs the modal step itself.
+        assert!(read(&body).unwrap().validate().is_ok());
+    }
+}
