@@ -23,7 +23,7 @@
 //! matrix is a constant band part (factorized once per distinct Δt, see
 //! [`crate::banded::TwistedFactor`]) plus one element block: a step costs O(n_fe).
 
-use crate::assembly::{BeamMatrices, BlockTerms, Coupling, Placement, Subsystem, max_diagonal};
+use crate::assembly::{BeamMatrices, BlockTerms, Coupling, Subsystem, max_diagonal};
 use crate::banded::{BandMatrix, TwistedFactor};
 use crate::error::Result;
 use crate::model::{Initial, Model, Scheme};
@@ -356,10 +356,7 @@ pub fn run_on(
     grid: &TimeGrid,
     observer: &mut dyn Observer,
 ) -> Result<RunInfo> {
-    let placement = match model.scheme {
-        Scheme::Nodal { .. } => Placement::Nodal,
-        Scheme::Continuous { .. } => Placement::Continuous,
-    };
+    let placement = model.scheme.placement();
     let load = &model.load;
     let coupling = |t: f64| {
         let kin = model.motion.at(t);

@@ -129,6 +129,17 @@ pub enum Scheme {
     },
 }
 
+impl Scheme {
+    /// Where the scheme places the mass on the mesh: the nodal scheme lumps it on the nearest
+    /// node, the continuous one couples it by the shape functions at its exact position.
+    pub fn placement(&self) -> crate::assembly::Placement {
+        match self {
+            Scheme::Nodal { .. } => crate::assembly::Placement::Nodal,
+            Scheme::Continuous { .. } => crate::assembly::Placement::Continuous,
+        }
+    }
+}
+
 /// Where the continuous scheme's step came from.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum TimeStepBasis {
