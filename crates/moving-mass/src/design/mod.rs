@@ -6,10 +6,14 @@
 //!
 //! # Searches
 //!
-//! Every candidate is a complete [`Scenario`]: the user's scenario with its `[profile]`
-//! replaced (`residual_time` and `residual_step` kept), validated and run by
+//! Every candidate is a [`Design`] (the free parameters of one kind), turned into a typed
+//! [`ProfileSpec`] ([`Design::spec`]) that replaces the user's `profile.spec`
+//! (`residual_time` and `residual_step` kept); that scenario is validated and run by
 //! [`crate::analysis::summarize`]. So the numbers of a row are exactly those of simulating
 //! [`Row::scenario`].
+//!
+//! The stages of [`tune`], one module each: the searches ([`search`]: grid, Brent, move-time
+//! scan), the robustness band ([`robustness`]) and the recommendation ([`recommend`]).
 //!
 //! - trapezoidal: x = t_a = t_d ∈ [0, t_m/2];
 //! - s-curve: x = t_a = t_d ∈ (0, t_m/2] and r = t_j/t_a ∈ (0, 1/2] (2-D);
@@ -48,18 +52,19 @@
 //! the factors 1 ± [`Options::stop_shift`] (nominal payload; clamped to the beam; in the nodal
 //! scheme snapped to the nearest node). Each perturbed case is compared against the unshaped
 //! move of the same perturbed case; the robustness band is the smallest reduction over all
-//! cases, the nominal one included.
+//! cases, the nominal one included. See [`robustness`].
 //!
 //! # Recommendation
 //!
 //! See [`RECOMMENDATION_RULE`]: among the searched kinds, the lowest residual rms (or, with a
 //! residual bound, the shortest feasible move time) wins, unless another kind is within
 //! [`Options::closeness`] (rms, default 1.25×) or [`Options::move_time_closeness`] (move time,
-//! default 1.05×) of it and has a larger robustness band.
+//! default 1.05×) of it and has a larger robustness band. A row with a non-finite number is
+//! never recommended. See [`recommend`].
 
-mod recommend;
-mod robustness;
-mod search;
+pub mod recommend;
+pub mod robustness;
+pub mod search;
 
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -821,5 +826,23 @@ mod tests {
         assert_eq!(f.len(), 5);
         assert!((f[0] - 0.8).abs() < 1e-15 && (f[2] - 1.0).abs() < 1e-15);
         assert!((f[4] - 1.2).abs() < 1e-15);
+    }
+
+    #[test]
+    fn options_read_from_json_with_defaults_for_missing_keys() {
+        let o = Options::default();
+        let text = serde_json::to_string(&o).unwrap();
+        let back: Options = serde_json::from_str(&text).unwrap();
+        assert_eq!(back, o);
+        let o: Options =
+            serde_json::from_str(r#"{"kinds": ["s-curve", "shaped"], "max_residual": 1e-5}"#)
+                .unwrap();
+        assert_eq!(o.kinds, [ProfileKind::SCurve, ProfileKind::Shaped]);
+        assert_eq!(o.max_residual, Some(1e-5));
+        assert_eq!(o.payload_range, (0.8, 1.2));
+        assert!(serde_json::from_str::<Options>(r#"{"kind": ["s-curve"]}"#).is_err());
+        // A kind that cannot be searched is refused by the check, naming the option.
+        let o: Options = serde_json::from_str(r#"{"kinds": ["table"]}"#).unwrap();
+        assert_eq!(o.check().unwrap_err().field, "kinds");
     }
 }

@@ -44,3 +44,65 @@ pub(super) fn recommend(rows: &[Row], opts: &Options) -> Option<usize> {
             }
         })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::analysis::{Levels, RegionLevels};
+    use crate::design::{Design, Perturbation, Robustness};
+    use crate::profile::ProfileKind;
+
+    /// A searched row with Region-2 rms `rms` (m) and band `worst`.
+    fn row(rms: f64, worst: f64) -> Row {
+        let region = RegionLevels {
+            dynamic_deflection_m: Some(rms),
+            acceleration_m_s2: Some(0.01),
+        };
+        Row {
+            label: "trapezoidal".into(),
+            role: Role::Searched(ProfileKind::Trapezoidal),
+            design: Design::Cycloidal,
+            move_time_s: 3.0,
+            peak_velocity_m_s: 1.0,
+            peak_acceleration_m_s2: Some(1.0),
+            rms: Levels {
+                motion: region,
+                residual: region,
+            },
+            reduction: 0.5,
+            robustness: Robustness {
+                worst_reduction: worst,
+                worst_case: Perturbation {
+                    payload_factor: 1.0,
+                    stop_m: 5.0,
+                },
+                cases: Vec::new(),
+            },
+            feasible: true,
+            evaluations: 1,
+            scenario: Default::default(),
+        }
+    }
+
+    #[test]
+    fn the_most_robust_of_the_close_rows_wins() {
+        let o = Options::default();
+        // 1.2e-4 is within 1.25 × 1e-4 and more robust; 2e-4 is not close.
+        let rows = [row(1e-4, 0.5), row(1.2e-4, 0.9), row(2e-4, 0.99)];
+        assert_eq!(recommend(&rows, &o), Some(1));
+    }
+
+    #[test]
+    fn a_row_with_a_non_finite_number_is_never_recommended() {
+        let o = Options::default();
+        let mut nan_band = row(1e-5, 0.99);
+        nan_band.robustness.worst_reduction = f64::NAN;
+        let mut inf_peak = row(1e-5, 0.99);
+        inf_peak.peak_velocity_m_s = f64::INFINITY;
+        let mut nan_rms = row(f64::NAN, 0.99);
+        nan_rms.rms.motion.acceleration_m_s2 = Some(f64::NAN);
+        let rows = [nan_band, inf_peak, nan_rms, row(1e-4, 0.5)];
+        assert_eq!(recommend(&rows, &o), Some(3));
+        assert_eq!(recommend(&rows[..3], &o), None);
+    }
+}
