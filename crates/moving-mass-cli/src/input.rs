@@ -190,6 +190,14 @@ pub fn toml_error(name: &str, text: &str, e: &toml::de::Error) -> CliError {
             section = l.trim_matches(|c| c == '[' || c == ']').trim().to_string();
         }
     }
+    // A message that already names its key path (`profile.jerk_time: ...`, from the library's
+    // checks while reading a section) is kept as it is.
+    let named = msg
+        .split_once(": ")
+        .is_some_and(|(k, _)| k.contains('.') && !k.contains(char::is_whitespace));
+    if named {
+        return CliError::Input(format!("{name}:{line_no}: {msg}"));
+    }
     let line = text.lines().nth(line_no - 1).unwrap_or("");
     let key = if let Some(k) = msg
         .strip_prefix("unknown field `")

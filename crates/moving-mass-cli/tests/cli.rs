@@ -65,6 +65,36 @@ fn bad_scenarios_get_one_line_naming_the_field_and_exit_2() {
 }
 
 #[test]
+fn profile_keys_are_read_by_kind_and_refused_where_the_kind_does_not_use_them() {
+    let kind = "kind = \"trapezoidal\"";
+    let cases = [
+        (
+            format!("{kind}\njerk_time = 0.1"),
+            "profile.jerk_time: is not used by kind = \"trapezoidal\"; remove it",
+        ),
+        (
+            format!("{kind}\nshaper = \"zv\""),
+            "profile.shaper: is not used by kind = \"trapezoidal\"",
+        ),
+        (
+            "kind = \"trapezoid\"".to_string(),
+            "profile.kind: must be \"trapezoidal\", \"s-curve\", \"cycloidal\", \"shaped\" or \"table\" (got \"trapezoid\")",
+        ),
+        (
+            "kind = \"shaped\"\nshaper = \"zx\"".to_string(),
+            "profile.shaper: must be \"zv\", \"zvd\" or \"ei\" (got \"zx\")",
+        ),
+    ];
+    for (to, message) in cases {
+        let (code, err, wrote) = run_edited(kind, &to);
+        assert_eq!(code, 2, "{to}: {err}");
+        assert_eq!(err.trim_end().lines().count(), 1, "{to}: {err}");
+        assert!(err.contains(&format!(":19: {message}")), "{to}: {err}");
+        assert!(!wrote, "{to}: output written");
+    }
+}
+
+#[test]
 fn unknown_example_and_missing_file_are_input_errors() {
     let out = cmd()
         .args(["simulate", "--example", "nope"])
