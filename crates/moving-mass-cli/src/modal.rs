@@ -51,11 +51,11 @@ pub struct ModalArgs<'a> {
 pub fn run(a: &ModalArgs) -> Result<(), CliError> {
     let source = a.scenario.source()?;
     let (_, model) = input::load(&source)?;
-    let (start, stop, length) = (model.load.start, model.load.stop, model.beam.length);
+    let (start, stop, length) = (model.load().start, model.load().stop, model.beam().length);
     if a.modes == 0 {
         return Err(CliError::Input(format!(
             "--modes: must be a whole number in [1, {}] (got 0)",
-            3 * model.beam.elements
+            3 * model.beam().elements
         )));
     }
     let positions: Vec<f64> = match (a.at, a.positions) {
@@ -93,6 +93,9 @@ pub fn run(a: &ModalArgs) -> Result<(), CliError> {
         other => other.into(),
     })?;
     let (stop_pos, stop_modes) = results.last().expect("the stop was added");
+    for w in model.warnings() {
+        eprintln!("warning: {w}");
+    }
     let report = ModalReport {
         stop: row(*stop_pos, stop_modes),
         positions: results[..positions.len()]
@@ -131,7 +134,8 @@ pub fn run(a: &ModalArgs) -> Result<(), CliError> {
     }
     println!(
         "{}: natural frequencies (Hz) with the mass m = {} kg at rest",
-        source.name, model.load.mass
+        source.name,
+        model.load().mass
     );
     print!("{:>12}", "position_m");
     for k in 1..=a.modes {

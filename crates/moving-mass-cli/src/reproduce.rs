@@ -316,8 +316,8 @@ pub fn run(out: &Path, quiet: bool) -> Result<(), CliError> {
     simulate::response_plot("Fig. 5, Example-1", &sim, &out.join("fig5-example1"))?;
     files.push(out.join("fig5-example1.svg"));
     files.push(out.join("fig5-example1.png"));
-    let b = model.beam;
-    let q = b.rho_a() * model.load.gravity;
+    let b = model.beam();
+    let q = b.rho_a() * model.load().gravity;
     let exact_static = -5.0 * q * b.length.powi(4) / (384.0 * b.ei());
     let s = &sim.summary;
     let _ = writeln!(
@@ -345,7 +345,7 @@ pub fn run(out: &Path, quiet: bool) -> Result<(), CliError> {
     let xs: Vec<f64> = (0..=100).map(|i| i as f64 / 10.0).collect();
     let exact: Vec<f64> = xs
         .iter()
-        .map(|&x| exact_f1(&b, model.load.mass, x))
+        .map(|&x| exact_f1(b, model.load().mass, x))
         .collect();
     let fe: Vec<Option<f64>> = match modal::frequency_sweep(&model, &xs, 1) {
         Ok(v) => v
@@ -610,7 +610,7 @@ pub fn run(out: &Path, quiet: bool) -> Result<(), CliError> {
     let mut f1m = Vec::new();
     for (k, &l) in lengths.iter().enumerate() {
         let model = f12.plan.point_model(k * n0).map_err(CliError::Input)?;
-        let exact = exact_f1(&model.beam, model.load.mass, 0.5 * l);
+        let exact = exact_f1(model.beam(), model.load().mass, 0.5 * l);
         let fe = sweep::frequency_at(&model, 0.5 * l).ok().flatten();
         f1m.push((l, exact, fe));
     }

@@ -13,6 +13,9 @@ pub fn run(args: &ScenarioArgs, out: Option<&Path>, json: bool) -> Result<(), Cl
     let source = args.source()?;
     let (_, model) = input::load(&source)?;
     let sim = analysis::simulate(&model)?;
+    for w in &sim.summary.warnings {
+        eprintln!("warning: {w}");
+    }
     if let Some(dir) = out {
         output::ensure_dir(dir)?;
         write_atomic(&dir.join("timeseries.csv"), &output::timeseries_csv(&sim)?)?;

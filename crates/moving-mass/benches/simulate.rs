@@ -32,11 +32,13 @@ fn median(mut v: Vec<Duration>) -> Duration {
 fn bench(label: &str, name: &str, elements: u64) {
     let mut s = scenario(name);
     s.beam.elements = elements.min(moving_mass::model::MAX_ELEMENTS as u64);
-    let mut model = s.validate().expect("valid scenario");
+    let model = s.validate().expect("valid scenario");
     // Past MAX_ELEMENTS the scenario is refused (double precision no longer holds the static
-    // solution: K's condition number grows as n_fe⁴); the model is then enlarged by hand, for
-    // the cost per step only.
-    model.beam.elements = elements as usize;
+    // solution: K's condition number grows as n_fe⁴); the model is then enlarged by hand
+    // (through the unchecked escape hatch), for the cost per step only.
+    let mut parts = model.into_parts();
+    parts.beam.elements = elements as usize;
+    let model = moving_mass::model::Model::from_parts_unchecked(parts);
     // Past the cap the modal analysis of the summary refuses the mesh: time the stepping alone.
     let oversize = elements as usize > moving_mass::model::MAX_ELEMENTS;
     let run = |m: &moving_mass::model::Model| -> usize {

@@ -27,14 +27,58 @@ pub enum Error {
     /// The input is invalid (exit code 2 in the CLI).
     #[error(transparent)]
     Input(#[from] InputError),
-    /// A linear solve failed (a singular or non-finite system).
-    #[error("numerical failure: {0}")]
-    Numerical(String),
+    /// A computation broke down or produced a non-finite value (exit code 1 in the CLI): a
+    /// singular linear system, a failed eigensolve, or NaN/∞ in a result. A result is never
+    /// returned with a non-finite value in it.
+    #[error("numerical failure: {message}")]
+    Numerical {
+        /// What failed and, in brackets, its likely cause, on one line.
+        message: String,
+        /// The row of the band solver where elimination broke down, if that is what failed.
+        row: Option<usize>,
+        /// The index of the time step (of the time grid) at which it failed, during a run.
+        step: Option<usize>,
+    },
 }
+
+impl Error {
+    /// A numerical failure: `what` failed, `likely_cause` says why in the user's terms.
+    pub fn numerical(what: impl std::fmt::Display, likely_cause: &str) -> Self {
+        Error::Numerical {
+            message: format!("{what} (likely cause: {likely_cause})"),
+            row: None,
+            step: None,
+        }
+    }
+
+    /// The same error, marked with the time step at which it happened (numerical failures only).
+    pub fn at_step(self, index: usize) -> Self {
+        match self {
+            Error::Numerical { message, row, .. } => Error::Numerical {
+                message,
+                row,
+                step: Some(index),
+            },
+            other => other,
+        }
+    }
+}
+
+/// The likely cause of a band solver breakdown, in the user's terms.
+const SINGULAR_CAUSE: &str = "a singular or ill-conditioned system: inputs at the extremes of \
+their ranges (stiffness, mass, length, time step) make pivots vanish or overflow in double precision";
 
 impl From<crate::banded::BandError> for Error {
     fn from(e: crate::banded::BandError) -> Self {
-        Error::Numerical(e.to_string())
+        let row = match e {
+            crate::banded::BandError::Singular { row } => Some(row),
+            _ => None,
+        };
+        Error::Numerical {
+            message: format!("{e} (likely cause: {SINGULAR_CAUSE})"),
+            row,
+            step: None,
+        }
     }
 }
 

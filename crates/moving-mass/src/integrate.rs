@@ -25,8 +25,8 @@
 
 use crate::assembly::{BeamMatrices, BlockTerms, Coupling, Placement, Subsystem, max_diagonal};
 use crate::banded::{BandMatrix, TwistedFactor};
-use crate::error::Result;
-use crate::model::{Initial, Model, Scheme};
+use crate::error::{Error, InputError, Result};
+use crate::model::{Initial, MAX_STEPS, Model, Scheme};
 use crate::profile::Kinematics;
 
 /// Newmark constants for one step length.
@@ -70,34 +70,70 @@ impl TimeGrid {
     /// from the start to the stop (the paper's variable Δt_i), then steps of Δt_r up to
     /// t_m + t_r. Continuous: t_m/Δt equal steps, then the same Δt up to t_m + t_r (the last
     /// instant is the first grid point at or after t_m + t_r − Δt/2).
-    pub fn of(model: &Model) -> Self {
+    ///
+    /// Every count is checked in floating point before it is cast, so a grid of more than
+    /// [`MAX_STEPS`] steps is an [`Error::Input`] (validation refuses such models first).
+    pub fn of(model: &Model) -> Result<Self> {
         let tm = model.move_time();
-        let mut times = Vec::new();
-        let residual_step = match model.scheme {
+        let (region1, residual_step) = match model.scheme() {
             Scheme::Nodal { residual_step } => {
-                let h = model.beam.element_length();
-                let nodes = ((model.load.stop - model.load.start).abs() / h).round() as usize;
-                times.extend(
-                    (0..nodes).map(|k| model.motion.time_at_fraction(k as f64 / nodes as f64)),
-                );
-                residual_step
+                let h = model.beam().element_length();
+                let travelled = (model.load().stop - model.load().start).abs() / h;
+                (
+                    step_count(travelled.round(), "profile.residual_step")?,
+                    residual_step,
+                )
             }
-            Scheme::Continuous { time_step, .. } => {
-                let n = (tm / time_step).round() as usize;
-                times.extend((0..n).map(|k| k as f64 * time_step));
-                time_step
-            }
+            Scheme::Continuous { time_step, .. } => (
+                step_count((tm / time_step).round(), "solver.time_step")?,
+                time_step,
+            ),
         };
+        let residual_field = match model.scheme() {
+            Scheme::Nodal { .. } => "profile.residual_step",
+            Scheme::Continuous { .. } => "solver.time_step",
+        };
+        let nr = step_count(
+            (model.residual_time() / residual_step).round(),
+            residual_field,
+        )?;
+        if region1 + nr > MAX_STEPS {
+            return Err(too_many_steps(residual_field).into());
+        }
+        let mut times = Vec::with_capacity(region1 + nr + 1);
+        match model.scheme() {
+            Scheme::Nodal { .. } => times.extend(
+                (0..region1).map(|k| model.motion().time_at_fraction(k as f64 / region1 as f64)),
+            ),
+            Scheme::Continuous { time_step, .. } => {
+                times.extend((0..region1).map(|k| k as f64 * time_step))
+            }
+        }
         let stop_index = times.len();
-        let nr = (model.residual_time / residual_step).round() as usize;
         times.extend((0..=nr).map(|k| tm + k as f64 * residual_step));
-        Self { times, stop_index }
+        Ok(Self { times, stop_index })
     }
 
     /// Number of steps (instants minus one).
     pub fn steps(&self) -> usize {
         self.times.len() - 1
     }
+}
+
+/// A number of steps computed in floating point, as a `usize` if it is in [0, [`MAX_STEPS`]].
+fn step_count(n: f64, field: &str) -> Result<usize> {
+    if n >= 0.0 && n <= MAX_STEPS as f64 {
+        Ok(n as usize)
+    } else {
+        Err(too_many_steps(field).into())
+    }
+}
+
+fn too_many_steps(field: &str) -> InputError {
+    InputError::new(
+        field,
+        format!("gives more than {MAX_STEPS} steps (or a count that is not a number)"),
+    )
 }
 
 /// What an observer receives at every instant of the grid, t_0 included.
@@ -124,6 +160,43 @@ impl Sample {
     pub fn dynamic_deflection(&self) -> f64 {
         self.deflection - self.static_deflection
     }
+
+    /// The name of the first non-finite value in the sample (its `timeseries.csv` column),
+    /// if any.
+    pub fn first_non_finite(&self) -> Option<&'static str> {
+        let k = &self.kinematics;
+        [
+            ("time_s", self.time),
+            ("mass_position_m", k.position),
+            ("mass_velocity_m_s", k.velocity),
+            ("mass_acceleration_m_s2", k.acceleration),
+            ("deflection_m", self.deflection),
+            ("static_deflection_m", self.static_deflection),
+            ("dynamic_deflection_m", self.dynamic_deflection()),
+            ("acceleration_m_s2", self.acceleration),
+            ("velocity at the sensor", self.velocity),
+        ]
+        .into_iter()
+        .find(|(_, v)| !v.is_finite())
+        .map(|(name, _)| name)
+    }
+}
+
+/// The likely cause of a non-finite response, in the user's terms.
+const NON_FINITE_CAUSE: &str = "inputs at the extremes of their ranges, e.g. a huge load, gravity \
+or span on a very flexible section, or profile corners far shorter than the time step, so that \
+the response overflows double precision";
+
+/// The error for a sample holding a non-finite value.
+fn non_finite_sample(sample: &Sample, column: &str) -> Error {
+    Error::numerical(
+        format_args!(
+            "{column} is not finite at t = {} s (step {})",
+            sample.time, sample.index
+        ),
+        NON_FINITE_CAUSE,
+    )
+    .at_step(sample.index)
 }
 
 /// Receives the samples of a run as they come.
@@ -343,9 +416,12 @@ pub struct RunInfo {
 }
 
 /// Simulates a model, handing each instant's response at the sensor to `observer`.
+///
+/// Stops with an [`Error::Numerical`] at the first sample holding a non-finite value (that
+/// sample is not handed on), or when a band solve breaks down (marked with the step).
 pub fn run(model: &Model, observer: &mut dyn Observer) -> Result<RunInfo> {
-    let grid = TimeGrid::of(model);
-    let matrices = BeamMatrices::assemble(&model.beam, model.load.gravity);
+    let grid = TimeGrid::of(model)?;
+    let matrices = BeamMatrices::assemble(&model.beam(), model.load().gravity);
     run_on(model, &matrices, &grid, observer)
 }
 
@@ -356,13 +432,13 @@ pub fn run_on(
     grid: &TimeGrid,
     observer: &mut dyn Observer,
 ) -> Result<RunInfo> {
-    let placement = match model.scheme {
+    let placement = match model.scheme() {
         Scheme::Nodal { .. } => Placement::Nodal,
         Scheme::Continuous { .. } => Placement::Continuous,
     };
-    let load = &model.load;
+    let load = &model.load();
     let coupling = |t: f64| {
-        let kin = model.motion.at(t);
+        let kin = model.motion().at(t);
         (
             kin,
             Coupling::at(
@@ -377,7 +453,7 @@ pub fn run_on(
     };
     let k0 = TwistedFactor::new(&matrices.bending.stiffness)?;
     // Static deflection at the sensor by reciprocity: w_s = zᵀ f with K₀ z = g_sensor.
-    let (sp, sn) = matrices.sensor_shape(model.sensor);
+    let (sp, sn) = matrices.sensor_shape(model.sensor());
     let mut z = vec![0.0; matrices.bending.n()];
     z[sp..sp + 4].copy_from_slice(&sn);
     k0.solve_in_place(&mut z);
@@ -399,14 +475,14 @@ pub fn run_on(
 
     let (kin0, c0) = coupling(0.0);
     let (eta, beta) = (
-        model.damping.mass_coefficient,
-        model.damping.stiffness_coefficient,
+        model.damping().mass_coefficient,
+        model.damping().stiffness_coefficient,
     );
     let mut bend = Stepper::new(
         &matrices.bending,
         eta,
         beta,
-        initial_state(&matrices.bending, &c0.bending, model.initial, &k0)?,
+        initial_state(&matrices.bending, &c0.bending, model.initial(), &k0)?,
     );
     // The axial subsystem (u) is not stepped: it is decoupled from the bending one (straight
     // beam, module docs of `assembly`) and no sample reads it, so stepping it only cost time
@@ -418,7 +494,7 @@ pub fn run_on(
                 s: &State,
                 obs: &mut dyn Observer| {
         let (w, v, a) = sensor(s);
-        obs.observe(&Sample {
+        let sample = Sample {
             index,
             time,
             kinematics: kin,
@@ -426,14 +502,21 @@ pub fn run_on(
             static_deflection: static_at(&c.bending),
             velocity: v,
             acceleration: a,
-        });
+        };
+        match sample.first_non_finite() {
+            Some(column) => Err(non_finite_sample(&sample, column)),
+            None => {
+                obs.observe(&sample);
+                Ok(())
+            }
+        }
     };
-    emit(0, 0.0, kin0, &c0, &bend.state, observer);
+    emit(0, 0.0, kin0, &c0, &bend.state, observer)?;
     // Breakpoints of the continuous scheme's motion after t = 0, in time order (module doc);
     // the nodal scheme keeps the paper's plain evaluation at t_{i+1}.
-    let breakpoints: Vec<f64> = match model.scheme {
+    let breakpoints: Vec<f64> = match model.scheme() {
         Scheme::Continuous { .. } => model
-            .motion
+            .motion()
             .shape()
             .breakpoints()
             .into_iter()
@@ -443,7 +526,7 @@ pub fn run_on(
     };
     let mut next_breakpoint = 0;
     let mut dt_prev = f64::NAN;
-    let mut nc = NewmarkCoefficients::new(1.0, model.gamma);
+    let mut nc = NewmarkCoefficients::new(1.0, model.gamma());
     for i in 1..grid.times.len() {
         let t = grid.times[i];
         let mut dt = t - grid.times[i - 1];
@@ -453,7 +536,7 @@ pub fn run_on(
             dt = dt_prev;
         } else {
             dt_prev = dt;
-            nc = NewmarkCoefficients::new(dt, model.gamma);
+            nc = NewmarkCoefficients::new(dt, model.gamma());
         }
         let (kin, c) = coupling(t);
         while next_breakpoint < breakpoints.len() && breakpoints[next_breakpoint] < t - 1e-9 * dt {
@@ -467,20 +550,20 @@ pub fn run_on(
                     placement,
                     load.mass,
                     load.gravity,
-                    left_limit(&model.motion, t),
+                    left_limit(&model.motion(), t),
                 );
                 (left.bending != c.bending).then_some(left)
             }
             _ => None,
         };
         match jump {
-            None => bend.step(dt, &nc, &c.bending)?,
-            Some(left) => {
-                bend.step(dt, &nc, &left.bending)?;
-                bend.restart_acceleration(&c.bending)?;
-            }
+            None => bend.step(dt, &nc, &c.bending),
+            Some(left) => bend
+                .step(dt, &nc, &left.bending)
+                .and_then(|()| bend.restart_acceleration(&c.bending)),
         }
-        emit(i, t, kin, &c, &bend.state, observer);
+        .map_err(|e| e.at_step(i))?;
+        emit(i, t, kin, &c, &bend.state, observer)?;
     }
     Ok(RunInfo {
         steps: grid.steps(),

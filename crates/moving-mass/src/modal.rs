@@ -329,7 +329,12 @@ pub fn first_bending(matrices: &BeamMatrices, coupling: Option<&Coupling>) -> Re
     natural_modes(matrices, coupling, count)?
         .into_iter()
         .find(|m| m.family == Family::Bending)
-        .ok_or_else(|| Error::Numerical("no bending mode among the lowest three".into()))
+        .ok_or_else(|| {
+            Error::numerical(
+                "modal analysis: no bending mode among the lowest three",
+                "an extremely stiff bending system against a soft axial one (a very short, slender beam)",
+            )
+        })
 }
 
 /// [`first_bending`] with the model's mass at rest at `position` (m from A), placed as the
@@ -338,7 +343,7 @@ pub fn first_bending(matrices: &BeamMatrices, coupling: Option<&Coupling>) -> Re
 /// # Errors
 /// As [`modes_at`].
 pub fn first_bending_at(model: &Model, position: f64) -> Result<Mode> {
-    let matrices = BeamMatrices::assemble(&model.beam, model.load.gravity);
+    let matrices = BeamMatrices::assemble(&model.beam(), model.load().gravity);
     let coupling = mass_coupling(model, &matrices, position)?;
     first_bending(&matrices, coupling.as_ref())
 }
@@ -362,8 +367,8 @@ pub fn mass_coupling(
     matrices: &BeamMatrices,
     position: f64,
 ) -> Result<Option<Coupling>, InputError> {
-    check_position("position", position, model.beam.length)?;
-    if model.load.model == LoadModel::Force {
+    check_position("position", position, model.beam().length)?;
+    if model.load().model == LoadModel::Force {
         return Ok(None);
     }
     let kin = Kinematics {
@@ -373,10 +378,10 @@ pub fn mass_coupling(
     };
     Ok(Some(Coupling::at(
         matrices,
-        model.load.model,
-        placement(&model.scheme),
-        model.load.mass,
-        model.load.gravity,
+        model.load().model,
+        placement(&model.scheme()),
+        model.load().mass,
+        model.load().gravity,
         kin,
     )))
 }
@@ -399,7 +404,7 @@ fn check_position(field: &str, x: f64, length: f64) -> Result<(), InputError> {
 /// # Errors
 /// [`Error::Input`] naming `position` (outside [0, L]) or `modes`; see [`ModalSolver::modes`].
 pub fn modes_at(model: &Model, position: f64, count: usize) -> Result<Vec<Mode>> {
-    let matrices = BeamMatrices::assemble(&model.beam, model.load.gravity);
+    let matrices = BeamMatrices::assemble(&model.beam(), model.load().gravity);
     check_count(count, free_dofs(&matrices))?;
     let coupling = mass_coupling(model, &matrices, position)?;
     natural_modes(&matrices, coupling.as_ref(), count)
@@ -417,10 +422,10 @@ pub fn frequency_sweep(
     positions: &[f64],
     count: usize,
 ) -> Result<Vec<(f64, Vec<Mode>)>> {
-    let matrices = BeamMatrices::assemble(&model.beam, model.load.gravity);
+    let matrices = BeamMatrices::assemble(&model.beam(), model.load().gravity);
     check_count(count, free_dofs(&matrices))?;
     for (i, &x) in positions.iter().enumerate() {
-        check_position("position", x, model.beam.length)
+        check_position("position", x, model.beam().length)
             .map_err(|e| InputError::new(e.field, format!("{} (positions[{i}])", e.message)))?;
     }
     let solver = ModalSolver::new(&matrices)?;
@@ -471,10 +476,10 @@ impl Problem<'_> {
     }
 
     fn numerical(&self, what: String) -> Error {
-        Error::Numerical(format!(
-            "modal analysis, {} system: {what}",
-            self.family.name()
-        ))
+        Error::numerical(
+            format_args!("modal analysis, {} system: {what}", self.family.name()),
+            "an ill-conditioned eigenproblem: a mesh too fine for double precision, or inputs at the extremes of their ranges",
+        )
     }
 
     /// A new M-normalized direction in the range of A, M-orthogonal to `q`.

@@ -1,7 +1,13 @@
 //! Validated physical inputs in SI units. A [`Model`] is built only by
-//! [`crate::scenario::Scenario::validate`], so every value in it is already in range.
+//! [`crate::scenario::Scenario::validate`], so every value in it is already in range; its fields
+//! are private and read through getters, so nothing can put it out of range afterwards.
+//! (Benchmarks that need a model validation would refuse use the hidden
+//! [`Model::from_parts_unchecked`].)
 
 use crate::profile::Motion;
+use crate::scenario::validate::ranges::{
+    PLAUSIBLE_DENSITY, PLAUSIBLE_YOUNGS_MODULUS, Range, bound, number,
+};
 
 /// Largest mesh accepted; larger scenarios are refused before anything is allocated.
 ///
@@ -167,9 +173,9 @@ impl Damping {
     }
 }
 
-/// A validated scenario, ready to simulate.
+/// The parts of a [`Model`], as validation assembles them.
 #[derive(Clone, Debug)]
-pub struct Model {
+pub struct ModelParts {
     /// The beam.
     pub beam: Beam,
     /// The moving mass.
@@ -190,9 +196,138 @@ pub struct Model {
     pub sensor: f64,
 }
 
+/// A validated scenario, ready to simulate. Built by [`crate::scenario::Scenario::validate`]
+/// only, so every value is within its documented range (see
+/// [`crate::scenario::validate::ranges`]) and the time grid within [`MAX_STEPS`].
+#[derive(Clone, Debug)]
+pub struct Model {
+    parts: ModelParts,
+}
+
 impl Model {
+    /// A model from parts that validation has checked.
+    pub(crate) fn from_validated(parts: ModelParts) -> Self {
+        Self { parts }
+    }
+
+    /// A model from parts that nobody has checked: for benchmarks and experiments that need a
+    /// model validation would refuse (e.g. more elements than [`MAX_ELEMENTS`]). Nothing is
+    /// guaranteed for such a model; a run may fail with an error but never returns
+    /// non-finite results.
+    #[doc(hidden)]
+    pub fn from_parts_unchecked(parts: ModelParts) -> Self {
+        Self { parts }
+    }
+
+    /// The parts, to change one and build a new model (through
+    /// [`Model::from_parts_unchecked`], so only where validation is not wanted).
+    #[doc(hidden)]
+    pub fn into_parts(self) -> ModelParts {
+        self.parts
+    }
+
+    /// The beam.
+    pub fn beam(&self) -> &Beam {
+        &self.parts.beam
+    }
+    /// The moving mass.
+    pub fn load(&self) -> &Load {
+        &self.parts.load
+    }
+    /// s(t), ṡ(t), s̈(t) of the mass.
+    pub fn motion(&self) -> &Motion {
+        &self.parts.motion
+    }
+    /// t_r, s.
+    pub fn residual_time(&self) -> f64 {
+        self.parts.residual_time
+    }
+    /// Rayleigh damping.
+    pub fn damping(&self) -> &Damping {
+        &self.parts.damping
+    }
+    /// Time-integration scheme.
+    pub fn scheme(&self) -> Scheme {
+        self.parts.scheme
+    }
+    /// γ, Newmark amplitude decay factor: α = (1+γ)²/4, δ = 1/2 + γ.
+    pub fn gamma(&self) -> f64 {
+        self.parts.gamma
+    }
+    /// Initial state.
+    pub fn initial(&self) -> Initial {
+        self.parts.initial
+    }
+    /// Sensor position, m from A.
+    pub fn sensor(&self) -> f64 {
+        self.parts.sensor
+    }
     /// t_m, s.
     pub fn move_time(&self) -> f64 {
-        self.motion.move_time()
+        self.parts.motion.move_time()
     }
+
+    /// An upper bound of the static deflection, m: the simply supported beam's self-weight sag
+    /// at mid-span 5 ρA g L⁴ / (384 EI) plus the mass held at mid-span, m g L³ / (48 EI).
+    pub fn static_deflection_bound(&self) -> f64 {
+        let (b, l) = (&self.parts.beam, &self.parts.load);
+        let g = l.gravity;
+        let span = b.length;
+        (5.0 * b.rho_a() * g * span.powi(4) / 384.0 + l.mass * g * span.powi(3) / 48.0) / b.ei()
+    }
+
+    /// Units-sanity warnings, one line each: E outside 1e8–1e13 Pa, ρ outside
+    /// 100–30 000 kg/m³, or a static deflection above L/50 (the small-deflection beam theory no
+    /// longer holds). Allowed values; a warning never changes the numbers.
+    pub fn warnings(&self) -> Vec<String> {
+        let b = &self.parts.beam;
+        let mut out = Vec::new();
+        if !PLAUSIBLE_YOUNGS_MODULUS.contains(b.youngs_modulus) {
+            out.push(unusual(
+                "beam.youngs_modulus",
+                b.youngs_modulus,
+                PLAUSIBLE_YOUNGS_MODULUS,
+                &[(1e9, "GPa"), (1e6, "MPa or N/mm^2"), (6894.757, "psi")],
+            ));
+        }
+        if !PLAUSIBLE_DENSITY.contains(b.density) {
+            out.push(unusual(
+                "beam.density",
+                b.density,
+                PLAUSIBLE_DENSITY,
+                &[(1e3, "g/cm^3 or t/m^3"), (1e-3, "g/m^3")],
+            ));
+        }
+        let w = self.static_deflection_bound();
+        if w > b.length / 50.0 {
+            out.push(format!(
+                "static deflection up to {} m exceeds L/50 = {} m: beyond small-deflection beam theory; check the units of E, I, A and load.mass",
+                bound(w),
+                bound(b.length / 50.0)
+            ));
+        }
+        out
+    }
+}
+
+/// `beam.youngs_modulus = 210 Pa is unusual for a beam (1e8 to 1e13 Pa): did you mean 210e9
+/// (given in GPa)?`: the first unit factor that brings the value into the plausible range.
+fn unusual(key: &str, v: f64, plausible: Range, factors: &[(f64, &str)]) -> String {
+    let unit = plausible.unit;
+    let head = format!(
+        "{key} = {} {unit} is unusual for a beam ({} to {} {unit})",
+        number(v),
+        number(plausible.min),
+        number(plausible.max)
+    );
+    let Some((f, given)) = factors.iter().find(|(f, _)| plausible.contains(v * f)) else {
+        return format!("{head}: check its units");
+    };
+    let exponent = f.log10();
+    let meant = if exponent.fract() == 0.0 && !number(v).contains('e') {
+        format!("{}e{}", number(v), exponent as i32)
+    } else {
+        bound(v * f)
+    };
+    format!("{head}: did you mean {meant} (given in {given})?")
 }

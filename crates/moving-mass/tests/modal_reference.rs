@@ -451,7 +451,9 @@ fn a_mesh_too_fine_for_double_precision_is_refused_not_returned() {
     // at 20 000 elements the rounding of K moves f1 by about 60 %
     let m = BeamMatrices::assemble(&beam(10.0, 20_000), 9.81);
     match modal::natural_modes(&m, None, 1) {
-        Err(Error::Numerical(msg)) => assert!(msg.contains("too fine"), "{msg}"),
+        Err(Error::Numerical { message, .. }) => {
+            assert!(message.contains("too fine"), "{message}")
+        }
         other => panic!("expected a numerical error, got {other:?}"),
     }
     // 2 000 elements are fine: f1 to about 1e-6

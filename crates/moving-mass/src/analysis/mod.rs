@@ -1,4 +1,8 @@
 //! Reductions of a run: vibration levels by region, extremes, and the full time series.
+//!
+//! A run whose samples or summary hold a non-finite value fails with
+//! [`crate::Error::Numerical`]: a returned result is finite throughout, and `None` (`null` in
+//! JSON) only ever means "not applicable" (e.g. Region-2 rms when t_r = 0).
 
 pub mod tune;
 
@@ -88,6 +92,67 @@ pub struct Summary {
     pub f1_stop_hz: Option<f64>,
     /// T_1m = 1/f_1m, s.
     pub t1_stop_s: Option<f64>,
+    /// Units-sanity warnings about the inputs, one line each (see
+    /// [`crate::model::Model::warnings`]); they never change the numbers.
+    pub warnings: Vec<String>,
+}
+
+impl Summary {
+    /// The key (as in `summary.json`) of the first non-finite number, if any.
+    pub fn first_non_finite(&self) -> Option<&'static str> {
+        let r = &self.rms;
+        let p = &self.peak;
+        [
+            ("sensor_position_m", Some(self.sensor_position_m)),
+            ("time_step_s", self.time_step_s),
+            ("move_time_s", Some(self.move_time_s)),
+            ("end_time_s", Some(self.end_time_s)),
+            ("initial_deflection_m", Some(self.initial_deflection_m)),
+            ("min_deflection_m", Some(self.min_deflection_m)),
+            ("min_deflection_time_s", Some(self.min_deflection_time_s)),
+            (
+                "rms.motion.dynamic_deflection_m",
+                r.motion.dynamic_deflection_m,
+            ),
+            ("rms.motion.acceleration_m_s2", r.motion.acceleration_m_s2),
+            (
+                "rms.residual.dynamic_deflection_m",
+                r.residual.dynamic_deflection_m,
+            ),
+            (
+                "rms.residual.acceleration_m_s2",
+                r.residual.acceleration_m_s2,
+            ),
+            (
+                "peak.residual_dynamic_deflection_m",
+                p.residual_dynamic_deflection_m,
+            ),
+            (
+                "peak.residual_acceleration_m_s2",
+                p.residual_acceleration_m_s2,
+            ),
+            (
+                "peak.motion_dynamic_deflection_m",
+                Some(p.motion_dynamic_deflection_m),
+            ),
+            ("f1_stop_hz", self.f1_stop_hz),
+            ("t1_stop_s", self.t1_stop_s),
+        ]
+        .into_iter()
+        .find(|(_, v)| v.is_some_and(|v| !v.is_finite()))
+        .map(|(key, _)| key)
+    }
+
+    /// `Ok(self)` if every number is finite, else an [`crate::Error::Numerical`] naming the key.
+    fn finite(self) -> Result<Self> {
+        match self.first_non_finite() {
+            None => Ok(self),
+            Some(key) => Err(crate::Error::numerical(
+                format_args!("summary value {key} is not finite"),
+                "a response so large that its squares overflow double precision, from inputs at the extremes of their ranges",
+            )),
+        }
+    }
 }
 
 /// Accumulates a [`Summary`] from the samples of a run, without storing them.
@@ -120,7 +185,7 @@ impl SummaryObserver {
 
     /// The summary of what was observed.
     pub fn finish(&self, model: &Model, info: &RunInfo) -> Summary {
-        let (time_step_s, time_step_basis) = match model.scheme {
+        let (time_step_s, time_step_basis) = match model.scheme() {
             Scheme::Nodal { .. } => (None, None),
             Scheme::Continuous { time_step, basis } => (
                 Some(time_step),
@@ -134,13 +199,13 @@ impl SummaryObserver {
         };
         let has_r2 = self.r2.0.duration > 0.0;
         Summary {
-            sensor_position_m: model.sensor,
+            sensor_position_m: model.sensor(),
             steps: info.steps,
-            scheme: match model.scheme {
+            scheme: match model.scheme() {
                 Scheme::Nodal { .. } => "nodal",
                 Scheme::Continuous { .. } => "continuous",
             },
-            load_model: model.load.model.name(),
+            load_model: model.load().model.name(),
             time_step_s,
             time_step_basis,
             move_time_s: model.move_time(),
@@ -165,6 +230,7 @@ impl SummaryObserver {
             },
             f1_stop_hz: None,
             t1_stop_s: None,
+            warnings: model.warnings(),
         }
     }
 }
@@ -213,24 +279,24 @@ pub struct Simulation {
 /// Runs a model, handing each sample to `each` as well as to the summary, and adds f_1m from
 /// the same matrices.
 fn run_summarized(model: &Model, each: &mut dyn FnMut(&Sample)) -> Result<(Summary, RunInfo)> {
-    let grid = integrate::TimeGrid::of(model);
-    let matrices = crate::assembly::BeamMatrices::assemble(&model.beam, model.load.gravity);
+    let grid = integrate::TimeGrid::of(model)?;
+    let matrices = crate::assembly::BeamMatrices::assemble(&model.beam(), model.load().gravity);
     let mut summary = SummaryObserver::new(grid.stop_index);
     let info = integrate::run_on(model, &matrices, &grid, &mut |s: &Sample| {
         summary.observe(s);
         each(s);
     })?;
     let mut summary = summary.finish(model, &info);
-    let coupling = crate::modal::mass_coupling(model, &matrices, model.load.stop)?;
+    let coupling = crate::modal::mass_coupling(model, &matrices, model.load().stop)?;
     let f = crate::modal::first_bending(&matrices, coupling.as_ref())?.frequency_hz;
     summary.f1_stop_hz = Some(f);
     summary.t1_stop_s = Some(1.0 / f);
-    Ok((summary, info))
+    Ok((summary.finite()?, info))
 }
 
 /// Runs a model and keeps every sample.
 pub fn simulate(model: &Model) -> Result<Simulation> {
-    let mut samples = Vec::with_capacity(integrate::TimeGrid::of(model).times.len());
+    let mut samples = Vec::with_capacity(integrate::TimeGrid::of(model)?.times.len());
     let (summary, info) = run_summarized(model, &mut |s| samples.push(*s))?;
     Ok(Simulation {
         samples,
@@ -241,7 +307,7 @@ pub fn simulate(model: &Model) -> Result<Simulation> {
 
 /// The first bending mode with the mass at rest at the stop: f_1m, Hz, and ω, rad/s.
 pub fn stop_frequency(model: &Model) -> Result<(f64, f64)> {
-    let m = crate::modal::first_bending_at(model, model.load.stop)?;
+    let m = crate::modal::first_bending_at(model, model.load().stop)?;
     Ok((m.frequency_hz, m.angular))
 }
 

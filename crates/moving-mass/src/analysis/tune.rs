@@ -599,12 +599,12 @@ pub enum Event {
 /// Mode 1 at the model's stop, with its Rayleigh damping ratio.
 /// It is [`crate::modal::first_bending_at`] the stop, the f_1m of every summary.
 pub fn stop_mode(model: &Model) -> Result<StopMode> {
-    let mode = modal::first_bending_at(model, model.load.stop)?;
+    let mode = modal::first_bending_at(model, model.load().stop)?;
     Ok(StopMode {
-        position_m: model.load.stop,
+        position_m: model.load().stop,
         frequency_hz: mode.frequency_hz,
         period_s: 1.0 / mode.frequency_hz,
-        damping_ratio: model.damping.ratio_at(mode.angular),
+        damping_ratio: model.damping().ratio_at(mode.angular),
     })
 }
 
@@ -1102,7 +1102,7 @@ pub fn tune(
 ) -> Result<Report> {
     opts.check()?;
     let model = scenario.validate()?;
-    if model.residual_time <= 0.0 {
+    if model.residual_time() <= 0.0 {
         return Err(Error::Input(InputError::new(
             "profile.residual_time",
             "must be > 0 s for tune (the objective is the Region-2 rms)",
@@ -1116,8 +1116,8 @@ pub fn tune(
     let mode = stop_mode(&base_model)?;
     let runner = Runner {
         base: &base,
-        nodal_h: match base_model.scheme {
-            Scheme::Nodal { .. } => Some(base_model.beam.element_length()),
+        nodal_h: match base_model.scheme() {
+            Scheme::Nodal { .. } => Some(base_model.beam().element_length()),
             Scheme::Continuous { .. } => None,
         },
         count: AtomicUsize::new(0),
@@ -1279,7 +1279,7 @@ pub fn tune(
         let sc = runner.scenario(&found.design, t, None);
         let sum = &found.summary;
         let m = sc.validate()?;
-        let (pv, pa) = peak_velocity_and_acceleration(m.motion.shape(), PEAK_SAMPLES);
+        let (pv, pa) = peak_velocity_and_acceleration(m.motion().shape(), PEAK_SAMPLES);
         let nominal_rms = sum.rms.residual.dynamic_deflection_m.unwrap_or(f64::NAN);
         let mut results = Vec::with_capacity(cases.len());
         for (c, case) in cases.iter().enumerate() {

@@ -1,18 +1,20 @@
 //! The `[beam]` section: geometry, material and mesh.
 
-use super::positive;
+use super::ranges::{
+    BEAM_AREA, BEAM_DENSITY, BEAM_ELEMENTS, BEAM_LENGTH, BEAM_SECOND_MOMENT, BEAM_YOUNGS_MODULUS,
+};
 use crate::error::InputError;
-use crate::model::{Beam, MAX_ELEMENTS};
+use crate::model::Beam;
 use crate::scenario::BeamSection;
 
 /// Checks `[beam]` and builds the [`Beam`].
 pub(super) fn beam(b: &BeamSection) -> Result<Beam, InputError> {
-    let length = positive("beam.length", b.length, "m")?;
-    if b.elements == 0 || b.elements > MAX_ELEMENTS as u64 {
+    let length = BEAM_LENGTH.check("beam.length", b.length)?;
+    if !BEAM_ELEMENTS.contains(b.elements as f64) {
         return Err(InputError::new(
             "beam.elements",
             format!(
-                "must be a whole number in [1, {MAX_ELEMENTS}] (got {})",
+                "must be a whole number in {BEAM_ELEMENTS} (got {})",
                 b.elements
             ),
         ));
@@ -20,9 +22,9 @@ pub(super) fn beam(b: &BeamSection) -> Result<Beam, InputError> {
     Ok(Beam {
         length,
         elements: b.elements as usize,
-        youngs_modulus: positive("beam.youngs_modulus", b.youngs_modulus, "Pa")?,
-        density: positive("beam.density", b.density, "kg/m^3")?,
-        area: positive("beam.area", b.area, "m^2")?,
-        second_moment: positive("beam.second_moment", b.second_moment, "m^4")?,
+        youngs_modulus: BEAM_YOUNGS_MODULUS.check("beam.youngs_modulus", b.youngs_modulus)?,
+        density: BEAM_DENSITY.check("beam.density", b.density)?,
+        area: BEAM_AREA.check("beam.area", b.area)?,
+        second_moment: BEAM_SECOND_MOMENT.check("beam.second_moment", b.second_moment)?,
     })
 }

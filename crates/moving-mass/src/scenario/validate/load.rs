@@ -1,6 +1,7 @@
 //! The `[load]` section: the moving mass and its travel.
 
-use super::{DEFAULT_GRAVITY, in_range, non_negative};
+use super::ranges::{LOAD_GRAVITY, LOAD_MASS};
+use super::{DEFAULT_GRAVITY, in_range};
 use crate::error::InputError;
 use crate::model::{Beam, Load, LoadModel};
 use crate::scenario::LoadSection;
@@ -10,14 +11,10 @@ pub(super) fn load(l: &LoadSection, beam: &Beam) -> Result<Load, InputError> {
     let length = beam.length;
     let load = Load {
         model: load_model(l.model.as_deref())?,
-        mass: non_negative("load.mass", l.mass, "kg")?,
+        mass: LOAD_MASS.check("load.mass", l.mass)?,
         start: in_range("load.start", l.start, 0.0, length, "m (on the beam)")?,
         stop: in_range("load.stop", l.stop, 0.0, length, "m (on the beam)")?,
-        gravity: non_negative(
-            "load.gravity",
-            l.gravity.unwrap_or(DEFAULT_GRAVITY),
-            "m/s^2",
-        )?,
+        gravity: LOAD_GRAVITY.check("load.gravity", l.gravity.unwrap_or(DEFAULT_GRAVITY))?,
     };
     if load.start == load.stop {
         return Err(InputError::new(

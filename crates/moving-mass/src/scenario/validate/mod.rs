@@ -1,6 +1,6 @@
 //! Turning a [`Scenario`] into a [`Model`]: every range check happens here, once, one short
 //! function per section (`beam`, `load`, `damping`, `solver`, `output`; the profile
-//! in `profile`). The first problem found is returned as an [`InputError`] naming the scenario
+//! in `profile`), against the finite ranges of [`ranges`]. The first problem found is returned as an [`InputError`] naming the scenario
 //! key and the allowed range.
 
 mod beam;
@@ -8,10 +8,11 @@ mod damping;
 mod load;
 mod output;
 mod profile;
+pub mod ranges;
 mod solver;
 
 use crate::error::InputError;
-use crate::model::Model;
+use crate::model::{Model, ModelParts};
 use crate::scenario::Scenario;
 
 /// Default g, m/s².
@@ -69,6 +70,7 @@ impl Scenario {
         let initial = solver::initial(&self.solver)?;
         let scheme_name = solver::scheme_name(&self.solver);
         let stop_mode = || profile::stop_mode(&beam, &load, &damping, scheme_name);
+        profile::check_ranges(&self.profile)?;
         let motion = self.build_motion(&load, &stop_mode)?;
         let residual_time = profile::residual_time(&self.profile)?;
         let grid = solver::GridInputs {
@@ -79,7 +81,7 @@ impl Scenario {
         };
         let scheme = solver::scheme(&self.solver, &self.profile, &grid)?;
         let sensor = output::sensor(&self.output, &beam, &load)?;
-        Ok(Model {
+        Ok(Model::from_validated(ModelParts {
             beam,
             load,
             motion,
@@ -89,7 +91,7 @@ impl Scenario {
             gamma,
             initial,
             sensor,
-        })
+        }))
     }
 }
 
@@ -137,8 +139,11 @@ mod tests {
     #[test]
     fn base_scenario_is_valid() {
         let m = base().validate().unwrap();
-        assert_eq!(m.sensor, 5.0);
-        assert!(matches!(m.scheme, crate::model::Scheme::Continuous { .. }));
+        assert_eq!(m.sensor(), 5.0);
+        assert!(matches!(
+            m.scheme(),
+            crate::model::Scheme::Continuous { .. }
+        ));
     }
 
     #[test]
@@ -190,6 +195,107 @@ mod tests {
         });
     }
 
+    /// Issue 9 item 3: absurd but finite values are refused up front, naming a finite range.
+    #[test]
+    fn absurd_values_are_refused_with_a_finite_range() {
+        let says = |field: &str, edit: &dyn Fn(&mut Scenario), range: &str| {
+            let mut s = base();
+            edit(&mut s);
+            let e = s.validate().expect_err(field);
+            assert_eq!(e.field, field, "{e}");
+            assert!(e.message.contains(range), "{e}");
+        };
+        says(
+            "load.gravity",
+            &|s| s.load.gravity = Some(1e200),
+            "[0, 100] m/s^2",
+        );
+        says("load.mass", &|s| s.load.mass = 1e300, "[0, 1e7] kg");
+        says("beam.length", &|s| s.beam.length = 1e300, "[1e-6, 1e4] m");
+        says(
+            "beam.youngs_modulus",
+            &|s| s.beam.youngs_modulus = 1e300,
+            "1e14] Pa",
+        );
+        says(
+            "beam.density",
+            &|s| s.beam.density = 5e-324,
+            "[0.1, 1e5] kg/m^3",
+        );
+        says("beam.area", &|s| s.beam.area = 5e-324, "[1e-14, 100] m^2");
+        says(
+            "beam.second_moment",
+            &|s| s.beam.second_moment = 1e10,
+            "1000] m^4",
+        );
+        says(
+            "damping.mass_coefficient",
+            &|s| s.damping.mass_coefficient = 1e300,
+            "[0, 1e7] 1/s",
+        );
+        says(
+            "damping.stiffness_coefficient",
+            &|s| s.damping.stiffness_coefficient = 1e3,
+            "[0, 100] s",
+        );
+        says(
+            "profile.move_time",
+            &|s| s.profile.move_time = Some(5e-324),
+            "[1e-6, 1e6] s",
+        );
+        says(
+            "profile.residual_time",
+            &|s| s.profile.residual_time = Some(1e300),
+            "[0, 1e6] s",
+        );
+        says(
+            "solver.time_step",
+            &|s| s.solver.time_step = Some(5e-324),
+            "[1e-12, 1e4] s",
+        );
+        // a denormal corner time: 1/t_a overflows (t_m = 3 s here)
+        says(
+            "profile.accel_time",
+            &|s| s.profile.accel_time = Some(5e-324),
+            "at least 1e-9 t_m = 3e-9 s",
+        );
+        says(
+            "profile.decel_time",
+            &|s| s.profile.decel_time = Some(1e-10),
+            "must be 0 or at least",
+        );
+        says(
+            "profile.times",
+            &|s| {
+                s.profile.kind = "table".into();
+                s.profile.move_time = None;
+                s.profile.accel_time = None;
+                s.profile.decel_time = None;
+                s.profile.times = Some(vec![0.0, 5e-324, 2.0, 3.0]);
+                s.profile.positions = Some(vec![0.0, 1.0, 4.0, 5.0]);
+            },
+            "at least 1e-9 of the last time",
+        );
+        // the smallest corner allowed still builds
+        let mut s = base();
+        s.profile.accel_time = Some(3e-9);
+        assert!(s.validate().is_ok());
+    }
+
+    /// Issue 9 item 1: Δt_r = 1e-20 s over t_r = 1 s is 1e20 steps, more than a usize holds;
+    /// the count is checked in floating point, so validation refuses it instead of wrapping.
+    #[test]
+    fn nodal_step_count_is_checked_before_any_cast() {
+        let mut s = base();
+        s.solver.scheme = Some("nodal".into());
+        s.profile.residual_step = Some(1e-20);
+        let e = s.validate().unwrap_err();
+        assert_eq!(e.field, "profile.residual_step", "{e}");
+        s.profile.residual_step = Some(1e-11);
+        let e = s.validate().unwrap_err();
+        assert!(e.message.contains("1.000e11 steps"), "{e}");
+    }
+
     #[test]
     fn nodal_scheme_needs_start_and_stop_on_nodes() {
         let mut s = base();
@@ -211,7 +317,7 @@ mod tests {
         let mut s = base();
         s.solver.time_step = Some(0.0007);
         let m = s.validate().unwrap();
-        let crate::model::Scheme::Continuous { time_step, .. } = m.scheme else {
+        let crate::model::Scheme::Continuous { time_step, .. } = m.scheme() else {
             panic!()
         };
         let n = 3.0 / time_step;
@@ -252,7 +358,7 @@ mod tests {
             p.shaper_damping = Some(0.0);
         };
         let m = with("shaped", &shaped).unwrap();
-        assert!((m.motion.at(3.0).position - 5.0).abs() < 1e-12);
+        assert!((m.motion().at(3.0).position - 5.0).abs() < 1e-12);
         assert_eq!(
             with("shaped", &|p| {
                 shaped(p);

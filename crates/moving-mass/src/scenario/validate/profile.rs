@@ -5,6 +5,11 @@
 
 use std::sync::Arc;
 
+use super::ranges::{
+    MIN_TIME_FRACTION, PROFILE_CORNER_TIME, PROFILE_MOVE_TIME, PROFILE_RESIDUAL_STEP,
+    PROFILE_RESIDUAL_TIME, PROFILE_SHAPER_DAMPING, PROFILE_SHAPER_FREQUENCY, PROFILE_TIMES, bound,
+    number,
+};
 use super::{in_range, non_negative, not_allowed, positive};
 use crate::assembly::{BeamMatrices, Coupling, Placement};
 use crate::error::InputError;
@@ -17,7 +22,98 @@ use crate::scenario::{ProfileSection, Scenario};
 
 /// t_r, s (default 0).
 pub(super) fn residual_time(p: &ProfileSection) -> Result<f64, InputError> {
-    non_negative("profile.residual_time", p.residual_time.unwrap_or(0.0), "s")
+    PROFILE_RESIDUAL_TIME.check("profile.residual_time", p.residual_time.unwrap_or(0.0))
+}
+
+/// Checks every number given in `[profile]` against its finite range (the kind's own rules
+/// follow in `build_motion`).
+pub(super) fn check_ranges(p: &ProfileSection) -> Result<(), InputError> {
+    let scalars = [
+        ("profile.move_time", p.move_time, PROFILE_MOVE_TIME),
+        ("profile.accel_time", p.accel_time, PROFILE_CORNER_TIME),
+        ("profile.decel_time", p.decel_time, PROFILE_CORNER_TIME),
+        ("profile.jerk_time", p.jerk_time, PROFILE_CORNER_TIME),
+        (
+            "profile.residual_time",
+            p.residual_time,
+            PROFILE_RESIDUAL_TIME,
+        ),
+        (
+            "profile.residual_step",
+            p.residual_step,
+            PROFILE_RESIDUAL_STEP,
+        ),
+        (
+            "profile.shaper_frequency",
+            p.shaper_frequency,
+            PROFILE_SHAPER_FREQUENCY,
+        ),
+        (
+            "profile.shaper_damping",
+            p.shaper_damping,
+            PROFILE_SHAPER_DAMPING,
+        ),
+    ];
+    for (field, value, range) in scalars {
+        if let Some(v) = value {
+            range.check(field, v)?;
+        }
+    }
+    if let Some(tm) = p.move_time {
+        for (field, value) in [
+            ("profile.accel_time", p.accel_time),
+            ("profile.decel_time", p.decel_time),
+            ("profile.jerk_time", p.jerk_time),
+        ] {
+            corner_time(field, value.unwrap_or(0.0), tm)?;
+        }
+    }
+    if let Some(times) = &p.times {
+        table_times(times)?;
+    }
+    Ok(())
+}
+
+/// A corner time is 0 or at least [`MIN_TIME_FRACTION`] · t_m: a shorter one (a denormal, say)
+/// makes the profile's 1/t overflow.
+fn corner_time(field: &str, t: f64, tm: f64) -> Result<(), InputError> {
+    let min = MIN_TIME_FRACTION * tm;
+    if t != 0.0 && t < min * (1.0 - 1e-12) {
+        return Err(InputError::new(
+            field,
+            format!(
+                "must be 0 or at least {MIN_TIME_FRACTION:e} t_m = {} s (got {} s)",
+                bound(min),
+                number(t)
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// Each table time in [`PROFILE_TIMES`], and increasing ones at least [`MIN_TIME_FRACTION`] of
+/// the last time apart (the spline divides by each interval).
+fn table_times(times: &[f64]) -> Result<(), InputError> {
+    for &t in times {
+        PROFILE_TIMES.check("profile.times", t)?;
+    }
+    let min = MIN_TIME_FRACTION * times.last().copied().unwrap_or(0.0);
+    for (row, w) in times.windows(2).enumerate() {
+        let gap = w[1] - w[0];
+        if gap > 0.0 && gap < min {
+            return Err(InputError::new(
+                "profile.times",
+                format!(
+                    "rows {row} and {}: times {} s and {} s must be at least {MIN_TIME_FRACTION:e} of the last time = {} s apart",
+                    row + 1,
+                    number(w[0]),
+                    number(w[1]),
+                    bound(min)
+                ),
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// f_1 and the modal damping ratio with the mass at rest at the stop: the default design

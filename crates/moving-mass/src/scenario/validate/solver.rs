@@ -1,20 +1,15 @@
 //! The `[solver]` section: the Newmark parameter, the initial state and the time-integration
 //! scheme with its time grid (which also takes `profile.residual_step` for the nodal scheme).
 
-use super::{DEFAULT_GAMMA, DEFAULT_RESIDUAL_STEP, in_range, not_allowed, positive};
+use super::ranges::{PROFILE_RESIDUAL_STEP, SOLVER_GAMMA, SOLVER_TIME_STEP};
+use super::{DEFAULT_GAMMA, DEFAULT_RESIDUAL_STEP, not_allowed};
 use crate::error::InputError;
 use crate::model::{Beam, Initial, Load, LoadModel, MAX_STEPS, Scheme, TimeStepBasis};
 use crate::scenario::{ProfileSection, SolverSection};
 
 /// γ, the Newmark amplitude decay factor, in [0, 0.5] (default 0.005).
 pub(super) fn gamma(s: &SolverSection) -> Result<f64, InputError> {
-    in_range(
-        "solver.gamma",
-        s.gamma.unwrap_or(DEFAULT_GAMMA),
-        0.0,
-        0.5,
-        "",
-    )
+    SOLVER_GAMMA.check("solver.gamma", s.gamma.unwrap_or(DEFAULT_GAMMA))
 }
 
 /// `solver.initial`: `"static"` (default) or `"undeformed"`.
@@ -76,18 +71,18 @@ fn nodal(s: &SolverSection, p: &ProfileSection, g: &GridInputs) -> Result<Scheme
             "\"mass-no-convective\" needs solver.scheme = \"continuous\" (the nodal scheme has no convective terms; use \"mass\")",
         ));
     }
-    let residual_step = positive(
+    let residual_step = PROFILE_RESIDUAL_STEP.check(
         "profile.residual_step",
         p.residual_step.unwrap_or(DEFAULT_RESIDUAL_STEP),
-        "s",
     )?;
     let h = g.beam.element_length();
     for (field, x) in [("load.start", g.load.start), ("load.stop", g.load.stop)] {
         check_on_node(field, x, h, g.beam.elements)?;
     }
-    let travelled = ((g.load.stop - g.load.start).abs() / h).round() as usize;
-    let residual_steps = (g.residual_time / residual_step).round() as usize;
-    check_steps(travelled + residual_steps)?;
+    // Counted in floating point: a tiny Δt_r gives more steps than a usize holds.
+    let travelled = ((g.load.stop - g.load.start).abs() / h).round();
+    let residual_steps = (g.residual_time / residual_step).round();
+    check_steps(travelled + residual_steps, g.residual_time)?;
     Ok(Scheme::Nodal { residual_step })
 }
 
@@ -101,7 +96,10 @@ fn continuous(s: &SolverSection, p: &ProfileSection, g: &GridInputs) -> Result<S
     }
     let (tm, residual_time) = (g.move_time, g.residual_time);
     let (target, basis) = match s.time_step {
-        Some(dt) => (positive("solver.time_step", dt, "s")?, TimeStepBasis::User),
+        Some(dt) => (
+            SOLVER_TIME_STEP.check("solver.time_step", dt)?,
+            TimeStepBasis::User,
+        ),
         None => {
             let f = g.beam.bare_frequency(4);
             (
@@ -146,11 +144,15 @@ fn check_on_node(field: &str, x: f64, h: f64, elements: usize) -> Result<(), Inp
     Ok(())
 }
 
-fn check_steps(n: usize) -> Result<(), InputError> {
-    if n > MAX_STEPS {
+/// The nodal scheme's `n` steps (a float, so that no count overflows) against [`MAX_STEPS`].
+fn check_steps(n: f64, residual_time: f64) -> Result<(), InputError> {
+    if !(n <= MAX_STEPS as f64) {
         return Err(InputError::new(
             "profile.residual_step",
-            format!("gives {n} steps; at most {MAX_STEPS} are allowed"),
+            format!(
+                "gives {n:.3e} steps; at most {MAX_STEPS} are allowed (a step of at least {:.3e} s)",
+                residual_time / MAX_STEPS as f64
+            ),
         ));
     }
     Ok(())
