@@ -471,33 +471,33 @@ fn trapezoid(ta: Option<f64>, td: Option<f64>, tm: f64) -> Result<Trapezoidal, I
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(crate) struct ProfileTable {
-    kind: String,
+    pub(crate) kind: String,
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    move_time: Option<f64>,
+    pub(crate) move_time: Option<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    accel_time: Option<f64>,
+    pub(crate) accel_time: Option<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    decel_time: Option<f64>,
+    pub(crate) decel_time: Option<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    jerk_time: Option<f64>,
+    pub(crate) jerk_time: Option<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    residual_time: Option<f64>,
+    pub(crate) residual_time: Option<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    residual_step: Option<f64>,
+    pub(crate) residual_step: Option<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    base: Option<String>,
+    pub(crate) base: Option<String>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    shaper: Option<String>,
+    pub(crate) shaper: Option<String>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    shaper_frequency: Option<f64>,
+    pub(crate) shaper_frequency: Option<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    shaper_damping: Option<f64>,
+    pub(crate) shaper_damping: Option<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    times: Option<Vec<f64>>,
+    pub(crate) times: Option<Vec<f64>>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    positions: Option<Vec<f64>>,
+    pub(crate) positions: Option<Vec<f64>>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    file: Option<String>,
+    pub(crate) file: Option<String>,
 }
 
 impl From<crate::scenario::ProfileSection> for ProfileTable {
@@ -830,7 +830,7 @@ mod tests {
             .unwrap()
             .validate()
             .unwrap();
-        assert!((m.motion.at(3.0).position - 5.0).abs() < 1e-12);
+        assert!((m.motion().at(3.0).position - 5.0).abs() < 1e-12);
         assert_eq!(invalid(&shaped), "profile.shaper");
         let too_long = format!(
             "kind = \"shaped\"\n{TRAP}\nshaper = \"zvd\"\nshaper_frequency = 0.1\nshaper_damping = 0.0"
