@@ -136,7 +136,12 @@ impl BaseKind {
 
 /// The kind-specific keys of `[profile]` (all times in s). Keys are optional where the file may
 /// leave them out; [`ProfileSpec::motion`] reports a missing required key by its name.
-#[derive(Clone, Debug, PartialEq)]
+///
+/// Serialized flat, tagged by `kind` (`{"kind": "s-curve", "move_time": 3.0, ...}`), as in the
+/// scenario file; reading refuses the keys the kind does not use, and `residual_time` /
+/// `residual_step`, which belong to the section ([`crate::scenario::ProfileSection`]).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "ProfileTable", into = "ProfileTable")]
 pub enum ProfileSpec {
     /// `kind = "trapezoidal"`.
     Trapezoidal {
@@ -626,6 +631,37 @@ impl TryFrom<ProfileTable> for crate::scenario::ProfileSection {
     }
 }
 
+impl From<ProfileSpec> for ProfileTable {
+    fn from(spec: ProfileSpec) -> Self {
+        crate::scenario::ProfileSection {
+            spec,
+            residual_time: None,
+            residual_step: None,
+        }
+        .into()
+    }
+}
+
+impl TryFrom<ProfileTable> for ProfileSpec {
+    type Error = InputError;
+
+    fn try_from(t: ProfileTable) -> Result<Self, InputError> {
+        let section = crate::scenario::ProfileSection::try_from(t)?;
+        for (key, given) in [
+            ("residual_time", section.residual_time.is_some()),
+            ("residual_step", section.residual_step.is_some()),
+        ] {
+            if given {
+                return Err(not_allowed(
+                    &format!("profile.{key}"),
+                    "by the profile kind (it belongs to the [profile] section)",
+                ));
+            }
+        }
+        Ok(section.spec)
+    }
+}
+
 /// A named choice from its spelling; `allowed` lists the spellings for the message.
 fn parse_named<T>(
     field: &str,
@@ -749,6 +785,30 @@ mod tests {
             "kind = \"s-curve\"\nmove_time = 3.0\naccel_time = 0.3\ndecel_time = 0.3\n\
              jerk_time = 0.1\nresidual_time = 1.0\n"
         );
+    }
+
+    #[test]
+    fn the_spec_alone_is_tagged_by_kind_in_json() {
+        let spec = ProfileSpec::Shaped {
+            move_time: Some(3.0),
+            accel_time: Some(0.5),
+            decel_time: Some(0.5),
+            jerk_time: None,
+            base: None,
+            shaper: Some(ShaperKind::Zvd),
+            shaper_frequency: None,
+            shaper_damping: None,
+        };
+        let json = serde_json::to_string(&spec).unwrap();
+        assert_eq!(
+            json,
+            r#"{"kind":"shaped","move_time":3.0,"accel_time":0.5,"decel_time":0.5,"shaper":"zvd"}"#
+        );
+        assert_eq!(serde_json::from_str::<ProfileSpec>(&json).unwrap(), spec);
+        let e = serde_json::from_str::<ProfileSpec>(r#"{"kind":"cycloidal","residual_time":1.0}"#)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("profile.residual_time"), "{e}");
     }
 
     #[test]
