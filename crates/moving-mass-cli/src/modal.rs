@@ -28,11 +28,11 @@ pub struct ModalArgs<'a> {
 pub fn run(a: &ModalArgs) -> Result<(), CliError> {
     let source = a.scenario.source()?;
     let (_, model) = input::load(&source)?;
-    let (start, stop, length) = (model.load.start, model.load.stop, model.beam.length);
+    let (stop, length) = (model.load().stop, model.beam().length);
     if a.modes == 0 {
         return Err(CliError::Input(format!(
             "--modes: must be a whole number in [1, {}] (got 0)",
-            3 * model.beam.elements
+            3 * model.beam().elements
         )));
     }
     let positions: Vec<f64> = match (a.at, a.positions) {
@@ -60,6 +60,9 @@ pub fn run(a: &ModalArgs) -> Result<(), CliError> {
             other => other.into(),
         })?;
     let stop_modes = &stop_modes;
+    for w in model.warnings() {
+        eprintln!("warning: {w}");
+    }
     let first_bending = |m: &[Mode]| {
         m.iter()
             .find(|m| m.family == Family::Bending)
@@ -91,7 +94,8 @@ pub fn run(a: &ModalArgs) -> Result<(), CliError> {
     }
     println!(
         "{}: natural frequencies (Hz) with the mass m = {} kg at rest",
-        source.name, model.load.mass
+        source.name,
+        model.load().mass
     );
     print!("{:>12}", "position_m");
     for k in 1..=a.modes {

@@ -62,7 +62,7 @@ pub fn from_toml_str(text: &str) -> Result<Scenario, InputError> {
 }
 
 pub fn resolve_table_file(scenario: &Scenario, _dir: &Path) -> Result<Scenario, InputError> {
-    if scenario.profile.file.is_some() {
+    if let moving_mass::profile::ProfileSpec::Table { file: Some(_), .. } = &scenario.profile.spec {
         return Err(InputError::new(
             "profile.file",
             "table files are not read by the Python package yet",

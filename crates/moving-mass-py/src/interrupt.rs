@@ -11,17 +11,6 @@ use pyo3::prelude::*;
 /// How often the calling thread checks for signals.
 const POLL: Duration = Duration::from_millis(50);
 
-/// The unwinding payload of a job stopped through its cancel flag ([`stop_if`]).
-pub struct Cancelled;
-
-/// Unwinds out of the job (without the panic hook's message) if `cancel` is set: for library
-/// calls whose only hook is a progress callback.
-pub fn stop_if(cancel: &AtomicBool) {
-    if cancel.load(Ordering::Relaxed) {
-        std::panic::resume_unwind(Box::new(Cancelled));
-    }
-}
-
 /// A local rayon pool of `threads` workers (None: the global pool).
 fn pool(threads: Option<usize>) -> PyResult<Option<rayon::ThreadPool>> {
     match threads {

@@ -1,6 +1,7 @@
 //! The analyses: `simulate`, `modal`, `sweep`, `tune`, each one library call.
 
-use moving_mass::analysis::{self, tune as design};
+use moving_mass::analysis;
+use moving_mass::design;
 use moving_mass::modal as modes;
 use numpy::PyArray1;
 use pyo3::prelude::*;
@@ -105,47 +106,47 @@ pub fn sweep<'py>(
     ))
 }
 
-/// Searches profile kinds for the least residual vibration (a dict with the structure of
-/// `tune.json`, plus `recommended_toml`: the recommended scenario as TOML, or None).
+/// The library's tune options from keyword arguments; a bad one is an `InputError` whose
+/// field is the argument.
+fn tune_options(kwargs: &Bound<'_, PyDict>) -> PyResult<design::Options> {
+    pythonize::depythonize(kwargs.as_any()).map_err(|e| {
+        let field = kwargs
+            .iter()
+            .find_map(|(k, v)| {
+                let one = PyDict::new(kwargs.py());
+                one.set_item(&k, v).ok()?;
+                pythonize::depythonize::<design::Options>(one.as_any())
+                    .is_err()
+                    .then(|| k.to_string())
+            })
+            .unwrap_or_else(|| "options".to_string());
+        argument_error(&field, e.to_string().replace('\n', " "))
+    })
+}
+
+/// Designs a profile: searches each kind's parameters for the least residual vibration (a
+/// dict with the structure of `tune.json`, plus `recommended_toml`: the recommended scenario
+/// as TOML, or None). `options` are the fields of the library's `design::Options` (`kinds`,
+/// `move_time`, `payload_range`, `max_residual`, ...; unset ones take their defaults).
+/// `threads` limits the cores; Ctrl-C stops it.
 #[pyfunction]
-#[pyo3(signature = (scenario, kinds = None, move_time = None, payload_range = None, max_residual = None, threads = None))]
+#[pyo3(signature = (scenario, threads = None, **options))]
 pub fn tune<'py>(
     py: Python<'py>,
     scenario: &Scenario,
-    kinds: Option<Vec<String>>,
-    move_time: Option<f64>,
-    payload_range: Option<(f64, f64)>,
-    max_residual: Option<f64>,
     threads: Option<usize>,
+    options: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let base = scenario.resolved()?;
-    let mut opts = design::Options {
-        move_time,
-        max_residual,
-        ..Default::default()
+    let opts = match options {
+        Some(d) => tune_options(d)?,
+        None => design::Options::default(),
     };
-    if let Some(r) = payload_range {
-        opts.payload_range = r;
-    }
-    if let Some(names) = kinds {
-        opts.kinds = names
-            .iter()
-            .map(|n| {
-                design::Kind::parse(n).ok_or_else(|| {
-                    argument_error(
-                        "kinds",
-                        format!(
-                            "unknown kind \"{n}\" (one of: trapezoidal, s-curve, shaped, cycloidal)"
-                        ),
-                    )
-                })
-            })
-            .collect::<PyResult<_>>()?;
-    }
     let report = interrupt::run(py, threads, |cancel| {
-        design::tune(&base, &opts, &|_| interrupt::stop_if(cancel))
+        design::tune_cancellable(&base, &opts, &|_| {}, cancel)
     })?
-    .map_err(to_py)?;
+    .map_err(to_py)?
+    .ok_or_else(|| pyo3::exceptions::PyKeyboardInterrupt::new_err("tune was stopped"))?;
     let recommended = match report.recommended {
         Some(i) => Some(crate::scenario::toml_text(&report.rows[i].scenario)?),
         None => None,

@@ -163,7 +163,9 @@ impl Scenario {
     fn __repr__(&self) -> String {
         format!(
             "Scenario(profile.kind={:?}, beam.length={} m, load.mass={} kg)",
-            self.inner.profile.kind, self.inner.beam.length, self.inner.load.mass
+            self.inner.profile.spec.kind().name(),
+            self.inner.beam.length,
+            self.inner.load.mass
         )
     }
 }

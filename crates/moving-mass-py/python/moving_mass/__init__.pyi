@@ -108,16 +108,20 @@ def sweep(
 
 def tune(
     scenario: Scenario,
-    kinds: Optional[Sequence[str]] = None,
-    move_time: Optional[float] = None,
-    payload_range: Optional[Tuple[float, float]] = None,
-    max_residual: Optional[float] = None,
     threads: Optional[int] = None,
+    *,
+    kinds: Sequence[str] = ...,
+    move_time: Optional[float] = ...,
+    payload_range: Tuple[float, float] = ...,
+    max_residual: Optional[float] = ...,
+    **options: Any,
 ) -> Dict[str, Any]:
     """Designs a profile: a dict with the structure of ``tune.json`` plus ``recommended_toml``.
 
-    ``kinds`` from ``trapezoidal``, ``s-curve``, ``shaped``, ``cycloidal`` (default: all);
-    ``move_time`` in s (default: the scenario's); ``payload_range`` (LO, HI) factors of the
-    robustness band; ``max_residual`` a bound on the Region-2 deflection rms, m (the objective
-    becomes the shortest move). Ctrl-C stops it (``KeyboardInterrupt``).
+    The keyword options are the fields of ``tune.json``'s ``options`` (unset ones keep their
+    defaults): ``kinds`` from ``trapezoidal``, ``s-curve``, ``shaped``, ``cycloidal`` (default:
+    all); ``move_time`` in s (default: the scenario's); ``payload_range`` (LO, HI) factors of
+    the robustness band; ``max_residual`` a bound on the Region-2 deflection rms, m (the
+    objective becomes the shortest move). ``threads`` limits the cores; Ctrl-C stops it
+    (``KeyboardInterrupt``).
     """
