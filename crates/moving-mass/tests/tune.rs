@@ -265,3 +265,46 @@ fn bad_options_and_scenarios_name_the_field() {
         other => panic!("{other:?}"),
     }
 }
+
+#[test]
+fn a_cancelled_tune_stops_and_an_uncancelled_one_equals_tune() {
+    use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+    let mut s = coarse();
+    s.beam.elements = 10;
+    let opts = Options {
+        kinds: vec![Kind::Trapezoidal],
+        ..Options::default()
+    };
+    // Set before the start: not one simulation runs.
+    let runs = AtomicUsize::new(0);
+    let count = |e: tune::Event| {
+        if let tune::Event::Simulated(_) = e {
+            runs.fetch_add(1, Ordering::Relaxed);
+        }
+    };
+    let stopped = tune::tune_cancellable(&s, &opts, &count, &AtomicBool::new(true)).unwrap();
+    assert!(stopped.is_none());
+    assert_eq!(runs.load(Ordering::Relaxed), 0);
+    // Set by the observer after the 5th simulation: at most the ones already started finish.
+    let cancel = AtomicBool::new(false);
+    let runs = AtomicUsize::new(0);
+    let stop_at_5 = |e: tune::Event| {
+        if let tune::Event::Simulated(_) = e {
+            if runs.fetch_add(1, Ordering::Relaxed) + 1 == 5 {
+                cancel.store(true, Ordering::Relaxed);
+            }
+        }
+    };
+    assert!(
+        tune::tune_cancellable(&s, &opts, &stop_at_5, &cancel)
+            .unwrap()
+            .is_none()
+    );
+    let workers = std::thread::available_parallelism().map_or(1, |n| n.get());
+    assert!(runs.load(Ordering::Relaxed) < 5 + workers);
+    // Never set: the same report as tune.
+    let full = tune::tune(&s, &opts, &quiet).unwrap();
+    let same = tune::tune_cancellable(&s, &opts, &quiet, &AtomicBool::new(false)).unwrap();
+    let json = |r: &Report| serde_json::to_string(r).unwrap();
+    assert_eq!(json(&same.expect("not cancelled")), json(&full));
+}
