@@ -7,8 +7,9 @@ use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
+use crate::compat::{self, Value};
 use crate::scenario::Scenario;
-use crate::{argument_error, interrupt, to_py};
+use crate::{argument_error, input_error, interrupt, to_py};
 
 /// A value as Python objects with the structure of its JSON file (tuples become lists, as in
 /// the command line tool's `--json` output).
@@ -90,7 +91,10 @@ pub fn modal<'py>(
     json_like(py, &table)
 }
 
-/// Runs the scenario over a grid of values (a dict of numpy columns = `results.csv`).
+/// Runs the scenario over a grid of values: the columns of `results.csv` (the varied and tied
+/// keys, the metrics, `error`). Numeric columns are numpy float64 arrays (NaN where a point
+/// has no value), text columns lists of str (`""` where empty), in grid order with the first
+/// key of `vary` varying fastest. `threads` limits the cores; Ctrl-C stops it.
 #[pyfunction]
 #[pyo3(signature = (scenario, vary, tie = None, threads = None))]
 pub fn sweep<'py>(
@@ -100,10 +104,92 @@ pub fn sweep<'py>(
     tie: Option<&Bound<'py, PyDict>>,
     threads: Option<usize>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let _ = (py, scenario, vary, tie, threads);
-    Err(pyo3::exceptions::PyNotImplementedError::new_err(
-        "sweep: waiting for the library's study module",
-    ))
+    let mut axes = Vec::with_capacity(vary.len());
+    let mut keys = Vec::new();
+    for (key, values) in vary.iter() {
+        let key: String = key.extract()?;
+        let values = values
+            .try_iter()?
+            .map(|v| crate::scenario::value_of(&v?, &key))
+            .collect::<PyResult<Vec<_>>>()?;
+        keys.push(key.clone());
+        axes.push((key, values));
+    }
+    let mut ties = Vec::new();
+    if let Some(tie) = tie {
+        for (key, expr) in tie.iter() {
+            let key: String = key.extract()?;
+            keys.push(key.clone());
+            ties.push((key, expr.extract::<String>()?));
+        }
+    }
+    let base = scenario.resolved()?;
+    let points = interrupt::run(py, threads, |cancel| {
+        compat::sweep(&base, &axes, &ties, cancel)
+    })?
+    .map_err(|e| input_error(&e))?;
+    results_columns(py, &keys, &points)
+}
+
+/// The columns of `results.csv` from the points, in grid order.
+fn results_columns<'py>(
+    py: Python<'py>,
+    keys: &[String],
+    points: &[compat::Point],
+) -> PyResult<Bound<'py, PyDict>> {
+    let out = PyDict::new(py);
+    for (j, key) in keys.iter().enumerate() {
+        let column: Vec<Option<&Value>> = points
+            .iter()
+            .map(|p| p.inputs.get(j).and_then(Option::as_ref))
+            .collect();
+        if column.iter().flatten().any(|v| matches!(v, Value::Text(_))) {
+            let text: Vec<String> = column
+                .iter()
+                .map(|v| match v {
+                    Some(Value::Text(t)) => t.clone(),
+                    Some(Value::Num(x)) => x.to_string(),
+                    Some(Value::Int(i)) => i.to_string(),
+                    None => String::new(),
+                })
+                .collect();
+            out.set_item(key, text)?;
+        } else {
+            let nums: Vec<f64> = column
+                .iter()
+                .map(|v| match v {
+                    Some(Value::Num(x)) => *x,
+                    Some(Value::Int(i)) => *i as f64,
+                    _ => f64::NAN,
+                })
+                .collect();
+            out.set_item(key, PyArray1::from_vec(py, nums))?;
+        }
+    }
+    for (m, name) in compat::METRICS.iter().enumerate() {
+        let column: Vec<f64> = points
+            .iter()
+            .map(|p| {
+                p.result
+                    .as_ref()
+                    .ok()
+                    .and_then(|r| r[m])
+                    .unwrap_or(f64::NAN)
+            })
+            .collect();
+        out.set_item(*name, PyArray1::from_vec(py, column))?;
+    }
+    let errors: Vec<String> = points
+        .iter()
+        .map(|p| {
+            p.result
+                .as_ref()
+                .err()
+                .map_or(String::new(), |e| e.replace('\n', " "))
+        })
+        .collect();
+    out.set_item("error", errors)?;
+    Ok(out)
 }
 
 /// The library's tune options from keyword arguments; a bad one is an `InputError` whose

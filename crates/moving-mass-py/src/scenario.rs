@@ -51,7 +51,7 @@ pub(crate) fn toml_text(s: &Inner) -> PyResult<String> {
     toml::to_string(s).map_err(|e| pyo3::exceptions::PyRuntimeError::new_err(e.to_string()))
 }
 
-fn value_of(obj: &Bound<'_, PyAny>, key: &str) -> PyResult<Value> {
+pub(crate) fn value_of(obj: &Bound<'_, PyAny>, key: &str) -> PyResult<Value> {
     if obj.is_instance_of::<pyo3::types::PyBool>() {
         Err(argument_error(
             key,
