@@ -19,6 +19,7 @@ pub mod modal;
 pub mod model;
 pub mod profile;
 pub mod scenario;
+pub mod study;
 pub mod validate;
 
 pub use error::{Error, InputError, Result};

@@ -6,6 +6,10 @@
 
 use serde::{Deserialize, Serialize};
 
+pub mod keys;
+
+pub use keys::{KEYS, Key, Value, ValueType};
+
 /// A whole scenario file.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]

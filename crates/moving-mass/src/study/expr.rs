@@ -1,4 +1,4 @@
-//! The small expression language of `sweep --tie KEY=EXPR`.
+//! The small expression language of a sweep's ties (`KEY=EXPR`).
 //!
 //! ```text
 //! expr   := term (('+' | '-') term)*
@@ -10,37 +10,52 @@
 //! ```
 //!
 //! Whitespace is ignored. Keys are scenario key paths such as `beam.length`; which keys exist
-//! is checked by the caller ([`Expr::keys`]). Evaluation is plain `f64` arithmetic, so the same
-//! expression always gives the same bits.
+//! is checked by the caller ([`Expr::keys`]). An expression is at most [`MAX_LENGTH`] bytes and
+//! nests parentheses and signs at most [`MAX_DEPTH`] deep, so parsing cannot exhaust the stack;
+//! it is kept in postfix order and evaluated with an explicit stack, in plain `f64` arithmetic,
+//! so the same expression always gives the same bits.
 
 use std::fmt;
 
-/// A parsed expression.
+/// Longest expression accepted, bytes.
+pub const MAX_LENGTH: usize = 1000;
+/// Deepest nesting of parentheses and unary signs accepted.
+pub const MAX_DEPTH: usize = 32;
+
+/// A parsed expression, in postfix order.
 #[derive(Clone, Debug, PartialEq)]
-pub enum Expr {
-    /// A literal.
+pub struct Expr {
+    program: Vec<Step>,
+}
+
+/// One step of the postfix program.
+#[derive(Clone, Debug, PartialEq)]
+enum Step {
     Number(f64),
-    /// A scenario key path.
     Key(String),
-    /// −e.
-    Neg(Box<Expr>),
-    /// a op b.
-    Binary(Op, Box<Expr>, Box<Expr>),
+    Neg,
+    Binary(Op),
 }
 
 /// A binary operator.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Op {
+    /// a + b.
     Add,
+    /// a − b.
     Sub,
+    /// a · b.
     Mul,
+    /// a / b.
     Div,
 }
 
 /// Why an expression does not parse: the message and the byte offset it refers to.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct ParseError {
+    /// What is wrong.
     pub message: String,
+    /// Byte offset in the expression.
     pub offset: usize,
 }
 
@@ -171,6 +186,8 @@ struct Parser {
     tokens: Vec<(Token, usize)>,
     pos: usize,
     len: usize,
+    depth: usize,
+    out: Vec<Step>,
 }
 
 impl Parser {
@@ -192,66 +209,91 @@ impl Parser {
         })
     }
 
-    fn expr(&mut self) -> Result<Expr, ParseError> {
-        let mut lhs = self.term()?;
+    /// Enters one level of nesting, refusing more than [`MAX_DEPTH`].
+    fn enter(&mut self) -> Result<(), ParseError> {
+        self.depth += 1;
+        if self.depth > MAX_DEPTH {
+            return Err(ParseError {
+                message: format!(
+                    "parentheses and signs nest more than {MAX_DEPTH} deep"
+                ),
+                offset: self.offset(),
+            });
+        }
+        Ok(())
+    }
+
+    fn expr(&mut self) -> Result<(), ParseError> {
+        self.term()?;
         loop {
             let op = match self.peek() {
                 Some(Token::Plus) => Op::Add,
                 Some(Token::Minus) => Op::Sub,
-                _ => return Ok(lhs),
+                _ => return Ok(()),
             };
             self.pos += 1;
-            let rhs = self.term()?;
-            lhs = Expr::Binary(op, Box::new(lhs), Box::new(rhs));
+            self.term()?;
+            self.out.push(Step::Binary(op));
         }
     }
 
-    fn term(&mut self) -> Result<Expr, ParseError> {
-        let mut lhs = self.unary()?;
+    fn term(&mut self) -> Result<(), ParseError> {
+        self.unary()?;
         loop {
             let op = match self.peek() {
                 Some(Token::Star) => Op::Mul,
                 Some(Token::Slash) => Op::Div,
-                _ => return Ok(lhs),
+                _ => return Ok(()),
             };
             self.pos += 1;
-            let rhs = self.unary()?;
-            lhs = Expr::Binary(op, Box::new(lhs), Box::new(rhs));
+            self.unary()?;
+            self.out.push(Step::Binary(op));
         }
     }
 
-    fn unary(&mut self) -> Result<Expr, ParseError> {
+    fn unary(&mut self) -> Result<(), ParseError> {
         match self.peek() {
             Some(Token::Minus) => {
                 self.pos += 1;
-                Ok(Expr::Neg(Box::new(self.unary()?)))
+                self.enter()?;
+                self.unary()?;
+                self.depth -= 1;
+                self.out.push(Step::Neg);
+                Ok(())
             }
             Some(Token::Plus) => {
                 self.pos += 1;
-                self.unary()
+                self.enter()?;
+                self.unary()?;
+                self.depth -= 1;
+                Ok(())
             }
             _ => self.atom(),
         }
     }
 
-    fn atom(&mut self) -> Result<Expr, ParseError> {
+    fn atom(&mut self) -> Result<(), ParseError> {
         match self.peek().cloned() {
             Some(Token::Number(v)) => {
                 self.pos += 1;
-                Ok(Expr::Number(v))
+                self.out.push(Step::Number(v));
+                Ok(())
             }
             Some(Token::Key(k)) => {
                 self.pos += 1;
-                Ok(Expr::Key(k))
+                self.out.push(Step::Key(k));
+                Ok(())
             }
             Some(Token::Open) => {
                 self.pos += 1;
-                let e = self.expr()?;
+                self.enter()?;
+                self.expr()?;
                 if self.peek() != Some(&Token::Close) {
                     return self.fail("`)`");
                 }
+                self.depth -= 1;
                 self.pos += 1;
-                Ok(e)
+                Ok(())
             }
             _ => self.fail("a number, a key or `(`"),
         }
@@ -259,8 +301,20 @@ impl Parser {
 }
 
 impl Expr {
-    /// Parses an expression.
+    /// Parses an expression of at most [`MAX_LENGTH`] bytes.
+    ///
+    /// # Errors
+    /// The first syntax error, with its offset; too long or too deeply nested an expression.
     pub fn parse(s: &str) -> Result<Expr, ParseError> {
+        if s.len() > MAX_LENGTH {
+            return Err(ParseError {
+                message: format!(
+                    "the expression is {} bytes long; at most {MAX_LENGTH} are allowed",
+                    s.len()
+                ),
+                offset: MAX_LENGTH,
+            });
+        }
         let tokens = tokenize(s)?;
         if tokens.is_empty() {
             return Err(ParseError {
@@ -272,48 +326,49 @@ impl Expr {
             tokens,
             pos: 0,
             len: s.len(),
+            depth: 0,
+            out: Vec::new(),
         };
-        let e = p.expr()?;
+        p.expr()?;
         if p.pos < p.tokens.len() {
             return p.fail("an operator or the end");
         }
-        Ok(e)
+        Ok(Expr { program: p.out })
     }
 
     /// Every key the expression reads, in order of appearance (with repeats).
     pub fn keys(&self) -> Vec<&str> {
-        let mut out = Vec::new();
-        fn walk<'a>(e: &'a Expr, out: &mut Vec<&'a str>) {
-            match e {
-                Expr::Number(_) => {}
-                Expr::Key(k) => out.push(k),
-                Expr::Neg(a) => walk(a, out),
-                Expr::Binary(_, a, b) => {
-                    walk(a, out);
-                    walk(b, out);
-                }
-            }
-        }
-        walk(self, &mut out);
-        out
+        self.program
+            .iter()
+            .filter_map(|s| match s {
+                Step::Key(k) => Some(k.as_str()),
+                _ => None,
+            })
+            .collect()
     }
 
     /// Evaluates with `lookup` giving each key's value (`Err(key)` for a key without one).
     pub fn eval<'a>(&'a self, lookup: &dyn Fn(&str) -> Option<f64>) -> Result<f64, &'a str> {
-        Ok(match self {
-            Expr::Number(v) => *v,
-            Expr::Key(k) => lookup(k).ok_or(k.as_str())?,
-            Expr::Neg(a) => -a.eval(lookup)?,
-            Expr::Binary(op, a, b) => {
-                let (x, y) = (a.eval(lookup)?, b.eval(lookup)?);
-                match op {
-                    Op::Add => x + y,
-                    Op::Sub => x - y,
-                    Op::Mul => x * y,
-                    Op::Div => x / y,
+        let mut stack: Vec<f64> = Vec::with_capacity(8);
+        for step in &self.program {
+            let v = match step {
+                Step::Number(v) => *v,
+                Step::Key(k) => lookup(k).ok_or(k.as_str())?,
+                Step::Neg => -stack.pop().unwrap_or(f64::NAN),
+                Step::Binary(op) => {
+                    let y = stack.pop().unwrap_or(f64::NAN);
+                    let x = stack.pop().unwrap_or(f64::NAN);
+                    match op {
+                        Op::Add => x + y,
+                        Op::Sub => x - y,
+                        Op::Mul => x * y,
+                        Op::Div => x / y,
+                    }
                 }
-            }
-        })
+            };
+            stack.push(v);
+        }
+        Ok(stack.pop().unwrap_or(f64::NAN))
     }
 }
 
@@ -364,6 +419,28 @@ mod tests {
             let e = Expr::parse(s).unwrap_err();
             assert_eq!(e.offset, at, "{s}: {e}");
         }
+    }
+
+    /// Issue 9 item 2: 20 000 nested parentheses and a flat 30 000-term chain overflowed the
+    /// stack; both are refused with a message, and the limits themselves still parse.
+    #[test]
+    fn deep_and_long_expressions_are_refused_not_overflowing() {
+        let nested = format!("{}1{}", "(".repeat(20_000), ")".repeat(20_000));
+        let e = Expr::parse(&nested).unwrap_err();
+        assert!(e.message.contains("at most 1000"), "{e}");
+        let flat = format!("{}0.1", "0-".repeat(30_000));
+        assert!(Expr::parse(&flat).unwrap_err().message.contains("at most"));
+        let deep = format!("{}1{}", "(".repeat(MAX_DEPTH + 1), ")".repeat(MAX_DEPTH + 1));
+        assert!(Expr::parse(&deep).unwrap_err().message.contains("nest"));
+        let signs = format!("{}1", "-".repeat(MAX_DEPTH + 1));
+        assert!(Expr::parse(&signs).unwrap_err().message.contains("nest"));
+        let ok = format!("{}1{}", "(".repeat(MAX_DEPTH), ")".repeat(MAX_DEPTH));
+        assert_eq!(ev(&ok), 1.0);
+        // The longest flat chain allowed evaluates without recursion: 0-0-...-0+0.1.
+        let n = (MAX_LENGTH - 3) / 2;
+        let flat = format!("{}0.1", "0-".repeat(n));
+        assert!(flat.len() <= MAX_LENGTH);
+        assert_eq!(ev(&flat), -0.1);
     }
 
     #[test]
