@@ -5,7 +5,6 @@ use std::path::{Path, PathBuf};
 
 use moving_mass::model::Model;
 use moving_mass::scenario::Scenario;
-use serde::Deserialize;
 
 use crate::CliError;
 
@@ -93,19 +92,6 @@ impl Source {
             }
         }
     }
-
-    /// Parses the TOML into a table (for sweeps that edit keys before deserializing).
-    pub fn table(&self) -> Result<toml::Table, CliError> {
-        self.text
-            .parse::<toml::Table>()
-            .map_err(|e| toml_error(&self.name, &self.text, &e))
-    }
-}
-
-/// Deserializes a scenario from an (edited) TOML table, as sweeps do.
-pub fn scenario_from_table(name: &str, table: toml::Table) -> Result<Scenario, CliError> {
-    Scenario::deserialize(toml::Value::Table(table))
-        .map_err(|e| CliError::Input(format!("{name}: {}", e.message().replace('\n', " "))))
 }
 
 /// Reads the table profile's CSV file, if the scenario names one, into `times`/`positions`.
@@ -149,10 +135,14 @@ pub fn resolve_table_file(scenario: &mut Scenario, dir: &Path) -> Result<(), Cli
     Ok(())
 }
 
+/// Parses a scenario (not yet validated).
+pub fn parse(source: &Source) -> Result<Scenario, CliError> {
+    toml::from_str(&source.text).map_err(|e| toml_error(&source.name, &source.text, &e))
+}
+
 /// Loads and validates a scenario.
 pub fn load(source: &Source) -> Result<(Scenario, Model), CliError> {
-    let mut scenario: Scenario =
-        toml::from_str(&source.text).map_err(|e| toml_error(&source.name, &source.text, &e))?;
+    let mut scenario = parse(source)?;
     resolve_table_file(&mut scenario, &source.dir)?;
     let model = validate(&scenario)?;
     Ok((scenario, model))

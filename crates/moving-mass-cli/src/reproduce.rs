@@ -222,12 +222,11 @@ impl Study {
     }
 
     fn metric(&self, row: usize, m: usize) -> f64 {
-        let k = self.plan.varies.len() + self.plan.ties.len();
-        sweep::num(&self.rows[row][k + m])
+        self.rows[row].metric(m)
     }
 
     fn x(&self, row: usize) -> f64 {
-        let v = &self.plan.varies[0];
+        let v = &self.plan.axes()[0];
         v.values[self.plan.coords(row)[0]]
             .as_f64()
             .unwrap_or(f64::NAN)
@@ -606,7 +605,7 @@ pub fn run(out: &Path, quiet: bool) -> Result<(), CliError> {
     )?;
     let f12 = Study::run(f12, quiet);
     // f_1m and T_1m for each length: exact, and FE when the library has a modal analysis.
-    let n0 = f12.plan.varies[0].values.len();
+    let n0 = f12.plan.axes()[0].values.len();
     let mut f1m = Vec::new();
     for (k, &l) in lengths.iter().enumerate() {
         let model = f12.plan.point_model(k * n0).map_err(CliError::Input)?;
@@ -647,7 +646,7 @@ pub fn run(out: &Path, quiet: bool) -> Result<(), CliError> {
             ]),
         )?;
         let row = p.evaluate(0);
-        at_t1.push(sweep::num(&row[4 + 2]));
+        at_t1.push(row.metric(2));
     }
 
     // ---- Mesh dependence: nodal against continuous --------------------------------------

@@ -1,393 +1,166 @@
 //! `moving-mass sweep`: parameter studies over a grid of scenario keys, in parallel, resumable.
 //!
+//! The grid, the ties and the evaluation of each point are the library's
+//! ([`moving_mass::study`]); this module keeps the files, the progress bar and the plots.
+//!
 //! # Grid
-//! Each `--vary KEY=FROM:TO:STEP` (values FROM + i·STEP, i = 0..=⌊(TO−FROM)/STEP + 10⁻⁹⌋, each
-//! rounded to the decimals written in FROM and STEP, so `0:1.5:0.05` gives 0, 0.05, …, 1.5) or
+//! Each `--vary KEY=FROM:TO:STEP` (FROM + i·STEP up to TO included, computed exactly on the
+//! numbers as written, so `1e-20:3e-20:1e-20` gives 1e-20, 2e-20, 3e-20) or
 //! `--vary KEY=v1,v2,…` adds one axis. The grid is their product; **the first `--vary` varies
 //! fastest**, so each curve of the plots (first key on x, one curve per value of the others) is
-//! a contiguous block of rows. Point `i` has coordinates `i % n₀`, `(i / n₀) % n₁`, ….
-//! After the varied keys are set, each `--tie KEY=EXPR` is evaluated in the order given (ties
-//! may use varied keys, earlier ties and keys the scenario sets), see [`crate::expr`].
+//! a contiguous block of rows. After the varied keys are set, each `--tie KEY=EXPR` is
+//! evaluated in the order given. A `--vary profile.kind=...` leaves out, for each point, the
+//! keys its kind does not use (their column is empty).
 //!
 //! # Files in DIR
+//! - `.sweep.lock`: held (an advisory lock) for the whole run; a second sweep into the same DIR
+//!   is refused while it is held.
 //! - `sweep.json`: the manifest (the command's identity: tool version, scenario text, the
-//!   `--vary` and `--tie` arguments). A different command against the same DIR is refused.
+//!   `--vary` and `--tie` arguments), created once. A different command against DIR is refused.
 //! - `.sweep-journal.csv`: one line per finished point (`index,` then the row), appended and
-//!   written through as each point finishes. A re-run of the same command computes only the
-//!   points that are not in it.
+//!   written through as points finish. A re-run of the same command computes only the points
+//!   that are not in it (a line whose key columns do not match its grid point is recomputed).
 //! - `results.csv`: every point in grid order, written atomically at the end; the same bytes
-//!   whether the sweep ran at once or was interrupted and resumed.
+//!   whether the sweep ran at once or was interrupted and resumed. Numbers are in their
+//!   shortest round-trip form.
 //! - `rms.svg`, `rms.png`: the four rms levels against the first varied key.
+//!
+//! Nothing is written before the arguments are checked and the first grid point validates.
 //!
 //! # Exit codes
 //! 0 all points ran; 3 some points failed (their `error` column says why, and they do not stop
-//! the others); 2 bad input (the command itself); 1 anything else.
+//! the others); 2 bad input (the command itself, or DIR in use); 1 anything else.
 
-use std::collections::BTreeMap;
 use std::fs::{File, OpenOptions};
 use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
-use std::sync::Mutex;
+use std::sync::atomic::AtomicBool;
 use std::time::Instant;
 
 use anyhow::Context;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use moving_mass::model::Model;
-use moving_mass::{analysis, modal};
-use rayon::prelude::*;
+use moving_mass::scenario::Value;
+use moving_mass::scenario::keys::shortest;
+use moving_mass::study::{self, Axis, METRICS, Point, Tie};
+use moving_mass::{InputError, modal};
 use serde::{Deserialize, Serialize};
 
-use crate::expr::Expr;
 use crate::input::{self, Source};
 use crate::output::{self, write_atomic};
 use crate::plot::{Figure, LineStyle, Marker, Panel, Series};
 use crate::{CliError, ScenarioArgs};
 
-/// Largest grid accepted.
-pub const MAX_POINTS: usize = 1_000_000;
 /// The manifest's file name.
 pub const MANIFEST: &str = "sweep.json";
 /// The journal's file name.
 pub const JOURNAL: &str = ".sweep-journal.csv";
 /// The results' file name.
 pub const RESULTS: &str = "results.csv";
+/// The lock file's name.
+pub const LOCK: &str = ".sweep.lock";
+/// The plots' stem.
+const PLOT: &str = "rms";
 /// Version of the files' layout.
-const FORMAT: u32 = 1;
+const FORMAT: u32 = 2;
 
-/// The value type of a scenario key.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Kind {
-    /// A real number.
-    Float,
-    /// A whole number (`beam.elements`).
-    Integer,
-    /// A string such as `solver.scheme`.
-    Text,
-    /// `output.sensor`: a position (m) or `"mid"`/`"stop"`.
-    Sensor,
-}
-
-/// Every scalar scenario key, its type and unit. The arrays `profile.times`,
-/// `profile.positions` and the file name `profile.file` cannot be swept.
-pub const KEYS: &[(&str, Kind, &str)] = &[
-    ("beam.length", Kind::Float, "m"),
-    ("beam.elements", Kind::Integer, ""),
-    ("beam.youngs_modulus", Kind::Float, "Pa"),
-    ("beam.density", Kind::Float, "kg/m³"),
-    ("beam.area", Kind::Float, "m²"),
-    ("beam.second_moment", Kind::Float, "m⁴"),
-    ("load.mass", Kind::Float, "kg"),
-    ("load.start", Kind::Float, "m"),
-    ("load.stop", Kind::Float, "m"),
-    ("load.gravity", Kind::Float, "m/s²"),
-    ("load.model", Kind::Text, ""),
-    ("profile.kind", Kind::Text, ""),
-    ("profile.move_time", Kind::Float, "s"),
-    ("profile.accel_time", Kind::Float, "s"),
-    ("profile.decel_time", Kind::Float, "s"),
-    ("profile.jerk_time", Kind::Float, "s"),
-    ("profile.residual_time", Kind::Float, "s"),
-    ("profile.residual_step", Kind::Float, "s"),
-    ("profile.base", Kind::Text, ""),
-    ("profile.shaper", Kind::Text, ""),
-    ("profile.shaper_frequency", Kind::Float, "Hz"),
-    ("profile.shaper_damping", Kind::Float, ""),
-    ("damping.mass_coefficient", Kind::Float, "1/s"),
-    ("damping.stiffness_coefficient", Kind::Float, "s"),
-    ("solver.scheme", Kind::Text, ""),
-    ("solver.gamma", Kind::Float, ""),
-    ("solver.time_step", Kind::Float, "s"),
-    ("solver.initial", Kind::Text, ""),
-    ("output.sensor", Kind::Sensor, "m"),
-];
-
-/// Keys of the schema that exist but cannot be swept.
-const NOT_SWEEPABLE: &[&str] = &["profile.times", "profile.positions", "profile.file"];
-
-/// The result columns after the varied and tied keys.
-pub const METRIC_COLUMNS: [&str; 6] = [
-    "rms_motion_dynamic_deflection_m",
-    "rms_motion_acceleration_m_s2",
-    "rms_residual_dynamic_deflection_m",
-    "rms_residual_acceleration_m_s2",
-    "f1_stop_hz",
-    "t1_stop_s",
-];
-
-/// A key's type and unit, or a one-line error naming it.
-fn key_info(arg_name: &str, key: &str) -> Result<(&'static str, Kind, &'static str), CliError> {
-    if let Some(&(k, kind, unit)) = KEYS.iter().find(|(k, _, _)| *k == key) {
-        return Ok((k, kind, unit));
-    }
-    if NOT_SWEEPABLE.contains(&key) {
-        return Err(CliError::Input(format!(
-            "{arg_name}: `{key}` is not a single value and cannot be swept"
-        )));
-    }
-    Err(CliError::Input(format!(
-        "{arg_name}: unknown scenario key `{key}` (keys are written section.name, e.g. profile.decel_time)"
-    )))
-}
-
-/// One value of a key.
-#[derive(Clone, Debug, PartialEq)]
-pub enum Value {
-    Num(f64),
-    Int(i64),
-    Text(String),
-}
-
-impl Value {
-    /// As written in the CSV: Rust's shortest round-trip form for numbers.
-    pub fn display(&self) -> String {
-        match self {
-            Value::Num(v) => v.to_string(),
-            Value::Int(v) => v.to_string(),
-            Value::Text(s) => s.clone(),
-        }
-    }
-
-    fn to_toml(&self) -> toml::Value {
-        match self {
-            Value::Num(v) => toml::Value::Float(*v),
-            Value::Int(v) => toml::Value::Integer(*v),
-            Value::Text(s) => toml::Value::String(s.clone()),
-        }
-    }
-
-    /// The numeric value, if any.
-    pub fn as_f64(&self) -> Option<f64> {
-        match self {
-            Value::Num(v) => Some(*v),
-            Value::Int(v) => Some(*v as f64),
-            Value::Text(_) => None,
-        }
-    }
-}
-
-/// Number of decimals a number is written with (`0.05` → 2, `1e-3` → 3, `2.5e2` → 0).
-fn decimals(s: &str) -> i64 {
-    let s = s.trim();
-    let (mantissa, exp) = match s.find(['e', 'E']) {
-        Some(i) => (&s[..i], s[i + 1..].parse::<i64>().unwrap_or(0)),
-        None => (s, 0),
-    };
-    let frac = mantissa.split_once('.').map_or(0, |(_, f)| f.len() as i64);
-    (frac - exp).max(0)
-}
-
-fn integral(arg: &str, key: &str, v: f64) -> Result<i64, CliError> {
-    if v.is_finite() && (v - v.round()).abs() <= 1e-9 * v.abs().max(1.0) && v.abs() < 9e15 {
-        Ok(v.round() as i64)
+/// A library input error as the command's one line: `--vary`/`--tie` arguments by their flag.
+pub fn input_error(e: InputError) -> CliError {
+    if e.field.starts_with("vary") || e.field.starts_with("tie") {
+        CliError::Input(format!("--{}: {}", e.field, e.message))
     } else {
-        Err(CliError::Input(format!(
-            "{arg}: `{key}` takes whole numbers (got {v})"
-        )))
+        CliError::Input(e.to_string())
     }
 }
 
-fn parse_number(arg: &str, s: &str) -> Result<f64, CliError> {
-    let t = s.trim();
-    match t.parse::<f64>() {
-        Ok(v) if v.is_finite() => Ok(v),
-        _ => Err(CliError::Input(format!(
-            "{arg}: `{t}` is not a finite number"
-        ))),
-    }
+/// One row of the results: the inputs as printed, the metrics of [`METRICS`], the error.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Row {
+    /// Each varied and tied key's value as printed (empty when left out).
+    pub inputs: Vec<String>,
+    /// The values of [`METRICS`].
+    pub metrics: [Option<f64>; METRICS.len()],
+    /// Why the point failed (empty when it ran).
+    pub error: String,
 }
 
-/// One `--vary`: a key and its values.
-#[derive(Clone, Debug)]
-pub struct Vary {
-    /// The argument as given.
-    pub arg: String,
-    /// The key path.
-    pub key: &'static str,
-    /// Its unit (may be empty).
-    pub unit: &'static str,
-    /// The values, in order.
-    pub values: Vec<Value>,
-}
-
-impl Vary {
-    /// Parses `KEY=FROM:TO:STEP` or `KEY=v1,v2,...` (a single value is a list of one).
-    pub fn parse(arg: &str) -> Result<Self, CliError> {
-        let name = format!("--vary {arg}");
-        let Some((key, spec)) = arg.split_once('=') else {
-            return Err(CliError::Input(format!(
-                "{name}: expected KEY=FROM:TO:STEP or KEY=v1,v2,..."
-            )));
-        };
-        let (key, kind, unit) = key_info(&name, key.trim())?;
-        let spec = spec.trim();
-        if spec.is_empty() {
-            return Err(CliError::Input(format!("{name}: no values after `=`")));
+impl Row {
+    /// The row of an evaluated point.
+    pub fn of(point: &Point) -> Row {
+        Row {
+            inputs: inputs_text(&point.inputs),
+            metrics: point.metrics(),
+            error: match &point.result {
+                Ok(_) => String::new(),
+                Err(e) => one_line(&e.to_string()),
+            },
         }
-        let values = if spec.contains(':') {
-            let parts: Vec<&str> = spec.split(':').collect();
-            if parts.len() != 3 {
-                return Err(CliError::Input(format!(
-                    "{name}: a range is FROM:TO:STEP (three numbers)"
-                )));
-            }
-            if kind == Kind::Text {
-                return Err(CliError::Input(format!(
-                    "{name}: `{key}` is text; give a list of values"
-                )));
-            }
-            let (from, to, step) = (
-                parse_number(&name, parts[0])?,
-                parse_number(&name, parts[1])?,
-                parse_number(&name, parts[2])?,
-            );
-            if step == 0.0 {
-                return Err(CliError::Input(format!("{name}: STEP must not be 0")));
-            }
-            let span = (to - from) / step;
-            if span < -1e-9 {
-                return Err(CliError::Input(format!(
-                    "{name}: STEP {step} does not lead from {from} to {to}"
-                )));
-            }
-            let n = (span + 1e-9).floor() + 1.0;
-            if n.is_nan() || n > MAX_POINTS as f64 {
-                return Err(CliError::Input(format!(
-                    "{name}: {n} values, more than the {MAX_POINTS} allowed"
-                )));
-            }
-            let d = decimals(parts[0]).max(decimals(parts[2])).min(17) as usize;
-            (0..n as usize)
-                .map(|i| {
-                    let raw = from + i as f64 * step;
-                    let v: f64 = format!("{raw:.d$}").parse().unwrap_or(raw);
-                    let v = if v == 0.0 { 0.0 } else { v };
-                    match kind {
-                        Kind::Integer => integral(&name, key, v).map(Value::Int),
-                        _ => Ok(Value::Num(v)),
-                    }
-                })
-                .collect::<Result<Vec<_>, _>>()?
-        } else {
-            spec.split(',')
-                .map(|s| {
-                    let s = s.trim();
-                    if s.is_empty() {
-                        return Err(CliError::Input(format!(
-                            "{name}: an empty value in the list"
-                        )));
-                    }
-                    match kind {
-                        Kind::Float => parse_number(&name, s).map(Value::Num),
-                        Kind::Integer => {
-                            integral(&name, key, parse_number(&name, s)?).map(Value::Int)
-                        }
-                        Kind::Text => Ok(Value::Text(s.to_string())),
-                        Kind::Sensor => Ok(match s.parse::<f64>() {
-                            Ok(v) if v.is_finite() => Value::Num(v),
-                            _ => Value::Text(s.to_string()),
-                        }),
-                    }
-                })
-                .collect::<Result<Vec<_>, _>>()?
-        };
-        Ok(Self {
-            arg: arg.to_string(),
-            key,
-            unit,
-            values,
-        })
     }
 
-    /// Whether every value is a number (so the key can be an x axis).
-    pub fn numeric(&self) -> bool {
-        self.values.iter().all(|v| v.as_f64().is_some())
+    /// Whether the point failed.
+    pub fn failed(&self) -> bool {
+        !self.error.is_empty()
     }
-}
 
-/// One `--tie KEY=EXPR`.
-#[derive(Clone, Debug)]
-pub struct Tie {
-    /// The argument as given.
-    pub arg: String,
-    /// The key path it sets.
-    pub key: &'static str,
-    /// Its type.
-    pub kind: Kind,
-    /// The expression.
-    pub expr: Expr,
-}
+    /// The metric `m` (NaN when absent, which breaks a plotted line).
+    pub fn metric(&self, m: usize) -> f64 {
+        self.metrics[m].unwrap_or(f64::NAN)
+    }
 
-impl Tie {
-    /// Parses `KEY=EXPR` (keys in EXPR are checked by [`Plan::new`]).
-    pub fn parse(arg: &str) -> Result<Self, CliError> {
-        let name = format!("--tie {arg}");
-        let Some((key, expr)) = arg.split_once('=') else {
-            return Err(CliError::Input(format!("{name}: expected KEY=EXPR")));
-        };
-        let (key, kind, _) = key_info(&name, key.trim())?;
-        if kind == Kind::Text {
-            return Err(CliError::Input(format!(
-                "{name}: `{key}` is text; a tie sets numbers only"
-            )));
+    /// The CSV fields, in column order.
+    fn fields(&self) -> Vec<String> {
+        self.inputs
+            .iter()
+            .cloned()
+            .chain(
+                self.metrics
+                    .iter()
+                    .map(|m| m.map_or(String::new(), shortest)),
+            )
+            .chain(std::iter::once(self.error.clone()))
+            .collect()
+    }
+
+    /// A row read back from its CSV fields (`n_inputs` input columns first).
+    fn parse(fields: &[&str], n_inputs: usize) -> Option<Row> {
+        if fields.len() != n_inputs + METRICS.len() + 1 {
+            return None;
         }
-        let expr = Expr::parse(expr)
-            .map_err(|e| CliError::Input(format!("{name}: in the expression: {e}")))?;
-        Ok(Self {
-            arg: arg.to_string(),
-            key,
-            kind,
-            expr,
+        let mut metrics = [None; METRICS.len()];
+        for (m, f) in metrics.iter_mut().zip(&fields[n_inputs..]) {
+            *m = if f.is_empty() {
+                None
+            } else {
+                Some(f.parse::<f64>().ok()?)
+            };
+        }
+        Some(Row {
+            inputs: fields[..n_inputs].iter().map(|s| s.to_string()).collect(),
+            metrics,
+            error: fields[n_inputs + METRICS.len()].to_string(),
         })
     }
 }
 
-fn split_key(key: &str) -> (&str, &str) {
-    key.split_once('.').unwrap_or(("", key))
+fn inputs_text(inputs: &[Option<Value>]) -> Vec<String> {
+    inputs
+        .iter()
+        .map(|v| v.as_ref().map_or(String::new(), |v| v.to_string()))
+        .collect()
 }
 
-/// The numeric value of `key` in a scenario table, if it is set to a number.
-fn lookup(table: &toml::Table, key: &str) -> Option<f64> {
-    let (section, name) = split_key(key);
-    match table.get(section)?.as_table()?.get(name)? {
-        toml::Value::Float(v) => Some(*v),
-        toml::Value::Integer(v) => Some(*v as f64),
-        _ => None,
-    }
-}
-
-/// Sets `key` in a scenario table, creating its section if needed.
-fn set(table: &mut toml::Table, key: &str, value: toml::Value) {
-    let (section, name) = split_key(key);
-    let entry = table
-        .entry(section.to_string())
-        .or_insert_with(|| toml::Value::Table(toml::Table::new()));
-    if !entry.is_table() {
-        *entry = toml::Value::Table(toml::Table::new());
-    }
-    if let Some(t) = entry.as_table_mut() {
-        t.insert(name.to_string(), value);
-    }
-}
-
-/// A sweep ready to run: the base scenario, the axes and the ties.
+/// A sweep ready to run: where its scenario came from, and the library's plan.
 #[derive(Clone, Debug)]
 pub struct Plan {
     /// The scenario swept.
     pub source: Source,
-    base: toml::Table,
-    /// The axes, first varying fastest.
-    pub varies: Vec<Vary>,
-    /// The ties, in evaluation order.
-    pub ties: Vec<Tie>,
+    /// The grid, ties and base scenario.
+    pub study: study::Plan,
 }
 
-/// One evaluated point: its CSV fields (keys, metrics, error), in column order.
-pub type Row = Vec<String>;
-
 impl Plan {
-    /// Checks the arguments against the scenario: every key exists, no key is set twice,
-    /// every key a tie reads has a number by the time the tie runs, and the grid is not too
-    /// large.
+    /// Parses the arguments and checks them against the scenario (see
+    /// [`moving_mass::study::Plan::new`]): nothing is written before this succeeds.
     pub fn new(
         source: Source,
         vary_args: &[String],
@@ -398,238 +171,73 @@ impl Plan {
                 "--vary: give at least one --vary KEY=FROM:TO:STEP or KEY=v1,v2,...".into(),
             ));
         }
-        let base = source.table()?;
-        // The scenario itself must have the right keys and types (a typo would fail every point).
-        input::scenario_from_table(&source.name, base.clone())?;
-        let varies = vary_args
+        let mut base = input::parse(&source)?;
+        input::resolve_table_file(&mut base, &source.dir)?;
+        let axes = vary_args
             .iter()
-            .map(|a| Vary::parse(a))
-            .collect::<Result<Vec<_>, _>>()?;
+            .map(|a| Axis::parse(a))
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(input_error)?;
         let ties = tie_args
             .iter()
             .map(|a| Tie::parse(a))
-            .collect::<Result<Vec<_>, _>>()?;
-        let mut set_by: BTreeMap<&str, String> = BTreeMap::new();
-        for (key, arg) in varies
-            .iter()
-            .map(|v| (v.key, format!("--vary {}", v.arg)))
-            .chain(ties.iter().map(|t| (t.key, format!("--tie {}", t.arg))))
-        {
-            if let Some(first) = set_by.get(key) {
-                return Err(CliError::Input(format!(
-                    "{arg}: `{key}` is already set by {first}"
-                )));
-            }
-            set_by.insert(key, arg);
-        }
-        for (i, tie) in ties.iter().enumerate() {
-            let name = format!("--tie {}", tie.arg);
-            for k in tie.expr.keys() {
-                let (k, kind, _) = key_info(&name, k)?;
-                if kind == Kind::Text {
-                    return Err(CliError::Input(format!(
-                        "{name}: `{k}` is text, not a number"
-                    )));
-                }
-                if let Some(v) = varies.iter().find(|v| v.key == k) {
-                    if !v.numeric() {
-                        return Err(CliError::Input(format!(
-                            "{name}: `{k}` takes values that are not numbers in --vary {}",
-                            v.arg
-                        )));
-                    }
-                    continue;
-                }
-                if let Some(j) = ties.iter().position(|t| t.key == k) {
-                    if j >= i {
-                        return Err(CliError::Input(format!(
-                            "{name}: `{k}` is tied {}; a tie may use only earlier ties",
-                            if j == i {
-                                "by this tie itself"
-                            } else {
-                                "later"
-                            }
-                        )));
-                    }
-                    continue;
-                }
-                if lookup(&base, k).is_none() {
-                    return Err(CliError::Input(format!(
-                        "{name}: `{k}` has no numeric value in {} (set it there, or --vary/--tie it)",
-                        source.name
-                    )));
-                }
-            }
-        }
-        let mut n: usize = 1;
-        for v in &varies {
-            n = n.saturating_mul(v.values.len());
-        }
-        if n > MAX_POINTS {
-            return Err(CliError::Input(format!(
-                "--vary: the grid has {n} points, more than the {MAX_POINTS} allowed"
-            )));
-        }
-        Ok(Self {
-            source,
-            base,
-            varies,
-            ties,
-        })
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(input_error)?;
+        let study = study::Plan::new(base, axes, ties).map_err(input_error)?;
+        Ok(Self { source, study })
+    }
+
+    /// The axes, first varying fastest.
+    pub fn axes(&self) -> &[Axis] {
+        self.study.axes()
     }
 
     /// Number of points.
     pub fn len(&self) -> usize {
-        self.varies.iter().map(|v| v.values.len()).product()
+        self.study.len()
     }
 
     /// Axis indices of point `index` (first axis fastest).
     pub fn coords(&self, index: usize) -> Vec<usize> {
-        let mut rest = index;
-        self.varies
-            .iter()
-            .map(|v| {
-                let c = rest % v.values.len();
-                rest /= v.values.len();
-                c
-            })
-            .collect()
+        self.study.coords(index)
     }
 
     /// The CSV header.
     pub fn columns(&self) -> Vec<String> {
-        self.varies
-            .iter()
-            .map(|v| v.key.to_string())
-            .chain(self.ties.iter().map(|t| t.key.to_string()))
-            .chain(METRIC_COLUMNS.iter().map(|c| c.to_string()))
-            .chain(std::iter::once("error".to_string()))
+        self.study
+            .input_keys()
+            .into_iter()
+            .chain(METRICS)
+            .chain(std::iter::once("error"))
+            .map(str::to_string)
             .collect()
-    }
-
-    /// The scenario table of a point, its key fields, and the first error setting it up.
-    fn point_table(&self, index: usize) -> (toml::Table, Vec<String>, Option<String>) {
-        let mut table = self.base.clone();
-        let mut fields = Vec::with_capacity(self.varies.len() + self.ties.len());
-        for (v, c) in self.varies.iter().zip(self.coords(index)) {
-            let value = &v.values[c];
-            set(&mut table, v.key, value.to_toml());
-            fields.push(value.display());
-        }
-        let mut error = None;
-        for tie in &self.ties {
-            if error.is_some() {
-                fields.push(String::new());
-                continue;
-            }
-            match tie.expr.eval(&|k| lookup(&table, k)) {
-                Err(k) => {
-                    error = Some(format!("--tie {}: `{k}` has no numeric value", tie.arg));
-                    fields.push(String::new());
-                }
-                Ok(v) if !v.is_finite() => {
-                    error = Some(format!(
-                        "--tie {}: the expression evaluates to {v}",
-                        tie.arg
-                    ));
-                    fields.push(v.to_string());
-                }
-                Ok(v) => {
-                    let v = if v == 0.0 { 0.0 } else { v };
-                    if tie.kind == Kind::Integer {
-                        match integral(&format!("--tie {}", tie.arg), tie.key, v) {
-                            Ok(i) => {
-                                set(&mut table, tie.key, toml::Value::Integer(i));
-                                fields.push(i.to_string());
-                            }
-                            Err(e) => {
-                                error = Some(cli_message(e));
-                                fields.push(v.to_string());
-                            }
-                        }
-                    } else {
-                        set(&mut table, tie.key, toml::Value::Float(v));
-                        fields.push(v.to_string());
-                    }
-                }
-            }
-        }
-        (table, fields, error)
     }
 
     /// The validated model of a point (or why it has none).
     pub fn point_model(&self, index: usize) -> Result<Model, String> {
-        let (table, _, error) = self.point_table(index);
-        if let Some(e) = error {
-            return Err(e);
-        }
-        self.model_of(table).map_err(cli_message)
-    }
-
-    fn model_of(&self, table: toml::Table) -> Result<Model, CliError> {
-        let mut scenario = input::scenario_from_table(&self.source.name, table)?;
-        input::resolve_table_file(&mut scenario, &self.source.dir)?;
-        input::validate(&scenario)
+        self.study.model(index).map_err(|e| e.to_string())
     }
 
     /// Runs point `index` and returns its row. Never fails: a failure is the `error` field.
     pub fn evaluate(&self, index: usize) -> Row {
-        let (table, mut fields, error) = self.point_table(index);
-        let result = match error {
-            Some(e) => Err(e),
-            None => std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| self.metrics(table)))
-                .unwrap_or_else(|_| Err("internal error: the simulation panicked".into())),
-        };
-        match result {
-            Ok(m) => {
-                fields.extend(m.iter().map(|v| v.map_or(String::new(), |x| x.to_string())));
-                fields.push(String::new());
-            }
-            Err(e) => {
-                fields.extend(std::iter::repeat_n(String::new(), METRIC_COLUMNS.len()));
-                fields.push(one_line(&e));
-            }
-        }
-        fields
+        Row::of(&self.study.evaluate(index))
     }
 
-    fn metrics(&self, table: toml::Table) -> Result<[Option<f64>; 6], String> {
-        let model = self.model_of(table).map_err(cli_message)?;
-        let s = analysis::summarize(&model).map_err(|e| e.to_string())?;
-        Ok([
-            s.rms.motion.dynamic_deflection_m,
-            s.rms.motion.acceleration_m_s2,
-            s.rms.residual.dynamic_deflection_m,
-            s.rms.residual.acceleration_m_s2,
-            s.f1_stop_hz,
-            s.t1_stop_s,
-        ])
-    }
-
-    /// Runs `todo` in parallel; `done(index, row)` is called as each point finishes (from the
-    /// worker threads, in no particular order).
-    pub fn run(&self, todo: &[usize], progress: &ProgressBar, done: &(dyn Fn(usize, Row) + Sync)) {
-        todo.par_iter().for_each(|&i| {
-            let row = self.evaluate(i);
-            done(i, row);
+    /// Runs `todo` in parallel; `done(index, row)` is called on this thread as points finish.
+    pub fn run(&self, todo: &[usize], progress: &ProgressBar, mut done: impl FnMut(usize, Row)) {
+        let cancel = AtomicBool::new(false);
+        study::run(&self.study, todo, &cancel, |p| {
+            done(p.index, Row::of(&p));
             progress.inc(1);
         });
     }
 
     /// Runs every point in parallel and returns the rows in grid order (no files).
     pub fn run_all(&self, progress: &ProgressBar) -> Vec<Row> {
-        let rows: Vec<Mutex<Option<Row>>> = (0..self.len()).map(|_| Mutex::new(None)).collect();
         let todo: Vec<usize> = (0..self.len()).collect();
-        self.run(&todo, progress, &|i, row| {
-            *rows[i].lock().unwrap_or_else(|e| e.into_inner()) = Some(row);
-        });
-        rows.into_iter()
-            .map(|m| {
-                m.into_inner()
-                    .unwrap_or_else(|e| e.into_inner())
-                    .unwrap_or_default()
-            })
-            .collect()
+        let mut rows = Vec::with_capacity(todo.len());
+        self.run(&todo, progress, |_, row| rows.push(row));
+        rows
     }
 }
 
@@ -642,14 +250,7 @@ pub fn frequency_at(model: &Model, x: f64) -> Result<Option<f64>, String> {
 }
 
 fn one_line(s: &str) -> String {
-    s.replace(['\r', '\n'], " ")
-}
-
-fn cli_message(e: CliError) -> String {
-    match e {
-        CliError::Input(m) | CliError::Partial(m) => m,
-        CliError::Other(e) => format!("{e:#}"),
-    }
+    s.replace(['\r', '\n', '\u{2028}', '\u{2029}'], " ")
 }
 
 /// CSV bytes of one record.
@@ -665,20 +266,18 @@ fn csv_record(fields: &[String]) -> anyhow::Result<Vec<u8>> {
 pub fn results_csv(columns: &[String], rows: &[Row]) -> anyhow::Result<Vec<u8>> {
     let mut out = csv_record(columns)?;
     for r in rows {
-        out.extend(csv_record(r)?);
+        out.extend(csv_record(&r.fields())?);
     }
     Ok(out)
 }
 
 /// Number of rows whose `error` field is set.
 pub fn failures(rows: &[Row]) -> usize {
-    rows.iter()
-        .filter(|r| r.last().is_some_and(|e| !e.is_empty()))
-        .count()
+    rows.iter().filter(|r| r.failed()).count()
 }
 
 // ---------------------------------------------------------------------------------------------
-// Manifest and journal.
+// Manifest, lock and journal.
 
 /// What makes two sweeps the same: if any of it differs, the results differ.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -716,10 +315,16 @@ fn fnv1a64(bytes: &[u8]) -> String {
 
 fn identity(plan: &Plan) -> Identity {
     let profile_file_hash = plan
-        .base
-        .get("profile")
-        .and_then(|p| p.get("file"))
-        .and_then(|f| f.as_str())
+        .source
+        .text
+        .parse::<toml::Table>()
+        .ok()
+        .and_then(|t| {
+            t.get("profile")
+                .and_then(|p| p.get("file"))
+                .and_then(|f| f.as_str())
+                .map(str::to_string)
+        })
         .map(|f| match std::fs::read(plan.source.dir.join(f)) {
             Ok(b) => fnv1a64(&b),
             Err(_) => "unreadable".to_string(),
@@ -731,8 +336,8 @@ fn identity(plan: &Plan) -> Identity {
         scenario_hash: fnv1a64(plan.source.text.as_bytes()),
         scenario_text: plan.source.text.clone(),
         profile_file_hash,
-        vary: plan.varies.iter().map(|v| v.arg.clone()).collect(),
-        tie: plan.ties.iter().map(|t| t.arg.clone()).collect(),
+        vary: plan.axes().iter().map(|a| a.spec.clone()).collect(),
+        tie: plan.study.ties().iter().map(|t| t.spec.clone()).collect(),
     }
 }
 
@@ -755,56 +360,137 @@ fn differences(a: &Identity, b: &Identity) -> Vec<&'static str> {
     d
 }
 
+/// Takes the advisory lock on DIR for the whole run (released when the file is dropped or the
+/// process ends, however it ends).
+fn lock_dir(dir: &Path) -> Result<File, CliError> {
+    output::ensure_dir(dir)?;
+    let path = dir.join(LOCK);
+    let file = OpenOptions::new()
+        .create(true)
+        .truncate(false)
+        .write(true)
+        .open(&path)
+        .with_context(|| format!("cannot open {}", path.display()))?;
+    match file.try_lock() {
+        Ok(()) => Ok(file),
+        Err(std::fs::TryLockError::WouldBlock) => Err(CliError::Input(format!(
+            "--out {}: in use by another sweep (it holds {LOCK}); wait for it to finish or use another --out",
+            dir.display()
+        ))),
+        Err(std::fs::TryLockError::Error(e)) => Err(anyhow::Error::new(e)
+            .context(format!("cannot lock {}", path.display()))
+            .into()),
+    }
+}
+
+/// Removes the temporary files a killed run left beside the sweep's files (`.NAME.tmp-PID`).
+/// Only called while holding the lock, so no live sweep owns them.
+fn remove_stale_temporaries(dir: &Path) {
+    let names = [
+        MANIFEST.to_string(),
+        JOURNAL.to_string(),
+        RESULTS.to_string(),
+        format!("{PLOT}.svg"),
+        format!("{PLOT}.png"),
+    ];
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
+    for entry in entries.flatten() {
+        let name = entry.file_name();
+        let name = name.to_string_lossy();
+        if names
+            .iter()
+            .any(|n| name.starts_with(&format!(".{n}.tmp-")))
+        {
+            let _ = std::fs::remove_file(entry.path());
+        }
+    }
+}
+
+/// Writes `bytes` to a new file `path`, failing if it exists (a complete file or none: a
+/// temporary file hard-linked into place).
+fn create_new(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    let dir = path.parent().unwrap_or(Path::new("."));
+    let name = path.file_name().unwrap_or_default().to_string_lossy();
+    let tmp = dir.join(format!(".{name}.tmp-{}", std::process::id()));
+    let write = || -> std::io::Result<()> {
+        let mut f = File::create(&tmp)?;
+        f.write_all(bytes)?;
+        f.sync_all()?;
+        std::fs::hard_link(&tmp, path)
+    };
+    let result = write();
+    let _ = std::fs::remove_file(&tmp);
+    match result {
+        Err(e) if e.kind() != std::io::ErrorKind::AlreadyExists => {
+            // No hard links on this file system: create-new directly.
+            let mut f = OpenOptions::new().write(true).create_new(true).open(path)?;
+            f.write_all(bytes)?;
+            f.sync_all()
+        }
+        r => r,
+    }
+}
+
 /// Checks DIR against the plan: a new DIR gets a manifest; an existing one must hold the same
 /// sweep.
 fn claim_dir(plan: &Plan, dir: &Path) -> Result<(), CliError> {
     let ident = identity(plan);
     let manifest_path = dir.join(MANIFEST);
-    if manifest_path.exists() {
-        let text = std::fs::read_to_string(&manifest_path)
-            .with_context(|| format!("cannot read {}", manifest_path.display()))?;
-        let old: Manifest = serde_json::from_str(&text).map_err(|e| {
-            CliError::Input(format!(
-                "--out {}: {MANIFEST} is not a sweep manifest ({e}); use another directory",
-                dir.display()
-            ))
-        })?;
-        let diff = differences(&old.identity, &ident);
-        if !diff.is_empty() {
-            return Err(CliError::Input(format!(
-                "--out {}: holds a different sweep (its {} differ{}); use another --out or delete the directory",
-                dir.display(),
-                diff.join(", "),
-                if diff.len() == 1 { "s" } else { "" }
-            )));
+    if !manifest_path.exists() {
+        for f in [JOURNAL, RESULTS] {
+            if dir.join(f).exists() {
+                return Err(CliError::Input(format!(
+                    "--out {}: has a {f} but no {MANIFEST}, so it cannot be checked; use another --out",
+                    dir.display()
+                )));
+            }
         }
-        return Ok(());
-    }
-    for f in [JOURNAL, RESULTS] {
-        if dir.join(f).exists() {
-            return Err(CliError::Input(format!(
-                "--out {}: has a {f} but no {MANIFEST}, so it cannot be checked; use another --out",
-                dir.display()
-            )));
+        let manifest = Manifest {
+            identity: ident.clone(),
+            scenario_name: plan.source.name.clone(),
+            grid_order: "row-major with the first --vary varying fastest".into(),
+            points: plan.len(),
+            columns: plan.columns(),
+        };
+        match create_new(&manifest_path, &output::json_bytes(&manifest)?) {
+            Ok(()) => return Ok(()),
+            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => {}
+            Err(e) => {
+                return Err(anyhow::Error::new(e)
+                    .context(format!("cannot write {}", manifest_path.display()))
+                    .into());
+            }
         }
     }
-    output::ensure_dir(dir)?;
-    let manifest = Manifest {
-        identity: ident,
-        scenario_name: plan.source.name.clone(),
-        grid_order: "row-major with the first --vary varying fastest".into(),
-        points: plan.len(),
-        columns: plan.columns(),
-    };
-    write_atomic(&manifest_path, &output::json_bytes(&manifest)?)?;
+    let text = std::fs::read_to_string(&manifest_path)
+        .with_context(|| format!("cannot read {}", manifest_path.display()))?;
+    let old: Manifest = serde_json::from_str(&text).map_err(|e| {
+        CliError::Input(format!(
+            "--out {}: {MANIFEST} is not a sweep manifest ({}); use another directory",
+            dir.display(),
+            one_line(&e.to_string())
+        ))
+    })?;
+    let diff = differences(&old.identity, &ident);
+    if !diff.is_empty() {
+        return Err(CliError::Input(format!(
+            "--out {}: holds a different sweep (its {} differ{}); use another --out or delete the directory",
+            dir.display(),
+            diff.join(", "),
+            if diff.len() == 1 { "s" } else { "" }
+        )));
+    }
     Ok(())
 }
 
-/// Reads the journal's complete, well-formed lines (a line cut short by a kill is dropped),
-/// and rewrites it with exactly those.
+/// Reads the journal's complete, well-formed lines whose key columns match their grid point
+/// (a line cut short by a kill, or not matching, is dropped), and rewrites it with exactly
+/// those.
 fn load_journal(plan: &Plan, dir: &Path) -> anyhow::Result<Vec<Option<Row>>> {
     let n = plan.len();
-    let ncols = plan.columns().len();
+    let n_inputs = plan.study.input_keys().len();
     let mut rows: Vec<Option<Row>> = vec![None; n];
     let path = dir.join(JOURNAL);
     let mut header = vec!["index".to_string()];
@@ -820,14 +506,21 @@ fn load_journal(plan: &Plan, dir: &Path) -> anyhow::Result<Vec<Option<Row>>> {
             .from_reader(complete);
         for rec in rdr.records() {
             let Ok(rec) = rec else { continue };
-            if rec.len() != ncols + 1 {
-                continue;
-            }
-            let Ok(i) = rec[0].parse::<usize>() else {
+            let fields: Vec<&str> = rec.iter().collect();
+            let Some((i, rest)) = fields.split_first() else {
                 continue;
             };
-            if i < n && rows[i].is_none() {
-                rows[i] = Some(rec.iter().skip(1).map(str::to_string).collect());
+            let Ok(i) = i.parse::<usize>() else {
+                continue;
+            };
+            if i >= n || rows[i].is_some() {
+                continue;
+            }
+            let Some(row) = Row::parse(rest, n_inputs) else {
+                continue;
+            };
+            if row.inputs == inputs_text(&plan.study.point(i).0) {
+                rows[i] = Some(row);
             }
         }
     }
@@ -835,7 +528,7 @@ fn load_journal(plan: &Plan, dir: &Path) -> anyhow::Result<Vec<Option<Row>>> {
     for (i, r) in rows.iter().enumerate() {
         if let Some(r) = r {
             let mut rec = vec![i.to_string()];
-            rec.extend(r.iter().cloned());
+            rec.extend(r.fields());
             text.extend(csv_record(&rec)?);
         }
     }
@@ -873,63 +566,55 @@ pub fn progress_bar(len: usize, quiet: bool) -> ProgressBar {
     pb
 }
 
-/// Runs a sweep into DIR (manifest, journal, results, plots) and reports what it did.
+/// Runs a sweep into DIR (lock, manifest, journal, results, plots) and reports what it did.
 pub fn execute(plan: &Plan, dir: &Path, quiet: bool) -> Result<Report, CliError> {
+    let _lock = lock_dir(dir)?;
+    remove_stale_temporaries(dir);
     claim_dir(plan, dir)?;
+    if !quiet {
+        for w in plan.study.warnings() {
+            eprintln!("warning: --{w}");
+        }
+    }
     let start = Instant::now();
     let mut rows = load_journal(plan, dir)?;
     let todo: Vec<usize> = (0..rows.len()).filter(|&i| rows[i].is_none()).collect();
     let reused = rows.len() - todo.len();
     let journal_path = dir.join(JOURNAL);
-    let journal = OpenOptions::new()
+    let mut journal = OpenOptions::new()
         .append(true)
         .open(&journal_path)
         .with_context(|| format!("cannot open {}", journal_path.display()))?;
-    struct Sink {
-        journal: File,
-        rows: Vec<Option<Row>>,
-        error: Option<anyhow::Error>,
-    }
-    let sink = Mutex::new(Sink {
-        journal,
-        rows: std::mem::take(&mut rows),
-        error: None,
-    });
+    let mut error: Option<anyhow::Error> = None;
     let progress = progress_bar(todo.len(), quiet);
-    plan.run(&todo, &progress, &|i, row| {
-        let mut rec = vec![i.to_string()];
-        rec.extend(row.iter().cloned());
-        let mut s = sink.lock().unwrap_or_else(|e| e.into_inner());
-        if s.error.is_none() {
+    plan.run(&todo, &progress, |i, row| {
+        if error.is_none() {
             // One write per line, straight to the file: a kill leaves whole lines (and at
             // most one cut line at the end, which the next run drops).
+            let mut rec = vec![i.to_string()];
+            rec.extend(row.fields());
             let r = csv_record(&rec).and_then(|line| {
-                s.journal.write_all(&line)?;
-                s.journal.flush()?;
+                journal.write_all(&line)?;
+                journal.flush()?;
                 Ok(())
             });
             if let Err(e) = r {
-                s.error = Some(e.context(format!("cannot append to {}", journal_path.display())));
+                error = Some(e.context(format!("cannot append to {}", journal_path.display())));
             }
         }
-        s.rows[i] = Some(row);
+        rows[i] = Some(row);
     });
     progress.finish_and_clear();
-    let sink = sink.into_inner().unwrap_or_else(|e| e.into_inner());
-    if let Some(e) = sink.error {
+    if let Some(e) = error {
         return Err(e.into());
     }
-    let _ = sink.journal.sync_all();
-    let rows: Vec<Row> = sink
-        .rows
-        .into_iter()
-        .map(Option::unwrap_or_default)
-        .collect();
+    let _ = journal.sync_all();
+    let rows: Vec<Row> = rows.into_iter().map(Option::unwrap_or_default).collect();
     let columns = plan.columns();
     let results = dir.join(RESULTS);
     write_atomic(&results, &results_csv(&columns, &rows)?)?;
     let mut files = vec![results];
-    files.extend(rms_plot(plan, &rows, &dir.join("rms"))?);
+    files.extend(rms_plot(plan, &rows, &dir.join(PLOT))?);
     Ok(Report {
         points: rows.len(),
         computed: todo.len(),
@@ -940,7 +625,6 @@ pub fn execute(plan: &Plan, dir: &Path, quiet: bool) -> Result<Report, CliError>
     })
 }
 
-// ---------------------------------------------------------------------------------------------
 // Plots.
 
 /// A curve of the plots: the rows sharing the values of every key but the first.
@@ -953,17 +637,17 @@ pub struct Curve {
 
 /// The rows grouped into curves along the first key (contiguous, since it varies fastest).
 pub fn curves(plan: &Plan) -> Vec<Curve> {
-    let n0 = plan.varies[0].values.len();
+    let n0 = plan.axes()[0].values.len();
     (0..plan.len() / n0)
         .map(|c| {
             let first = c * n0;
             let coords = plan.coords(first);
             let label = plan
-                .varies
+                .axes()
                 .iter()
                 .zip(&coords)
                 .skip(1)
-                .map(|(v, &k)| format!("{} = {}", v.key, v.values[k].display()))
+                .map(|(a, &k)| format!("{} = {}", a.key.path, a.values[k]))
                 .collect::<Vec<_>>()
                 .join(", ");
             Curve {
@@ -972,11 +656,6 @@ pub fn curves(plan: &Plan) -> Vec<Curve> {
             }
         })
         .collect()
-}
-
-/// Parses a numeric field (NaN when empty or not a number, which breaks the plotted line).
-pub fn num(field: &str) -> f64 {
-    field.parse().unwrap_or(f64::NAN)
 }
 
 /// Most curves drawn in one plot.
@@ -1005,22 +684,14 @@ pub const RMS_PANELS: [(&str, &str, usize, f64); 4] = [
     ),
 ];
 
-/// Whether T_1m belongs on the x axis of a key (a duration of the profile).
-fn time_axis(key: &str) -> bool {
-    matches!(
-        key,
-        "profile.decel_time" | "profile.accel_time" | "profile.jerk_time"
-    )
-}
-
 /// T_1m markers from the rows' `t1_stop_s` column, when the x axis is a profile duration.
 pub fn default_markers(plan: &Plan, rows: &[Row]) -> Vec<Marker> {
-    let x_key = &plan.varies[0];
-    if !time_axis(x_key.key) || !x_key.numeric() {
+    let x_key = &plan.axes()[0];
+    if !x_key.key.is_profile_duration() || x_key.key.path == "profile.move_time" || !x_key.numeric()
+    {
         return Vec::new();
     }
-    let t1 = plan.varies.len() + plan.ties.len() + 5;
-    let t1_of = |r: &Row| r.get(t1).map_or(f64::NAN, |v| num(v));
+    let t1_of = |r: &Row| r.metric(5);
     t1_markers(&curves(plan), rows, &t1_of, x_key)
 }
 
@@ -1034,17 +705,16 @@ pub fn rms_figure(
     panels: &[usize],
     markers: Vec<Marker>,
 ) -> Option<Figure> {
-    let x_key = &plan.varies[0];
+    let x_key = &plan.axes()[0];
     let curves = curves(plan);
     if !x_key.numeric() || curves.len() > MAX_CURVES || rows.len() != plan.len() {
         return None;
     }
-    let nkeys = plan.varies.len() + plan.ties.len();
     let x_of = |r: usize| x_key.values[plan.coords(r)[0]].as_f64().unwrap_or(f64::NAN);
-    let x_label = if x_key.unit.is_empty() {
-        x_key.key.to_string()
+    let x_label = if x_key.key.unit.is_empty() {
+        x_key.key.path.to_string()
     } else {
-        format!("{} ({})", x_key.key, x_key.unit)
+        format!("{} ({})", x_key.key.path, x_key.key.unit)
     };
     let panels = panels
         .iter()
@@ -1065,10 +735,7 @@ pub fn rms_figure(
                                 c.label.clone()
                             },
                             c.rows.iter().map(|&r| x_of(r)).collect(),
-                            c.rows
-                                .iter()
-                                .map(|&r| num(&rows[r][nkeys + m]) * scale)
-                                .collect(),
+                            c.rows.iter().map(|&r| rows[r].metric(m) * scale).collect(),
                             LineStyle::solid(k),
                         )
                     })
@@ -1085,7 +752,11 @@ pub fn rms_figure(
 /// `rms.svg`/`rms.png`: the four rms levels against the first varied key, one curve per
 /// combination of the other keys, T_1m marked when the x axis is a duration of the profile.
 pub fn rms_plot(plan: &Plan, rows: &[Row], stem: &Path) -> anyhow::Result<Vec<PathBuf>> {
-    let title = format!("Sweep of {} over {}", plan.source.name, plan.varies[0].key);
+    let title = format!(
+        "Sweep of {} over {}",
+        plan.source.name,
+        plan.axes()[0].key.path
+    );
     match rms_figure(
         plan,
         rows,
@@ -1103,7 +774,7 @@ pub fn t1_markers(
     curves: &[Curve],
     rows: &[Row],
     t1_of: &dyn Fn(&Row) -> f64,
-    x_key: &Vary,
+    x_key: &Axis,
 ) -> Vec<Marker> {
     let xs: Vec<f64> = x_key.values.iter().filter_map(Value::as_f64).collect();
     let (lo, hi) = xs
@@ -1195,98 +866,4 @@ pub fn run(args: &SweepArgs) -> Result<(), CliError> {
         )));
     }
     Ok(())
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn ranges_are_inclusive_and_clean() {
-        let v = Vary::parse("profile.decel_time=0:1.5:0.05").unwrap();
-        assert_eq!(v.values.len(), 31);
-        assert_eq!(v.values[3], Value::Num(0.15));
-        assert_eq!(v.values[30], Value::Num(1.5));
-        let shown: Vec<String> = v.values.iter().map(Value::display).collect();
-        assert!(shown.iter().all(|s| s.len() <= 4), "{shown:?}");
-        let v = Vary::parse("profile.decel_time=0:1:0.3").unwrap();
-        assert_eq!(v.values.len(), 4);
-        let v = Vary::parse("beam.length=10:5:-2.5").unwrap();
-        assert_eq!(
-            v.values,
-            vec![Value::Num(10.0), Value::Num(7.5), Value::Num(5.0)]
-        );
-        let v = Vary::parse("beam.elements=20:100:20").unwrap();
-        assert_eq!(v.values[4], Value::Int(100));
-        let v = Vary::parse("solver.time_step=1e-3:3e-3:1e-3").unwrap();
-        assert_eq!(v.values[2], Value::Num(0.003));
-        let v = Vary::parse("output.sensor=mid,2.5").unwrap();
-        assert_eq!(v.values, vec![Value::Text("mid".into()), Value::Num(2.5)]);
-    }
-
-    #[test]
-    fn bad_vary_arguments_name_themselves() {
-        for a in [
-            "profile.decel_time",
-            "profile.decel_tme=0:1:0.1",
-            "profile.decel_time=0:1",
-            "profile.decel_time=0:1:0",
-            "profile.decel_time=1:0:0.1",
-            "profile.decel_time=0:x:0.1",
-            "beam.elements=10:20:2.5",
-            "profile.kind=0:1:1",
-            "profile.times=1,2",
-            "profile.decel_time=1,,2",
-            "load.mass=0:1e9:1e-3",
-        ] {
-            match Vary::parse(a) {
-                Err(CliError::Input(m)) => assert!(m.starts_with(&format!("--vary {a}")), "{m}"),
-                other => panic!("{a}: {other:?}"),
-            }
-        }
-    }
-
-    #[test]
-    fn decimals_follow_the_text() {
-        assert_eq!(decimals("0.05"), 2);
-        assert_eq!(decimals("1e-3"), 3);
-        assert_eq!(decimals("2.5e2"), 0);
-        assert_eq!(decimals("10"), 0);
-        assert_eq!(decimals("1.25E-1"), 3);
-    }
-
-    /// The key list must be exactly the scalar keys of the `Scenario` schema: serde's
-    /// unknown-field error lists each section's fields.
-    #[test]
-    fn key_list_matches_the_schema() {
-        let text = crate::input::example_text("table2-unshaped").unwrap();
-        let base: toml::Table = text.parse().unwrap();
-        let mut schema = Vec::new();
-        for section in ["beam", "load", "profile", "damping", "solver", "output"] {
-            let mut t = base.clone();
-            set(
-                &mut t,
-                &format!("{section}.zzz_not_a_key"),
-                toml::Value::Integer(1),
-            );
-            let Err(CliError::Input(msg)) = crate::input::scenario_from_table("x", t) else {
-                panic!("{section}: accepted an unknown key");
-            };
-            let list = msg
-                .split("expected")
-                .nth(1)
-                .unwrap_or_else(|| panic!("{msg}"));
-            for name in list.split('`').skip(1).step_by(2) {
-                schema.push(format!("{section}.{name}"));
-            }
-        }
-        let mut ours: Vec<String> = KEYS
-            .iter()
-            .map(|(k, _, _)| k.to_string())
-            .chain(NOT_SWEEPABLE.iter().map(|k| k.to_string()))
-            .collect();
-        schema.sort();
-        ours.sort();
-        assert_eq!(schema, ours);
-    }
 }

@@ -103,7 +103,13 @@ pub const KEYS: &[Key] = &[
     key("beam.second_moment", Number, "m⁴", "> 0", None),
     key("load.mass", Number, "kg", ">= 0", None),
     key("load.start", Number, "m", "in [0, beam.length]", None),
-    key("load.stop", Number, "m", "in [0, beam.length], not load.start", None),
+    key(
+        "load.stop",
+        Number,
+        "m",
+        "in [0, beam.length], not load.start",
+        None,
+    ),
     key("load.gravity", Number, "m/s²", ">= 0 (default 9.81)", None),
     key(
         "load.model",
@@ -147,7 +153,13 @@ pub const KEYS: &[Key] = &[
         "in (0, min(t_a, t_d)/2]",
         Some(JERK),
     ),
-    key("profile.residual_time", Number, "s", ">= 0 (default 0)", None),
+    key(
+        "profile.residual_time",
+        Number,
+        "s",
+        ">= 0 (default 0)",
+        None,
+    ),
     key(
         "profile.residual_step",
         Number,
@@ -162,7 +174,13 @@ pub const KEYS: &[Key] = &[
         "\"trapezoidal\" (default) or \"s-curve\"",
         Some(SHAPED),
     ),
-    key("profile.shaper", Text, "", "\"zv\", \"zvd\" or \"ei\"", Some(SHAPED)),
+    key(
+        "profile.shaper",
+        Text,
+        "",
+        "\"zv\", \"zvd\" or \"ei\"",
+        Some(SHAPED),
+    ),
     key(
         "profile.shaper_frequency",
         Number,
@@ -199,7 +217,13 @@ pub const KEYS: &[Key] = &[
         kinds: Some(TABLE),
         sweepable: false,
     },
-    key("damping.mass_coefficient", Number, "1/s", ">= 0 (default 0)", None),
+    key(
+        "damping.mass_coefficient",
+        Number,
+        "1/s",
+        ">= 0 (default 0)",
+        None,
+    ),
     key(
         "damping.stiffness_coefficient",
         Number,
@@ -214,7 +238,13 @@ pub const KEYS: &[Key] = &[
         "\"continuous\" (default) or \"nodal\"",
         None,
     ),
-    key("solver.gamma", Number, "", "in [0, 0.5] (default 0.005)", None),
+    key(
+        "solver.gamma",
+        Number,
+        "",
+        "in [0, 0.5] (default 0.005)",
+        None,
+    ),
     key(
         "solver.time_step",
         Number,
@@ -506,9 +536,7 @@ mod tests {
                 toml::Value::Integer(i) => v.visit_i64(i),
                 toml::Value::String(s) => v.visit_string(s),
                 toml::Value::Boolean(b) => v.visit_bool(b),
-                toml::Value::Array(a) => {
-                    v.visit_seq(SeqDeserializer::new(a.into_iter().map(V)))
-                }
+                toml::Value::Array(a) => v.visit_seq(SeqDeserializer::new(a.into_iter().map(V))),
                 toml::Value::Table(t) => {
                     v.visit_map(MapDeserializer::new(t.into_iter().map(|(k, x)| (k, V(x)))))
                 }
@@ -635,7 +663,12 @@ mod tests {
         assert!(s.set("profile.times", Value::Num(1.0)).is_err());
         let e = s.set("beam.lenght", Value::Num(1.0)).unwrap_err();
         assert_eq!(e.field, "beam.lenght");
-        assert!(s.get("load.gravity").unwrap_err().message.contains("not set"));
+        assert!(
+            s.get("load.gravity")
+                .unwrap_err()
+                .message
+                .contains("not set")
+        );
         s.set("profile.kind", Value::Text("cycloidal".into()))
             .unwrap();
         assert!(s.get("profile.decel_time").is_err());

@@ -113,7 +113,11 @@ fn integral(spec: &str, key: &Key, v: f64) -> Result<Value, InputError> {
     keys::whole(v).map(Value::Int).ok_or_else(|| {
         error(
             spec,
-            format!("`{}` takes whole numbers (got {})", key.path, keys::shortest(v)),
+            format!(
+                "`{}` takes whole numbers (got {})",
+                key.path,
+                keys::shortest(v)
+            ),
         )
     })
 }
@@ -129,7 +133,10 @@ impl Axis {
         if spec.len() > MAX_SPEC_LENGTH {
             return Err(error(
                 spec,
-                format!("is {} bytes long; at most {MAX_SPEC_LENGTH} are allowed", spec.len()),
+                format!(
+                    "is {} bytes long; at most {MAX_SPEC_LENGTH} are allowed",
+                    spec.len()
+                ),
             ));
         }
         let Some((path, values)) = spec.split_once('=') else {
@@ -161,7 +168,11 @@ impl Axis {
         let spec = format!(
             "{}={}",
             key.path,
-            values.iter().map(Value::to_string).collect::<Vec<_>>().join(",")
+            values
+                .iter()
+                .map(Value::to_string)
+                .collect::<Vec<_>>()
+                .join(",")
         );
         if values.is_empty() || values.len() > MAX_POINTS {
             return Err(error(&spec, format!("give 1 to {MAX_POINTS} values")));
@@ -170,19 +181,16 @@ impl Axis {
             .into_iter()
             .map(|v| match (key.value_type, v) {
                 (ValueType::Integer, Value::Num(x)) => integral(&spec, key, x),
-                (ValueType::Number | ValueType::NumberOrText, Value::Num(x))
-                    if !x.is_finite() =>
-                {
+                (ValueType::Number | ValueType::NumberOrText, Value::Num(x)) if !x.is_finite() => {
                     Err(error(&spec, "values must be finite"))
                 }
                 (ValueType::Number, Value::Text(t)) => Err(error(
                     &spec,
                     format!("`{}` takes numbers (got \"{}\")", key.path, quote(&t)),
                 )),
-                (ValueType::Text, v @ (Value::Num(_) | Value::Int(_))) => Err(error(
-                    &spec,
-                    format!("`{}` takes text (got {v})", key.path),
-                )),
+                (ValueType::Text, v @ (Value::Num(_) | Value::Int(_))) => {
+                    Err(error(&spec, format!("`{}` takes text (got {v})", key.path)))
+                }
                 (_, v) => Ok(v),
             })
             .collect::<Result<Vec<_>, _>>()?;
@@ -226,7 +234,10 @@ fn range(spec: &str, key: &Key, text: &str) -> Result<Vec<Value>, InputError> {
             format!("`{}` is text; give a list of values", key.path),
         ));
     }
-    let mut d = [Decimal { mantissa: 0, exponent: 0 }; 3];
+    let mut d = [Decimal {
+        mantissa: 0,
+        exponent: 0,
+    }; 3];
     for (slot, part) in d.iter_mut().zip(&parts) {
         number(spec, part)?;
         *slot = Decimal::parse(part).ok_or_else(|| {
@@ -259,7 +270,10 @@ fn range(spec: &str, key: &Key, text: &str) -> Result<Vec<Value>, InputError> {
     if span != 0 && (span < 0) != (s < 0) {
         return Err(error(
             spec,
-            format!("STEP {} does not lead from {} to {}", parts[2], parts[0], parts[1]),
+            format!(
+                "STEP {} does not lead from {} to {}",
+                parts[2], parts[0], parts[1]
+            ),
         ));
     }
     let n = span / s + 1;
@@ -337,7 +351,10 @@ mod tests {
         assert_eq!(nums("beam.length=10:5:-2.5"), [10.0, 7.5, 5.0]);
         let v = Axis::parse("beam.elements=20:100:20").unwrap();
         assert_eq!(v.values[4], Value::Int(100));
-        assert_eq!(nums("solver.time_step=1e-3:3e-3:1e-3"), [0.001, 0.002, 0.003]);
+        assert_eq!(
+            nums("solver.time_step=1e-3:3e-3:1e-3"),
+            [0.001, 0.002, 0.003]
+        );
         let v = Axis::parse("output.sensor=mid,2.5").unwrap();
         assert_eq!(v.values, vec![Value::Text("mid".into()), Value::Num(2.5)]);
         assert_eq!(nums("load.mass=1.5e2:2.5e2:50"), [150.0, 200.0, 250.0]);
@@ -387,10 +404,34 @@ mod tests {
     #[test]
     fn decimals_parse_exactly() {
         let d = |s| Decimal::parse(s).unwrap();
-        assert_eq!(d("0.05"), Decimal { mantissa: 5, exponent: -2 });
-        assert_eq!(d("-1.25E-1"), Decimal { mantissa: -125, exponent: -3 });
-        assert_eq!(d("2.5e2"), Decimal { mantissa: 25, exponent: 1 });
-        assert_eq!(d(".5"), Decimal { mantissa: 5, exponent: -1 });
+        assert_eq!(
+            d("0.05"),
+            Decimal {
+                mantissa: 5,
+                exponent: -2
+            }
+        );
+        assert_eq!(
+            d("-1.25E-1"),
+            Decimal {
+                mantissa: -125,
+                exponent: -3
+            }
+        );
+        assert_eq!(
+            d("2.5e2"),
+            Decimal {
+                mantissa: 25,
+                exponent: 1
+            }
+        );
+        assert_eq!(
+            d(".5"),
+            Decimal {
+                mantissa: 5,
+                exponent: -1
+            }
+        );
         for bad in ["", ".", "e3", "1e", "1.2.3", "--1", "0x10", "1e99999"] {
             assert!(Decimal::parse(bad).is_none(), "{bad}");
         }

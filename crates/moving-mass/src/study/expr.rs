@@ -214,9 +214,7 @@ impl Parser {
         self.depth += 1;
         if self.depth > MAX_DEPTH {
             return Err(ParseError {
-                message: format!(
-                    "parentheses and signs nest more than {MAX_DEPTH} deep"
-                ),
+                message: format!("parentheses and signs nest more than {MAX_DEPTH} deep"),
                 offset: self.offset(),
             });
         }
@@ -430,7 +428,11 @@ mod tests {
         assert!(e.message.contains("at most 1000"), "{e}");
         let flat = format!("{}0.1", "0-".repeat(30_000));
         assert!(Expr::parse(&flat).unwrap_err().message.contains("at most"));
-        let deep = format!("{}1{}", "(".repeat(MAX_DEPTH + 1), ")".repeat(MAX_DEPTH + 1));
+        let deep = format!(
+            "{}1{}",
+            "(".repeat(MAX_DEPTH + 1),
+            ")".repeat(MAX_DEPTH + 1)
+        );
         assert!(Expr::parse(&deep).unwrap_err().message.contains("nest"));
         let signs = format!("{}1", "-".repeat(MAX_DEPTH + 1));
         assert!(Expr::parse(&signs).unwrap_err().message.contains("nest"));

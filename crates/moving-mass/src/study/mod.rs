@@ -64,8 +64,8 @@ impl Tie {
                 format!("`{}` is text; a tie sets numbers only", key.path),
             ));
         }
-        let expr = Expr::parse(expr)
-            .map_err(|e| tie_error(spec, format!("in the expression: {e}")))?;
+        let expr =
+            Expr::parse(expr).map_err(|e| tie_error(spec, format!("in the expression: {e}")))?;
         Ok(Tie {
             spec: spec.to_string(),
             key,
@@ -294,7 +294,10 @@ impl Plan {
                         .and_then(|v| v.as_f64())
                 })
                 .map_err(|k| {
-                    tie_error(&tie.spec, format!("`{k}` has no numeric value at this point"))
+                    tie_error(
+                        &tie.spec,
+                        format!("`{k}` has no numeric value at this point"),
+                    )
                 })?;
             if !v.is_finite() {
                 return Err(tie_error(
@@ -448,10 +451,7 @@ fn check_ties(table: &toml::Table, axes: &[Axis], ties: &[Tie]) -> Result<(), In
         for k in tie.expr.keys() {
             let key = keys::find(k).map_err(|e| tie_error(&tie.spec, e.to_string()))?;
             if matches!(key.value_type, ValueType::Text | ValueType::NumberList) {
-                return Err(tie_error(
-                    &tie.spec,
-                    format!("`{k}` is not a number"),
-                ));
+                return Err(tie_error(&tie.spec, format!("`{k}` is not a number")));
             }
             if let Some(a) = axes.iter().find(|a| a.key.path == key.path) {
                 if !a.numeric() {
@@ -471,7 +471,11 @@ fn check_ties(table: &toml::Table, axes: &[Axis], ties: &[Tie]) -> Result<(), In
                         &tie.spec,
                         format!(
                             "`{k}` is tied {}; a tie may use only earlier ties",
-                            if j == i { "by this tie itself" } else { "later" }
+                            if j == i {
+                                "by this tie itself"
+                            } else {
+                                "later"
+                            }
                         ),
                     ));
                 }
@@ -523,10 +527,22 @@ pub fn non_finite(s: &Summary) -> Option<&'static str> {
         ("initial_deflection_m", Some(s.initial_deflection_m)),
         ("min_deflection_m", Some(s.min_deflection_m)),
         ("min_deflection_time_s", Some(s.min_deflection_time_s)),
-        ("rms.motion.dynamic_deflection_m", s.rms.motion.dynamic_deflection_m),
-        ("rms.motion.acceleration_m_s2", s.rms.motion.acceleration_m_s2),
-        ("rms.residual.dynamic_deflection_m", s.rms.residual.dynamic_deflection_m),
-        ("rms.residual.acceleration_m_s2", s.rms.residual.acceleration_m_s2),
+        (
+            "rms.motion.dynamic_deflection_m",
+            s.rms.motion.dynamic_deflection_m,
+        ),
+        (
+            "rms.motion.acceleration_m_s2",
+            s.rms.motion.acceleration_m_s2,
+        ),
+        (
+            "rms.residual.dynamic_deflection_m",
+            s.rms.residual.dynamic_deflection_m,
+        ),
+        (
+            "rms.residual.acceleration_m_s2",
+            s.rms.residual.acceleration_m_s2,
+        ),
         (
             "peak.residual_dynamic_deflection_m",
             s.peak.residual_dynamic_deflection_m,
@@ -624,7 +640,10 @@ time_step = 0.01
     fn the_first_axis_varies_fastest_and_ties_follow() {
         let p = plan(
             &["profile.decel_time=0.1,0.3", "load.mass=50:70:20"],
-            &["profile.accel_time=profile.decel_time", "profile.move_time=2*(profile.accel_time+1)"],
+            &[
+                "profile.accel_time=profile.decel_time",
+                "profile.move_time=2*(profile.accel_time+1)",
+            ],
         )
         .unwrap();
         assert_eq!(p.len(), 4);
@@ -647,7 +666,10 @@ time_step = 0.01
     #[test]
     fn a_kind_axis_leaves_out_unused_keys_and_checks_each_kind() {
         let p = plan(
-            &["profile.decel_time=0.2", "profile.kind=trapezoidal,cycloidal"],
+            &[
+                "profile.decel_time=0.2",
+                "profile.kind=trapezoidal,cycloidal",
+            ],
             &[],
         )
         .unwrap();
@@ -675,10 +697,33 @@ time_step = 0.01
     #[test]
     fn plan_errors_name_the_argument() {
         for (axes, ties, field, needle) in [
-            (&["profile.decel_time=0.1"][..], &["profile.decel_time=1"][..], "tie profile.decel_time=1", "already set"),
-            (&["profile.decel_time=0.1"], &["profile.accel_time=beam.lenght"], "tie profile.accel_time=beam.lenght", "unknown"),
-            (&["profile.decel_time=0.1"], &["profile.accel_time=profile.move_time", "profile.move_time=2"], "tie profile.accel_time=profile.move_time", "later"),
-            (&["profile.decel_time=0.1"], &["profile.accel_time=load.gravity"], "tie profile.accel_time=load.gravity", "no numeric value"),
+            (
+                &["profile.decel_time=0.1"][..],
+                &["profile.decel_time=1"][..],
+                "tie profile.decel_time=1",
+                "already set",
+            ),
+            (
+                &["profile.decel_time=0.1"],
+                &["profile.accel_time=beam.lenght"],
+                "tie profile.accel_time=beam.lenght",
+                "unknown",
+            ),
+            (
+                &["profile.decel_time=0.1"],
+                &[
+                    "profile.accel_time=profile.move_time",
+                    "profile.move_time=2",
+                ],
+                "tie profile.accel_time=profile.move_time",
+                "later",
+            ),
+            (
+                &["profile.decel_time=0.1"],
+                &["profile.accel_time=load.gravity"],
+                "tie profile.accel_time=load.gravity",
+                "no numeric value",
+            ),
         ] {
             let e = plan(axes, ties).unwrap_err();
             assert_eq!(e.field, field, "{e}");
@@ -688,14 +733,26 @@ time_step = 0.01
 
     #[test]
     fn run_hands_points_in_order_and_stops_when_cancelled() {
-        let p = plan(&["profile.decel_time=0:0.4:0.1"], &["profile.accel_time=profile.decel_time"]).unwrap();
+        let p = plan(
+            &["profile.decel_time=0:0.4:0.1"],
+            &["profile.accel_time=profile.decel_time"],
+        )
+        .unwrap();
         let cancel = AtomicBool::new(false);
         let all = run_all(&p, &cancel);
-        assert_eq!(all.iter().map(|p| p.index).collect::<Vec<_>>(), [0, 1, 2, 3, 4]);
+        assert_eq!(
+            all.iter().map(|p| p.index).collect::<Vec<_>>(),
+            [0, 1, 2, 3, 4]
+        );
         for point in &all {
             let s = point.result.as_ref().unwrap();
             assert!(non_finite(s).is_none());
-            assert!(point.metrics().iter().all(|m| m.is_some_and(f64::is_finite)));
+            assert!(
+                point
+                    .metrics()
+                    .iter()
+                    .all(|m| m.is_some_and(f64::is_finite))
+            );
         }
         // The same point evaluated alone gives the same bits.
         assert_eq!(p.evaluate(3).metrics(), all[3].metrics());

@@ -1,0 +1,96 @@
+//! The fuzz targets' bodies: each takes arbitrary bytes and must return without panicking,
+//! whatever they hold. The same file is compiled into the library's test
+//! `tests/fuzz_corpus.rs`, which replays every corpus file on stable.
+
+use moving_mass::scenario::Scenario;
+use moving_mass::study::{Axis, Expr, Tie};
+
+/// Largest input the targets look at (bigger inputs only slow the fuzzer down).
+const MAX_INPUT: usize = 1 << 16;
+
+fn text(data: &[u8]) -> Option<&str> {
+    if data.len() > MAX_INPUT {
+        return None;
+    }
+    std::str::from_utf8(data).ok()
+}
+
+/// Scenario text → scenario → validated model (no simulation).
+pub fn scenario(data: &[u8]) {
+    let Some(text) = text(data) else { return };
+    let Ok(scenario) = toml::from_str::<Scenario>(text) else {
+        return;
+    };
+    if let Ok(model) = scenario.validate() {
+        // A validated model has a finite, positive move.
+        assert!(model.motion.move_time().is_finite() && model.motion.move_time() > 0.0);
+    }
+}
+
+/// A tie's expression: parse, list keys, evaluate; and a whole `KEY=EXPR`.
+pub fn tie(data: &[u8]) {
+    let Some(text) = text(data) else { return };
+    if let Ok(e) = Expr::parse(text) {
+        let _ = e.keys();
+        let _ = e.eval(&|k| (k.len() % 3 != 0).then_some(k.len() as f64 * 0.5));
+    }
+    let _ = Tie::parse(text);
+}
+
+/// A `--vary` specification.
+pub fn vary(data: &[u8]) {
+    let Some(text) = text(data) else { return };
+    if let Ok(axis) = Axis::parse(text) {
+        assert!(!axis.values.is_empty());
+        for v in &axis.values {
+            // Every number is finite and prints in a form that reads back exactly.
+            if let Some(x) = v.as_f64() {
+                assert!(x.is_finite());
+                let shown = v.to_string();
+                assert_eq!(shown.parse::<f64>().ok(), Some(x), "{shown}");
+            }
+        }
+    }
+}
+
+/// A table profile's CSV (`time_s, position_m` lines) → a validated table scenario.
+///
+/// The CSV reader lives in the command line tool until it moves into the library
+/// (`profile::table::read_csv`); this target reads the same two-column layout and feeds the
+/// samples to the library's table profile through validation.
+pub fn table_csv(data: &[u8]) {
+    let Some(text) = text(data) else { return };
+    let mut times = Vec::new();
+    let mut positions = Vec::new();
+    for line in text.lines() {
+        let line = line.trim();
+        if line.is_empty() || line.starts_with('#') || line.starts_with("time") {
+            continue;
+        }
+        let mut parts = line.split(',').map(str::trim);
+        let (Some(t), Some(x)) = (parts.next(), parts.next()) else {
+            return;
+        };
+        let (Ok(t), Ok(x)) = (t.parse::<f64>(), x.parse::<f64>()) else {
+            return;
+        };
+        times.push(t);
+        positions.push(x);
+    }
+    let (Some(&start), Some(&stop)) = (positions.first(), positions.last()) else {
+        return;
+    };
+    let mut s: Scenario = match toml::from_str(
+        "[beam]\nlength = 10.0\nelements = 20\nyoungs_modulus = 2.1e11\ndensity = 7850.0\n\
+         area = 1e-3\nsecond_moment = 1e-6\n[load]\nmass = 70.0\nstart = 0.0\nstop = 10.0\n\
+         [profile]\nkind = \"table\"\n",
+    ) {
+        Ok(s) => s,
+        Err(e) => panic!("the base scenario must parse: {e}"),
+    };
+    s.load.start = start;
+    s.load.stop = stop;
+    s.profile.times = Some(times);
+    s.profile.positions = Some(positions);
+    let _ = s.validate();
+}
