@@ -1,6 +1,6 @@
 //! The one table of scenario keys: every key a scenario file can hold, written `section.name`
 //! as in the file, with its value type, unit, allowed range (as text, for messages and the
-//! README; the checks themselves are in [`crate::validate`]) and the profile kinds that use it.
+//! README; the checks themselves are in [`crate::scenario::validate`]) and the profile kinds that use it.
 //!
 //! [`Scenario::get`] and [`Scenario::set`] read and write one key through the serde value tree
 //! (the scenario serialized to a TOML table, the key edited, the table deserialized back), so

@@ -4,9 +4,10 @@
 //!
 //! All sections reject unknown keys, so a misspelt key is an error, never silently ignored.
 
-use serde::{Deserialize, Serialize};
-
 pub mod keys;
+pub mod validate;
+
+use serde::{Deserialize, Serialize};
 
 pub use keys::{KEYS, Key, Value, ValueType};
 
