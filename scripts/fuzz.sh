@@ -16,5 +16,6 @@ if ! cargo +nightly fuzz --version >/dev/null 2>&1; then
     echo "fuzz.sh: cargo-fuzz is not installed (cargo install cargo-fuzz)" >&2
     exit 2
 fi
-exec cargo +nightly fuzz run "$target" -- \
+# Safe Rust only (unsafe_code is forbidden), so no sanitizer; debug assertions catch overflows.
+exec cargo +nightly fuzz run --sanitizer none --debug-assertions "$target" -- \
     -max_total_time="$seconds" -max_len=4096 -timeout=10

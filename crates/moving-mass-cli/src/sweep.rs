@@ -371,7 +371,10 @@ fn lock_dir(dir: &Path) -> Result<File, CliError> {
         .write(true)
         .open(&path)
         .with_context(|| format!("cannot open {}", path.display()))?;
-    match file.try_lock() {
+    // File::try_lock is stable since Rust 1.89, newer than the workspace's declared 1.85.
+    #[allow(clippy::incompatible_msrv)]
+    let locked = file.try_lock();
+    match locked {
         Ok(()) => Ok(file),
         Err(std::fs::TryLockError::WouldBlock) => Err(CliError::Input(format!(
             "--out {}: in use by another sweep (it holds {LOCK}); wait for it to finish or use another --out",
