@@ -4,6 +4,7 @@
 
 use moving_mass::scenario::Scenario;
 use moving_mass::study::{Axis, Expr, Tie};
+use serde::Deserialize;
 
 /// Largest input the targets look at (bigger inputs only slow the fuzzer down).
 const MAX_INPUT: usize = 1 << 16;
@@ -23,7 +24,8 @@ pub fn scenario(data: &[u8]) {
     };
     if let Ok(model) = scenario.validate() {
         // A validated model has a finite, positive move.
-        assert!(model.motion.move_time().is_finite() && model.motion.move_time() > 0.0);
+        let tm = model.motion().move_time();
+        assert!(tm.is_finite() && tm > 0.0);
     }
 }
 
@@ -53,6 +55,11 @@ pub fn vary(data: &[u8]) {
     }
 }
 
+/// The beam and load of the table target.
+const BASE: &str = "[beam]\nlength = 10.0\nelements = 20\nyoungs_modulus = 2.1e11\n\
+density = 7850.0\narea = 1e-3\nsecond_moment = 1e-6\n[load]\nmass = 70.0\nstart = 0.0\n\
+stop = 10.0\n";
+
 /// A table profile's CSV (`time_s, position_m` lines) → a validated table scenario.
 ///
 /// The CSV reader lives in the command line tool until it moves into the library
@@ -80,17 +87,19 @@ pub fn table_csv(data: &[u8]) {
     let (Some(&start), Some(&stop)) = (positions.first(), positions.last()) else {
         return;
     };
-    let mut s: Scenario = match toml::from_str(
-        "[beam]\nlength = 10.0\nelements = 20\nyoungs_modulus = 2.1e11\ndensity = 7850.0\n\
-         area = 1e-3\nsecond_moment = 1e-6\n[load]\nmass = 70.0\nstart = 0.0\nstop = 10.0\n\
-         [profile]\nkind = \"table\"\n",
-    ) {
-        Ok(s) => s,
+    let mut profile = toml::Table::new();
+    profile.insert("kind".into(), "table".into());
+    profile.insert("times".into(), times.into());
+    profile.insert("positions".into(), positions.into());
+    let mut table: toml::Table = match BASE.parse() {
+        Ok(t) => t,
         Err(e) => panic!("the base scenario must parse: {e}"),
+    };
+    table.insert("profile".into(), profile.into());
+    let Ok(mut s) = Scenario::deserialize(toml::Value::Table(table)) else {
+        return;
     };
     s.load.start = start;
     s.load.stop = stop;
-    s.profile.times = Some(times);
-    s.profile.positions = Some(positions);
     let _ = s.validate();
 }

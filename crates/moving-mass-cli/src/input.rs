@@ -4,6 +4,7 @@
 use std::path::{Path, PathBuf};
 
 use moving_mass::model::Model;
+use moving_mass::profile::ProfileSpec;
 use moving_mass::scenario::Scenario;
 
 use crate::CliError;
@@ -96,10 +97,19 @@ impl Source {
 
 /// Reads the table profile's CSV file, if the scenario names one, into `times`/`positions`.
 pub fn resolve_table_file(scenario: &mut Scenario, dir: &Path) -> Result<(), CliError> {
-    let Some(file) = scenario.profile.file.take() else {
+    let ProfileSpec::Table {
+        times,
+        positions,
+        file,
+        ..
+    } = &mut scenario.profile.spec
+    else {
         return Ok(());
     };
-    if scenario.profile.times.is_some() || scenario.profile.positions.is_some() {
+    let Some(file) = file.take() else {
+        return Ok(());
+    };
+    if times.is_some() || positions.is_some() {
         return Err(CliError::Input(
             "profile.file: give either file or times/positions, not both".into(),
         ));
@@ -130,8 +140,8 @@ pub fn resolve_table_file(scenario: &mut Scenario, dir: &Path) -> Result<(), Cli
         t.push(num(0)?);
         x.push(num(1)?);
     }
-    scenario.profile.times = Some(t);
-    scenario.profile.positions = Some(x);
+    *times = Some(t);
+    *positions = Some(x);
     Ok(())
 }
 
@@ -169,6 +179,14 @@ pub fn toml_error(name: &str, text: &str, e: &toml::de::Error) -> CliError {
         if l.starts_with('[') && l.ends_with(']') {
             section = l.trim_matches(|c| c == '[' || c == ']').trim().to_string();
         }
+    }
+    // A message that already names its key path (`profile.jerk_time: ...`, from the library's
+    // checks while reading a section) is kept as it is.
+    let named = msg
+        .split_once(": ")
+        .is_some_and(|(k, _)| k.contains('.') && !k.contains(char::is_whitespace));
+    if named {
+        return CliError::Input(format!("{name}:{line_no}: {msg}"));
     }
     let line = text.lines().nth(line_no - 1).unwrap_or("");
     let key = if let Some(k) = msg

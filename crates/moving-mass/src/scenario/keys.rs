@@ -391,8 +391,16 @@ pub(crate) fn table_of(scenario: &Scenario) -> Result<toml::Table, InputError> {
 
 /// The scenario of a TOML table. `edited` names the key last set (for the message).
 pub(crate) fn scenario_of(table: toml::Table, edited: &str) -> Result<Scenario, InputError> {
-    Scenario::deserialize(toml::Value::Table(table))
-        .map_err(|e| InputError::new(edited, e.message().replace(['\r', '\n'], " ")))
+    Scenario::deserialize(toml::Value::Table(table)).map_err(|e| {
+        let message = e.message().replace(['\r', '\n'], " ");
+        // A message that already names its key (`profile.base: must be ...`) keeps that key.
+        match message.split_once(": ") {
+            Some((path, rest)) if KEYS.iter().any(|k| k.path == path) => {
+                InputError::new(path, rest)
+            }
+            _ => InputError::new(edited, message),
+        }
+    })
 }
 
 /// The value of `key` in a scenario table (`None` when the scenario does not set it).
@@ -634,7 +642,8 @@ mod tests {
                 let v = match key.value_type {
                     Number | NumberOrText => Value::Num(0.25),
                     Integer => Value::Int(7),
-                    Text => Value::Text("x".into()),
+                    // The first value the range names, e.g. "trapezoidal".
+                    Text => Value::Text(key.range.split('"').nth(1).unwrap_or("x").into()),
                     NumberList => unreachable!(),
                 };
                 if key.path == "profile.kind" {

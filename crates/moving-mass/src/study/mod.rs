@@ -332,8 +332,9 @@ impl Plan {
             Err(e) => Err(Error::Input(e)),
             Ok(s) => std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| evaluate(&s)))
                 .unwrap_or_else(|_| {
-                    Err(Error::Numerical(
-                        "internal error: the simulation panicked".into(),
+                    Err(Error::numerical(
+                        "the simulation panicked",
+                        "an internal error; please report the scenario",
                     ))
                 }),
         };
@@ -404,7 +405,7 @@ impl Plan {
         let Ok(model) = self.model(0) else {
             return Vec::new();
         };
-        let Ok(mode) = crate::modal::first_bending_at(&model, model.load.stop) else {
+        let Ok(mode) = crate::modal::first_bending_at(&model, model.load().stop) else {
             return Vec::new();
         };
         let t1 = 1.0 / mode.frequency_hz;
@@ -501,11 +502,12 @@ fn evaluate(scenario: &Scenario) -> Result<(Summary, MotionPeaks), Error> {
     let model = scenario.validate()?;
     let summary = analysis::summarize(&model)?;
     if let Some(field) = non_finite(&summary) {
-        return Err(Error::Numerical(format!(
-            "the result's {field} is not a finite number (inputs far outside their physical range, or a time step too coarse for the stiffness)"
-        )));
+        return Err(Error::numerical(
+            format!("the result's {field} is not a finite number"),
+            "inputs far outside their physical range, or a time step too coarse for the stiffness",
+        ));
     }
-    let motion = &model.motion;
+    let motion = model.motion();
     let (v, a) = crate::profile::peak_velocity_and_acceleration(motion.shape(), PEAK_SAMPLES);
     let d = (motion.stop() - motion.start()).abs();
     Ok((
@@ -659,7 +661,7 @@ time_step = 0.01
                 Some(Value::Num(2.6)),
             ]
         );
-        assert_eq!(s.profile.accel_time, Some(0.3));
+        assert_eq!(s.get("profile.accel_time").unwrap(), Value::Num(0.3));
         assert_eq!(s.load.mass, 50.0);
     }
 
@@ -676,7 +678,7 @@ time_step = 0.01
         let (inputs, s) = p.point(1);
         assert_eq!(inputs, [None, Some(Value::Text("cycloidal".into()))]);
         let s = s.unwrap();
-        assert_eq!((s.profile.accel_time, s.profile.decel_time), (None, None));
+        assert!(s.get("profile.accel_time").is_err() && s.get("profile.decel_time").is_err());
         s.validate().unwrap();
         let e = plan(&["profile.kind=trapezoidal,s-curve"], &[]).unwrap_err();
         assert_eq!(e.field, "profile.jerk_time");
