@@ -64,6 +64,123 @@ fn bad_scenarios_get_one_line_naming_the_field_and_exit_2() {
     }
 }
 
+/// Issue 9 items 1 and 3: a step count past usize panicked (exit 101, "capacity overflow"),
+/// and g = 1e200 or a denormal t_a ran to exit 0 with NaN in the outputs. Each is now refused
+/// up front with a finite range.
+#[test]
+fn absurd_values_are_refused_with_their_range_not_run() {
+    let cases = [
+        (
+            "residual_step = 0.005",
+            "residual_step = 1e-20",
+            "profile.residual_step: must be a finite number in [1e-12, 1e4] s (got 1e-20)",
+        ),
+        (
+            "residual_step = 0.005",
+            "residual_step = 1e-11",
+            "profile.residual_step: gives 2.000e11 steps; at most 20000000 are allowed",
+        ),
+        (
+            "gravity = 9.81",
+            "gravity = 1e200",
+            "load.gravity: must be a finite number in [0, 100] m/s^2 (got 1e200)",
+        ),
+        (
+            "accel_time = 0.0",
+            "accel_time = 5e-324",
+            "profile.accel_time: must be 0 or at least 1e-9 t_m = 3e-9 s (got 5e-324 s)",
+        ),
+        (
+            "youngs_modulus = 206.8e9",
+            "youngs_modulus = 1e300",
+            "beam.youngs_modulus: must be a finite number in [1, 1e14] Pa (got 1e300)",
+        ),
+    ];
+    for (from, to, says) in cases {
+        let (code, err, wrote) = run_edited(from, to);
+        assert_eq!(code, 2, "{to}: {err}");
+        assert_eq!(err.trim_end().lines().count(), 1, "{to}: {err}");
+        assert!(err.contains(says), "{to}: {err}");
+        assert!(!wrote, "{to}: output written");
+    }
+}
+
+/// A numerical failure is exit 1 with one line "numerical failure: ... (likely cause: ...)",
+/// and nothing written: here a 1 µm beam with the smallest E, ρ, A and I allowed carries
+/// 1e7 kg, so the mass matrix's pivots vanish beside the mass.
+#[test]
+fn a_numerical_failure_exits_1_with_one_line_and_writes_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("extreme.toml");
+    std::fs::write(
+        &path,
+        "[beam]\nlength = 1e-6\nelements = 5000\nyoungs_modulus = 1.0\ndensity = 0.1\n\
+         area = 1e-14\nsecond_moment = 1e-30\n[load]\nmass = 1e7\nstart = 0.0\nstop = 1e-6\n\
+         gravity = 100.0\n[profile]\nkind = \"trapezoidal\"\nmove_time = 1e-6\n",
+    )
+    .unwrap();
+    let out_dir = dir.path().join("out");
+    let out = cmd()
+        .arg("simulate")
+        .arg(&path)
+        .arg("--out")
+        .arg(&out_dir)
+        .output()
+        .unwrap();
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    let errors: Vec<&str> = err
+        .lines()
+        .filter(|l| !l.starts_with("warning: "))
+        .collect();
+    assert_eq!(errors.len(), 1, "{err}");
+    assert!(
+        errors[0].starts_with("error: numerical failure: ")
+            && errors[0].contains("(likely cause: "),
+        "{err}"
+    );
+    assert!(!out_dir.exists());
+}
+
+/// Units sanity: E given in GPa runs (exit 0, same numbers as ever), with a one-line warning on
+/// stderr and under `warnings` in summary.json.
+#[test]
+fn a_unit_slip_is_warned_about_on_stderr_and_in_the_summary() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = example("table2-unshaped").replacen(
+        "youngs_modulus = 206.8e9",
+        "youngs_modulus = 206.8",
+        1,
+    );
+    let path = dir.path().join("gpa.toml");
+    std::fs::write(&path, text).unwrap();
+    let out = cmd()
+        .arg("simulate")
+        .arg(&path)
+        .arg("--out")
+        .arg(dir.path())
+        .output()
+        .unwrap();
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert_eq!(out.status.code(), Some(0), "{err}");
+    let expected = "warning: beam.youngs_modulus = 206.8 Pa is unusual for a beam (1e8 to 1e13 Pa): did you mean 206.8e9 (given in GPa)?";
+    assert_eq!(err.lines().next(), Some(expected), "{err}");
+    assert!(err.lines().all(|l| l.starts_with("warning: ")), "{err}");
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.path().join("summary.json")).unwrap()).unwrap();
+    let warnings = summary["warnings"].as_array().unwrap();
+    assert_eq!(warnings[0], expected.trim_start_matches("warning: "));
+    assert_eq!(warnings.len(), err.lines().count());
+    // without the slip: no warnings, an empty list
+    let out = cmd()
+        .args(["simulate", "--example", "table2-unshaped", "--json"])
+        .output()
+        .unwrap();
+    assert!(out.stderr.is_empty());
+    let summary: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(summary["warnings"], serde_json::json!([]));
+}
+
 #[test]
 fn unknown_example_and_missing_file_are_input_errors() {
     let out = cmd()

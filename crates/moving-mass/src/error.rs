@@ -65,8 +65,9 @@ impl Error {
 }
 
 /// The likely cause of a band solver breakdown, in the user's terms.
-const SINGULAR_CAUSE: &str = "a singular or ill-conditioned system: inputs at the extremes of \
-their ranges (stiffness, mass, length, time step) make pivots vanish or overflow in double precision";
+const SINGULAR_CAUSE: &str = "a singular or ill-conditioned system, from inputs at the extremes \
+of their ranges: stiffness, masses, length and time step so far apart that pivots vanish or \
+overflow in double precision";
 
 impl From<crate::banded::BandError> for Error {
     fn from(e: crate::banded::BandError) -> Self {

@@ -343,7 +343,7 @@ pub fn first_bending(matrices: &BeamMatrices, coupling: Option<&Coupling>) -> Re
 /// # Errors
 /// As [`modes_at`].
 pub fn first_bending_at(model: &Model, position: f64) -> Result<Mode> {
-    let matrices = BeamMatrices::assemble(&model.beam(), model.load().gravity);
+    let matrices = BeamMatrices::assemble(model.beam(), model.load().gravity);
     let coupling = mass_coupling(model, &matrices, position)?;
     first_bending(&matrices, coupling.as_ref())
 }
@@ -404,7 +404,7 @@ fn check_position(field: &str, x: f64, length: f64) -> Result<(), InputError> {
 /// # Errors
 /// [`Error::Input`] naming `position` (outside [0, L]) or `modes`; see [`ModalSolver::modes`].
 pub fn modes_at(model: &Model, position: f64, count: usize) -> Result<Vec<Mode>> {
-    let matrices = BeamMatrices::assemble(&model.beam(), model.load().gravity);
+    let matrices = BeamMatrices::assemble(model.beam(), model.load().gravity);
     check_count(count, free_dofs(&matrices))?;
     let coupling = mass_coupling(model, &matrices, position)?;
     natural_modes(&matrices, coupling.as_ref(), count)
@@ -422,7 +422,7 @@ pub fn frequency_sweep(
     positions: &[f64],
     count: usize,
 ) -> Result<Vec<(f64, Vec<Mode>)>> {
-    let matrices = BeamMatrices::assemble(&model.beam(), model.load().gravity);
+    let matrices = BeamMatrices::assemble(model.beam(), model.load().gravity);
     check_count(count, free_dofs(&matrices))?;
     for (i, &x) in positions.iter().enumerate() {
         check_position("position", x, model.beam().length)

@@ -295,7 +295,7 @@ impl Model {
                 "beam.density",
                 b.density,
                 PLAUSIBLE_DENSITY,
-                &[(1e3, "g/cm^3 or t/m^3"), (1e-3, "g/m^3")],
+                &[(1e3, "g/cm^3 or t/m^3")],
             ));
         }
         let w = self.static_deflection_bound();
