@@ -61,11 +61,11 @@
 
 use rayon::prelude::*;
 
-use crate::assembly::{BeamMatrices, BlockTerms, Coupling, Mesh, Placement, Subsystem};
+use crate::assembly::{BeamMatrices, BlockTerms, Coupling, Mesh, Subsystem};
 use crate::banded::{BandMatrix, TwistedFactor};
 use crate::element::{self, Hermite};
 use crate::error::{Error, InputError, Result};
-use crate::model::{LoadModel, Model, Scheme};
+use crate::model::{LoadModel, Model};
 use crate::profile::Kinematics;
 
 /// Bound on the estimated relative error of each eigenvalue ω² (see the module docs).
@@ -348,15 +348,6 @@ pub fn first_bending_at(model: &Model, position: f64) -> Result<Mode> {
     first_bending(&matrices, coupling.as_ref())
 }
 
-/// The placement of the mass used by a model's scheme: the nodal scheme lumps it on the nearest
-/// node, the continuous one couples it by the shape functions at its exact position.
-pub fn placement(scheme: &Scheme) -> Placement {
-    match scheme {
-        Scheme::Nodal { .. } => Placement::Nodal,
-        Scheme::Continuous { .. } => Placement::Continuous,
-    }
-}
-
 /// The coupling of the model's mass at rest at `position` (m from A), or `None` when it adds
 /// no inertia ([`LoadModel::Force`]).
 ///
@@ -379,7 +370,7 @@ pub fn mass_coupling(
     Ok(Some(Coupling::at(
         matrices,
         model.load().model,
-        placement(&model.scheme()),
+        model.scheme().placement(),
         model.load().mass,
         model.load().gravity,
         kin,
@@ -886,6 +877,7 @@ fn tql2(d: &mut [f64], e: &mut [f64], z: &mut [f64]) -> Result<(), ()> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::assembly::Placement;
     use crate::model::Beam;
 
     #[test]

@@ -1,6 +1,8 @@
 //! Turning a [`Scenario`] into a [`Model`]: every range check happens here, once, one short
 //! function per section (`beam`, `load`, `damping`, `solver`, `output`; the profile
-//! in `profile`), against the finite ranges of [`ranges`]. The first problem found is returned as an [`InputError`] naming the scenario
+//! in `profile`, which hands the profile keys to [`crate::profile::ProfileSpec::motion`]),
+//! against the finite ranges of [`ranges`]. The first problem found is returned as an
+//! [`InputError`] naming the scenario
 //! key and the allowed range.
 
 mod beam;
@@ -44,7 +46,13 @@ pub(crate) fn non_negative(field: &str, v: f64, unit: &str) -> Result<f64, Input
     }
 }
 
-fn in_range(field: &str, v: f64, lo: f64, hi: f64, unit: &str) -> Result<f64, InputError> {
+pub(crate) fn in_range(
+    field: &str,
+    v: f64,
+    lo: f64,
+    hi: f64,
+    unit: &str,
+) -> Result<f64, InputError> {
     if v.is_finite() && v >= lo && v <= hi {
         Ok(v)
     } else {
@@ -55,7 +63,7 @@ fn in_range(field: &str, v: f64, lo: f64, hi: f64, unit: &str) -> Result<f64, In
     }
 }
 
-fn not_allowed(field: &str, why: &str) -> InputError {
+pub(crate) fn not_allowed(field: &str, why: &str) -> InputError {
     InputError::new(field, format!("is not used {why}; remove it"))
 }
 
@@ -68,10 +76,8 @@ impl Scenario {
         let damping = damping::damping(&self.damping)?;
         let gamma = solver::gamma(&self.solver)?;
         let initial = solver::initial(&self.solver)?;
-        let scheme_name = solver::scheme_name(&self.solver);
-        let stop_mode = || profile::stop_mode(&beam, &load, &damping, scheme_name);
         profile::check_ranges(&self.profile)?;
-        let motion = self.build_motion(&load, &stop_mode)?;
+        let motion = profile::motion(&self.profile, &self.solver, &beam, &load, &damping)?;
         let residual_time = profile::residual_time(&self.profile)?;
         let grid = solver::GridInputs {
             beam: &beam,
@@ -116,14 +122,19 @@ mod tests {
                 ..Default::default()
             },
             profile: ProfileSection {
-                kind: "trapezoidal".into(),
-                move_time: Some(3.0),
-                accel_time: Some(0.3),
-                decel_time: Some(0.3),
+                spec: trapezoid(Some(3.0), Some(0.3), Some(0.3)),
                 residual_time: Some(1.0),
-                ..Default::default()
+                residual_step: None,
             },
             ..Default::default()
+        }
+    }
+
+    fn trapezoid(tm: Option<f64>, ta: Option<f64>, td: Option<f64>) -> ProfileSpec {
+        ProfileSpec::Trapezoidal {
+            move_time: tm,
+            accel_time: ta,
+            decel_time: td,
         }
     }
 
@@ -162,15 +173,14 @@ mod tests {
         rejects("load.stop", |s| s.load.stop = 0.0);
         rejects("load.gravity", |s| s.load.gravity = Some(f64::NAN));
         rejects("load.model", |s| s.load.model = Some("masss".into()));
-        rejects("profile.move_time", |s| s.profile.move_time = Some(0.0));
-        rejects("profile.move_time", |s| s.profile.move_time = None);
-        rejects("profile.accel_time", |s| s.profile.accel_time = Some(-0.1));
-        rejects("profile.decel_time", |s| s.profile.decel_time = Some(2.8));
+        let trap = |tm, ta, td| move |s: &mut Scenario| s.profile.spec = trapezoid(tm, ta, td);
+        rejects("profile.move_time", trap(Some(0.0), Some(0.3), Some(0.3)));
+        rejects("profile.move_time", trap(None, Some(0.3), Some(0.3)));
+        rejects("profile.accel_time", trap(Some(3.0), Some(-0.1), Some(0.3)));
+        rejects("profile.decel_time", trap(Some(3.0), Some(0.3), Some(2.8)));
         rejects("profile.residual_time", |s| {
             s.profile.residual_time = Some(-1.0)
         });
-        rejects("profile.kind", |s| s.profile.kind = "trapezoid".into());
-        rejects("profile.jerk_time", |s| s.profile.jerk_time = Some(0.1));
         rejects("profile.residual_step", |s| {
             s.profile.residual_step = Some(0.01)
         });
@@ -240,7 +250,7 @@ mod tests {
         );
         says(
             "profile.move_time",
-            &|s| s.profile.move_time = Some(5e-324),
+            &|s| s.profile.spec = trapezoid(Some(5e-324), Some(0.3), Some(0.3)),
             "[1e-6, 1e6] s",
         );
         says(
@@ -256,29 +266,29 @@ mod tests {
         // a denormal corner time: 1/t_a overflows (t_m = 3 s here)
         says(
             "profile.accel_time",
-            &|s| s.profile.accel_time = Some(5e-324),
+            &|s| s.profile.spec = trapezoid(Some(3.0), Some(5e-324), Some(0.3)),
             "at least 1e-9 t_m = 3e-9 s",
         );
         says(
             "profile.decel_time",
-            &|s| s.profile.decel_time = Some(1e-10),
+            &|s| s.profile.spec = trapezoid(Some(3.0), Some(0.3), Some(1e-10)),
             "must be 0 or at least",
         );
         says(
             "profile.times",
             &|s| {
-                s.profile.kind = "table".into();
-                s.profile.move_time = None;
-                s.profile.accel_time = None;
-                s.profile.decel_time = None;
-                s.profile.times = Some(vec![0.0, 5e-324, 2.0, 3.0]);
-                s.profile.positions = Some(vec![0.0, 1.0, 4.0, 5.0]);
+                s.profile.spec = ProfileSpec::Table {
+                    move_time: None,
+                    times: Some(vec![0.0, 5e-324, 2.0, 3.0]),
+                    positions: Some(vec![0.0, 1.0, 4.0, 5.0]),
+                    file: None,
+                };
             },
             "at least 1e-9 of the last time",
         );
         // the smallest corner allowed still builds
         let mut s = base();
-        s.profile.accel_time = Some(3e-9);
+        s.profile.spec = trapezoid(Some(3.0), Some(3e-9), Some(0.3));
         assert!(s.validate().is_ok());
     }
 
@@ -322,101 +332,5 @@ mod tests {
         };
         let n = 3.0 / time_step;
         assert!((n - n.round()).abs() < 1e-9 && time_step <= 0.0007);
-    }
-
-    #[test]
-    fn profile_kinds_check_their_keys() {
-        let with = |kind: &str, edit: &dyn Fn(&mut ProfileSection)| {
-            let mut s = base();
-            s.profile.kind = kind.into();
-            edit(&mut s.profile);
-            s.validate()
-        };
-        assert!(with("s-curve", &|p| p.jerk_time = Some(0.1)).is_ok());
-        assert_eq!(
-            with("s-curve", &|_| ()).unwrap_err().field,
-            "profile.jerk_time"
-        );
-        assert_eq!(
-            with("s-curve", &|p| p.jerk_time = Some(0.2))
-                .unwrap_err()
-                .field,
-            "profile.jerk_time"
-        );
-        assert_eq!(
-            with("cycloidal", &|_| ()).unwrap_err().field,
-            "profile.accel_time"
-        );
-        let cyc = |p: &mut ProfileSection| {
-            p.accel_time = None;
-            p.decel_time = None;
-        };
-        assert!(with("cycloidal", &cyc).is_ok());
-        let shaped = |p: &mut ProfileSection| {
-            p.shaper = Some("zvd".into());
-            p.shaper_frequency = Some(1.58);
-            p.shaper_damping = Some(0.0);
-        };
-        let m = with("shaped", &shaped).unwrap();
-        assert!((m.motion().at(3.0).position - 5.0).abs() < 1e-12);
-        assert_eq!(
-            with("shaped", &|p| {
-                shaped(p);
-                p.shaper = None
-            })
-            .unwrap_err()
-            .field,
-            "profile.shaper"
-        );
-        assert_eq!(
-            with("shaped", &|p| {
-                shaped(p);
-                p.shaper_frequency = Some(0.1)
-            })
-            .unwrap_err()
-            .field,
-            "profile.move_time"
-        );
-        assert_eq!(
-            with("trapezoidal", &|p| p.shaper = Some("zv".into()))
-                .unwrap_err()
-                .field,
-            "profile.shaper"
-        );
-        let table = |p: &mut ProfileSection| {
-            cyc(p);
-            p.move_time = None;
-            p.times = Some(vec![0.0, 1.0, 2.0, 3.0]);
-            p.positions = Some(vec![0.0, 1.0, 4.0, 5.0]);
-        };
-        let m = with("table", &table).unwrap();
-        assert_eq!(m.move_time(), 3.0);
-        assert_eq!(
-            with("table", &|p| {
-                table(p);
-                p.positions = Some(vec![0.0, 1.0, 4.0, 6.0])
-            })
-            .unwrap_err()
-            .field,
-            "load.stop"
-        );
-        assert_eq!(
-            with("table", &|p| {
-                table(p);
-                p.times = Some(vec![0.0, 1.0, 1.0, 3.0])
-            })
-            .unwrap_err()
-            .field,
-            "profile.times"
-        );
-        assert_eq!(
-            with("table", &|p| {
-                table(p);
-                p.positions = Some(vec![0.0, 2.0, 1.0, 5.0])
-            })
-            .unwrap_err()
-            .field,
-            "profile.positions"
-        );
     }
 }

@@ -3,6 +3,7 @@
 
 use super::ranges::{PROFILE_RESIDUAL_STEP, SOLVER_GAMMA, SOLVER_TIME_STEP};
 use super::{DEFAULT_GAMMA, DEFAULT_RESIDUAL_STEP, not_allowed};
+use crate::assembly::Placement;
 use crate::error::InputError;
 use crate::model::{Beam, Initial, Load, LoadModel, MAX_STEPS, Scheme, TimeStepBasis};
 use crate::scenario::{ProfileSection, SolverSection};
@@ -27,6 +28,15 @@ pub(super) fn initial(s: &SolverSection) -> Result<Initial, InputError> {
 /// `solver.scheme` as written, `"continuous"` by default (checked by [`scheme`]).
 pub(super) fn scheme_name(s: &SolverSection) -> &str {
     s.scheme.as_deref().unwrap_or("continuous")
+}
+
+/// Where the scheme places the mass on the mesh (for the modal step before the scheme itself
+/// is checked; [`Scheme::placement`] once it is built).
+pub(super) fn placement(s: &SolverSection) -> Placement {
+    match scheme_name(s) {
+        "nodal" => Placement::Nodal,
+        _ => Placement::Continuous,
+    }
 }
 
 /// The validated inputs the time grid depends on.
