@@ -151,3 +151,38 @@ fn units_warnings_name_the_key_and_the_likely_unit() {
     assert!(w[0].starts_with("static deflection up to 112.6"), "{w:?}");
     assert!(warned(&|_| ()).is_empty());
 }
+
+/// A band solve that breaks down carries its row: a 1 µm beam with the smallest E, ρ, A and I
+/// allowed under 1e7 kg passes validation, but the mass matrix's pivots vanish beside the mass.
+#[test]
+fn a_singular_solve_carries_the_band_row() {
+    use moving_mass::scenario::*;
+    let s = Scenario {
+        beam: BeamSection {
+            length: 1e-6,
+            elements: 5000,
+            youngs_modulus: 1.0,
+            density: 0.1,
+            area: 1e-14,
+            second_moment: 1e-30,
+        },
+        load: LoadSection {
+            mass: 1e7,
+            start: 0.0,
+            stop: 1e-6,
+            gravity: Some(100.0),
+            model: None,
+        },
+        profile: common::constant_speed_crossing(20, 70.0, 1e-6, 0.0, "mass", 1e-3).profile,
+        ..Default::default()
+    };
+    let e = summarize(&s.validate().unwrap()).unwrap_err();
+    println!("{e}");
+    match &e {
+        Error::Numerical { row, message, .. } => {
+            assert!(row.is_some(), "{e:?}");
+            assert!(message.contains("pivot at row"), "{e}");
+        }
+        other => panic!("{other:?}"),
+    }
+}
