@@ -312,25 +312,8 @@ impl ProfileSpec {
                 ..
             } => {
                 let base = base_shape(base, accel_time, decel_time, jerk_time)?;
-                let (f, zeta) = match (shaper_frequency, shaper_damping, design_point) {
-                    (Some(f), Some(z), _) => (f, z),
-                    (f, z, Some(d)) => (f.unwrap_or(d.frequency_hz), z.unwrap_or(d.damping_ratio)),
-                    (_, _, None) => {
-                        return Err(InputError::new(
-                            "profile.shaper_frequency",
-                            "could not be found by modal analysis at the stop; give it (Hz > 0)",
-                        ));
-                    }
-                };
-                let f = positive("profile.shaper_frequency", f, "Hz")?;
-                let zeta = in_range("profile.shaper_damping", zeta, 0.0, 0.99, "")?;
-                let shaper = shaper.ok_or_else(|| {
-                    InputError::new(
-                        "profile.shaper",
-                        "is required by kind = \"shaped\" (\"zv\", \"zvd\" or \"ei\")",
-                    )
-                })?;
-                let shaper = shaper.design(f, zeta).map_err(profile_error)?;
+                let shaper =
+                    designed_shaper(shaper, shaper_frequency, shaper_damping, design_point)?;
                 Arc::new(Shaped::new(tm, base, shaper).map_err(profile_error)?)
             }
             ProfileSpec::Table { .. } => unreachable!("handled above"),
@@ -339,6 +322,36 @@ impl ProfileSpec {
     }
 }
 
+/// The shaper of a shaped profile at its design frequency and damping ratio, each taken from
+/// `design_point` when left out.
+fn designed_shaper(
+    shaper: Option<ShaperKind>,
+    shaper_frequency: Option<f64>,
+    shaper_damping: Option<f64>,
+    design_point: Option<DesignPoint>,
+) -> Result<Shaper, InputError> {
+    let (f, zeta) = match (shaper_frequency, shaper_damping, design_point) {
+        (Some(f), Some(z), _) => (f, z),
+        (f, z, Some(d)) => (f.unwrap_or(d.frequency_hz), z.unwrap_or(d.damping_ratio)),
+        (_, _, None) => {
+            return Err(InputError::new(
+                "profile.shaper_frequency",
+                "could not be found by modal analysis at the stop; give it (Hz > 0)",
+            ));
+        }
+    };
+    let f = positive("profile.shaper_frequency", f, "Hz")?;
+    let zeta = in_range("profile.shaper_damping", zeta, 0.0, 0.99, "")?;
+    let shaper = shaper.ok_or_else(|| {
+        InputError::new(
+            "profile.shaper",
+            "is required by kind = \"shaped\" (\"zv\", \"zvd\" or \"ei\")",
+        )
+    })?;
+    shaper.design(f, zeta).map_err(profile_error)
+}
+
+/// t_j, required by an s-curve.
 fn required_jerk(jerk_time: Option<f64>) -> Result<f64, InputError> {
     jerk_time.ok_or_else(|| {
         InputError::new(
