@@ -8,14 +8,16 @@
 //! 1. A [`scenario::Scenario`] holds the file's keys as written (serde, unknown keys refused).
 //! 2. [`scenario::Scenario::validate`] checks it section by section (beam, load, profile,
 //!    damping, solver, output) against the finite ranges of [`scenario::validate::ranges`],
-//!    builds the motion s(t) from [`profile`] (a shaped profile's default design frequency from
-//!    a modal solve at the stop), checks the time grid against [`model::MAX_STEPS`] in floating
+//!    builds the motion s(t) from the typed `[profile]` ([`profile::ProfileSpec::motion`]; a
+//!    shaped profile's default design frequency from a separate modal solve at the stop), checks the time grid against [`model::MAX_STEPS`] in floating
 //!    point, and returns a [`model::Model`], whose fields are private: a model is always valid.
 //! 3. [`analysis::simulate`] (or [`analysis::summarize`], without the time series) builds the
 //!    [`integrate::TimeGrid`], assembles the band matrices ([`assembly`] from [`element`]),
 //!    steps Newmark in [`integrate`] with the factorizations of [`banded`], reduces each
 //!    [`integrate::Sample`] into an [`analysis::Summary`], adds f_1m from [`modal`] on the same
 //!    matrices, and lists the model's units-sanity warnings in the summary.
+//! 4. [`design::tune`] searches profile parameters by running 1–3 on typed
+//!    [`profile::ProfileSpec`]s, then adds a robustness band and a recommendation.
 //!
 //! Every failure is an [`Error`]: bad input is [`Error::Input`], naming the key and its allowed
 //! range; a singular solve, a failed eigensolve or any non-finite value in a sample or the
