@@ -3,11 +3,12 @@
 use moving_mass::analysis;
 use moving_mass::design;
 use moving_mass::modal as modes;
+use moving_mass::scenario::Value;
+use moving_mass::study;
 use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::compat::{self, Value};
 use crate::scenario::Scenario;
 use crate::{argument_error, input_error, interrupt, to_py};
 
@@ -105,78 +106,52 @@ pub fn sweep<'py>(
     threads: Option<usize>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let mut axes = Vec::with_capacity(vary.len());
-    let mut keys = Vec::new();
     for (key, values) in vary.iter() {
         let key: String = key.extract()?;
         let values = values
             .try_iter()?
             .map(|v| crate::scenario::value_of(&v?, &key))
             .collect::<PyResult<Vec<_>>>()?;
-        keys.push(key.clone());
-        axes.push((key, values));
+        axes.push(study::Axis::new(&key, values).map_err(|e| input_error(&e))?);
     }
     let mut ties = Vec::new();
     if let Some(tie) = tie {
         for (key, expr) in tie.iter() {
-            let key: String = key.extract()?;
-            keys.push(key.clone());
-            ties.push((key, expr.extract::<String>()?));
+            let spec = format!("{}={}", key.extract::<String>()?, expr.extract::<String>()?);
+            ties.push(study::Tie::parse(&spec).map_err(|e| input_error(&e))?);
         }
     }
-    let base = scenario.resolved()?;
-    let points = interrupt::run(py, threads, |cancel| {
-        compat::sweep(&base, &axes, &ties, cancel)
-    })?
-    .map_err(|e| input_error(&e))?;
-    results_columns(py, &keys, &points)
+    let plan = study::Plan::new(scenario.resolved()?, axes, ties).map_err(|e| input_error(&e))?;
+    let points = interrupt::run(py, threads, |cancel| study::run_all(&plan, cancel))?;
+    results_columns(py, &plan, &points)
 }
 
 /// The columns of `results.csv` from the points, in grid order.
 fn results_columns<'py>(
     py: Python<'py>,
-    keys: &[String],
-    points: &[compat::Point],
+    plan: &study::Plan,
+    points: &[study::Point],
 ) -> PyResult<Bound<'py, PyDict>> {
     let out = PyDict::new(py);
-    for (j, key) in keys.iter().enumerate() {
-        let column: Vec<Option<&Value>> = points
-            .iter()
-            .map(|p| p.inputs.get(j).and_then(Option::as_ref))
-            .collect();
+    for (j, key) in plan.input_keys().into_iter().enumerate() {
+        let column: Vec<Option<&Value>> = points.iter().map(|p| p.inputs[j].as_ref()).collect();
         if column.iter().flatten().any(|v| matches!(v, Value::Text(_))) {
             let text: Vec<String> = column
                 .iter()
-                .map(|v| match v {
-                    Some(Value::Text(t)) => t.clone(),
-                    Some(Value::Num(x)) => x.to_string(),
-                    Some(Value::Int(i)) => i.to_string(),
-                    None => String::new(),
-                })
+                .map(|v| v.map_or(String::new(), Value::to_string))
                 .collect();
             out.set_item(key, text)?;
         } else {
             let nums: Vec<f64> = column
                 .iter()
-                .map(|v| match v {
-                    Some(Value::Num(x)) => *x,
-                    Some(Value::Int(i)) => *i as f64,
-                    _ => f64::NAN,
-                })
+                .map(|v| v.and_then(Value::as_f64).unwrap_or(f64::NAN))
                 .collect();
             out.set_item(key, PyArray1::from_vec(py, nums))?;
         }
     }
-    for (m, name) in compat::METRICS.iter().enumerate() {
-        let column: Vec<f64> = points
-            .iter()
-            .map(|p| {
-                p.result
-                    .as_ref()
-                    .ok()
-                    .and_then(|r| r[m])
-                    .unwrap_or(f64::NAN)
-            })
-            .collect();
+    let metrics: Vec<_> = points.iter().map(study::Point::metrics).collect();
+    for (m, name) in study::METRICS.iter().enumerate() {
+        let column: Vec<f64> = metrics.iter().map(|r| r[m].unwrap_or(f64::NAN)).collect();
         out.set_item(*name, PyArray1::from_vec(py, column))?;
     }
     let errors: Vec<String> = points
@@ -185,7 +160,7 @@ fn results_columns<'py>(
             p.result
                 .as_ref()
                 .err()
-                .map_or(String::new(), |e| e.replace('\n', " "))
+                .map_or(String::new(), |e| e.to_string().replace('\n', " "))
         })
         .collect();
     out.set_item("error", errors)?;

@@ -8,7 +8,9 @@ use moving_mass::scenario::Scenario as Inner;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyFloat, PyInt, PyString};
 
-use crate::compat::{self, Value};
+use moving_mass::scenario::Value;
+
+use crate::compat;
 use crate::{argument_error, input_error, to_py};
 
 /// A scenario: the inputs of a scenario file, in SI units.
@@ -119,7 +121,7 @@ impl Scenario {
 
     /// The value at a key path (`"beam.length"`): a float, an int or a string.
     fn __getitem__(&self, py: Python<'_>, key: &str) -> PyResult<Py<PyAny>> {
-        let v = compat::get(&self.inner, key).map_err(|e| input_error(&e))?;
+        let v = self.inner.get(key).map_err(|e| input_error(&e))?;
         Ok(match v {
             Value::Num(x) => x.into_pyobject(py)?.into_any().unbind(),
             Value::Int(i) => i.into_pyobject(py)?.into_any().unbind(),
@@ -130,7 +132,7 @@ impl Scenario {
     /// Sets the value at a key path, as `sweep --vary KEY=...` does.
     fn __setitem__(&mut self, key: &str, value: &Bound<'_, PyAny>) -> PyResult<()> {
         let v = value_of(value, key)?;
-        compat::set(&mut self.inner, key, v).map_err(|e| input_error(&e))
+        self.inner.set(key, v).map_err(|e| input_error(&e))
     }
 
     /// The scenario as TOML text (a scenario file).
