@@ -12,12 +12,13 @@ use pyo3::types::PyDict;
 use crate::scenario::Scenario;
 use crate::{argument_error, input_error, interrupt, to_py};
 
-/// A value as Python objects with the structure of its JSON file (tuples become lists, as in
-/// the command line tool's `--json` output).
+/// A value as Python objects with the structure and key order of its JSON file, as the
+/// command line tool writes it (`serde_json`; read back by Python's `json`, which restores
+/// every float exactly from its shortest round-trip text).
 fn json_like<'py, T: serde::Serialize>(py: Python<'py>, value: &T) -> PyResult<Bound<'py, PyAny>> {
-    let tree = serde_json::to_value(value)
+    let text = serde_json::to_string(value)
         .map_err(|e| pyo3::exceptions::PyRuntimeError::new_err(e.to_string()))?;
-    Ok(pythonize::pythonize(py, &tree)?)
+    py.import("json")?.call_method1("loads", (text,))
 }
 
 /// The result of `simulate`: `.summary` (the keys of `summary.json`) and `.timeseries` (the
