@@ -28,8 +28,8 @@ fn model() -> Model {
         },
         load: LoadSection {
             mass: 70.0,
-            start: 0.0,
-            stop: 10.0,
+            start: Some(0.0),
+            stop: Some(10.0),
             gravity: None,
             model: None,
         },

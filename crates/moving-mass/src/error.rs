@@ -9,6 +9,9 @@ pub struct InputError {
     pub field: String,
     /// What is wrong and what is allowed.
     pub message: String,
+    /// The 1-based line of the scenario text the error is about, where known (set by
+    /// [`crate::scenario::Scenario::from_toml_str`]).
+    pub line: Option<usize>,
 }
 
 impl InputError {
@@ -17,8 +20,64 @@ impl InputError {
         Self {
             field: field.into(),
             message: message.into(),
+            line: None,
         }
     }
+
+    /// The same error, located at `line` (1-based) of the scenario text.
+    pub fn at_line(mut self, line: usize) -> Self {
+        self.line = Some(line);
+        self
+    }
+
+    /// One line for a user: `SOURCE:LINE: field: message` (or `SOURCE: field: message` when
+    /// the line is unknown), where `source` names the scenario, e.g. its file path.
+    pub fn located(&self, source: &str) -> String {
+        match self.line {
+            Some(line) => format!("{source}:{line}: {self}"),
+            None => format!("{source}: {self}"),
+        }
+    }
+}
+
+/// At most this many characters of user text are echoed in a message.
+pub const ECHO_CHARS: usize = 80;
+
+/// `text` made safe to echo inside a one-line message: control characters (CR, LF, tab, …),
+/// line and paragraph separators (U+2028, U+2029), other invisible characters and `"` and `\`
+/// are written as Rust-style escapes (`\r`, `\u{2028}`), and text longer than
+/// [`ECHO_CHARS`] characters is cut there and ends in `… (N characters)`, N its full length,
+/// so an echo never spans lines and never grows with the input.
+pub fn escape(text: &str) -> String {
+    match escape_cut(text) {
+        (s, None) => s,
+        (s, Some(n)) => format!("{s}… ({n} characters)"),
+    }
+}
+
+/// `text` escaped as by [`escape`] and wrapped in double quotes: `"abc"`, or for long text
+/// `"abc…" (N characters)`.
+pub fn quote(text: &str) -> String {
+    match escape_cut(text) {
+        (s, None) => format!("\"{s}\""),
+        (s, Some(n)) => format!("\"{s}…\" ({n} characters)"),
+    }
+}
+
+/// The escaped first [`ECHO_CHARS`] characters of `text`, and its length in characters if
+/// it was cut.
+fn escape_cut(text: &str) -> (String, Option<usize>) {
+    let mut out = String::new();
+    for (count, c) in text.chars().enumerate() {
+        if count == ECHO_CHARS {
+            return (out, Some(text.chars().count()));
+        }
+        match c {
+            '\u{2028}' | '\u{2029}' | '\u{85}' => out.push_str(&format!("\\u{{{:x}}}", c as u32)),
+            c => out.extend(c.escape_debug()),
+        }
+    }
+    (out, None)
 }
 
 /// Any failure of an analysis.
@@ -40,3 +99,40 @@ impl From<crate::banded::BandError> for Error {
 
 /// Result alias of the library.
 pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn echoes_are_escaped_and_cut() {
+        assert_eq!(quote("mid"), "\"mid\"");
+        assert_eq!(
+            quote("a\rb\nc\u{2028}d\u{2029}\"\\\t\u{7}"),
+            "\"a\\rb\\nc\\u{2028}d\\u{2029}\\\"\\\\\\t\\u{7}\""
+        );
+        let long = "é".repeat(1000);
+        assert_eq!(
+            quote(&long),
+            format!("\"{}…\" (1000 characters)", "é".repeat(80))
+        );
+        assert_eq!(
+            escape(&long),
+            format!("{}… (1000 characters)", "é".repeat(80))
+        );
+        assert_eq!(quote(&"x".repeat(80)), format!("\"{}\"", "x".repeat(80)));
+    }
+
+    #[test]
+    fn located_errors_name_source_and_line() {
+        let e = InputError::new("load.mass", "is required in [load]");
+        assert_eq!(
+            e.located("a.toml"),
+            "a.toml: load.mass: is required in [load]"
+        );
+        assert_eq!(
+            e.at_line(9).located("a.toml"),
+            "a.toml:9: load.mass: is required in [load]"
+        );
+    }
+}

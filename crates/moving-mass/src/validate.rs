@@ -3,7 +3,7 @@
 use std::sync::Arc;
 
 use crate::assembly::{BeamMatrices, Coupling, Placement};
-use crate::error::InputError;
+use crate::error::{InputError, quote};
 use crate::model::{
     Beam, Damping, Initial, Load, LoadModel, MAX_ELEMENTS, MAX_STEPS, Model, Scheme, TimeStepBasis,
 };
@@ -90,15 +90,17 @@ impl Scenario {
                 return Err(InputError::new(
                     "load.model",
                     format!(
-                        "must be \"mass\", \"mass-no-convective\" or \"force\" (got \"{other}\")"
+                        "must be \"mass\", \"mass-no-convective\" or \"force\" (got {})",
+                        quote(other)
                     ),
                 ));
             }
         };
+        let (start, stop) = self.travel_ends()?;
         let load = Load {
             mass: non_negative("load.mass", l.mass, "kg")?,
-            start: in_range("load.start", l.start, 0.0, length, "m (on the beam)")?,
-            stop: in_range("load.stop", l.stop, 0.0, length, "m (on the beam)")?,
+            start: in_range("load.start", start, 0.0, length, "m (on the beam)")?,
+            stop: in_range("load.stop", stop, 0.0, length, "m (on the beam)")?,
             gravity: non_negative(
                 "load.gravity",
                 l.gravity.unwrap_or(DEFAULT_GRAVITY),
@@ -143,7 +145,10 @@ impl Scenario {
             other => {
                 return Err(InputError::new(
                     "solver.initial",
-                    format!("must be \"static\" or \"undeformed\" (got \"{other}\")"),
+                    format!(
+                        "must be \"static\" or \"undeformed\" (got {})",
+                        quote(other)
+                    ),
                 ));
             }
         };
@@ -253,7 +258,7 @@ impl Scenario {
             other => {
                 return Err(InputError::new(
                     "solver.scheme",
-                    format!("must be \"continuous\" or \"nodal\" (got \"{other}\")"),
+                    format!("must be \"continuous\" or \"nodal\" (got {})", quote(other)),
                 ));
             }
         };
@@ -266,7 +271,8 @@ impl Scenario {
                 return Err(InputError::new(
                     "output.sensor",
                     format!(
-                        "must be \"mid\", \"stop\" or a position in [0, {length}] m (got \"{n}\")"
+                        "must be \"mid\", \"stop\" or a position in [0, {length}] m (got {})",
+                        quote(n)
                     ),
                 ));
             }
@@ -290,6 +296,27 @@ impl Scenario {
             initial,
             sensor,
         })
+    }
+
+    /// `load.start` and `load.stop`, m: as given, or for a table profile the table's first
+    /// and last positions where left out.
+    fn travel_ends(&self) -> Result<(f64, f64), InputError> {
+        let table = match (self.profile.kind.as_str(), &self.profile.positions) {
+            ("table", Some(p)) if !p.is_empty() => Some((p[0], p[p.len() - 1])),
+            _ => None,
+        };
+        let pick = |field: &str, given: Option<f64>, from_table: Option<f64>| {
+            given.or(from_table).ok_or_else(|| {
+                InputError::new(
+                    field,
+                    "is required (m from A; only a table profile may leave it out, to start and stop where the table does)",
+                )
+            })
+        };
+        Ok((
+            pick("load.start", self.load.start, table.map(|t| t.0))?,
+            pick("load.stop", self.load.stop, table.map(|t| t.1))?,
+        ))
     }
 
     fn build_motion(
@@ -343,6 +370,7 @@ impl Scenario {
             }
             let samples: Vec<(f64, f64)> = t.iter().copied().zip(x.iter().copied()).collect();
             let table = TableProfile::new(&samples).map_err(profile_error)?;
+            check_table_path(&table, self.solver.scheme.as_deref(), self.beam.length)?;
             for (field, given, table_value) in [
                 ("load.start", load.start, table.start()),
                 ("load.stop", load.stop, table.stop()),
@@ -437,7 +465,10 @@ impl Scenario {
                     other => {
                         return Err(InputError::new(
                             "profile.base",
-                            format!("must be \"trapezoidal\" or \"s-curve\" (got \"{other}\")"),
+                            format!(
+                                "must be \"trapezoidal\" or \"s-curve\" (got {})",
+                                quote(other)
+                            ),
                         ));
                     }
                 };
@@ -457,7 +488,7 @@ impl Scenario {
                     Some(other) => {
                         return Err(InputError::new(
                             "profile.shaper",
-                            format!("must be \"zv\", \"zvd\" or \"ei\" (got \"{other}\")"),
+                            format!("must be \"zv\", \"zvd\" or \"ei\" (got {})", quote(other)),
                         ));
                     }
                     None => {
@@ -473,12 +504,41 @@ impl Scenario {
             other => {
                 return Err(InputError::new(
                     "profile.kind",
-                    format!("must be {kinds} (got \"{other}\")"),
+                    format!("must be {kinds} (got {})", quote(other)),
                 ));
             }
         };
         Ok(Motion::new(load.start, load.stop, shape))
     }
+}
+
+/// A table's motion stays on the beam, and is monotone in the nodal scheme (the mass crosses
+/// each node once there); the continuous scheme carries any position history.
+fn check_table_path(
+    table: &TableProfile,
+    scheme: Option<&str>,
+    length: f64,
+) -> Result<(), InputError> {
+    if scheme == Some("nodal") {
+        table.monotone().map_err(|e| {
+            InputError::new(
+                "profile.positions",
+                format!(
+                    "{e}; the nodal scheme needs a motion that never reverses (the mass crosses each node once): use solver.scheme = \"continuous\" for out-and-back motion"
+                ),
+            )
+        })?;
+    }
+    let (lo, hi) = table.position_range();
+    if lo < 0.0 || hi > length {
+        return Err(InputError::new(
+            "profile.positions",
+            format!(
+                "the table's motion reaches {lo} m to {hi} m (between the samples too); it must stay on the beam, in [0, {length}] m"
+            ),
+        ));
+    }
+    Ok(())
 }
 
 /// A profile construction error as an input error on the scenario key it is about.
@@ -567,8 +627,8 @@ mod tests {
             },
             load: LoadSection {
                 mass: 70.0,
-                start: 0.0,
-                stop: 5.0,
+                start: Some(0.0),
+                stop: Some(5.0),
                 ..Default::default()
             },
             profile: ProfileSection {
@@ -610,9 +670,9 @@ mod tests {
         rejects("beam.area", |s| s.beam.area = -1e-4);
         rejects("beam.second_moment", |s| s.beam.second_moment = 0.0);
         rejects("load.mass", |s| s.load.mass = -70.0);
-        rejects("load.stop", |s| s.load.stop = 10.5);
-        rejects("load.start", |s| s.load.start = -0.1);
-        rejects("load.stop", |s| s.load.stop = 0.0);
+        rejects("load.stop", |s| s.load.stop = Some(10.5));
+        rejects("load.start", |s| s.load.start = Some(-0.1));
+        rejects("load.stop", |s| s.load.stop = Some(0.0));
         rejects("load.gravity", |s| s.load.gravity = Some(f64::NAN));
         rejects("load.model", |s| s.load.model = Some("masss".into()));
         rejects("profile.move_time", |s| s.profile.move_time = Some(0.0));
@@ -652,14 +712,14 @@ mod tests {
     fn nodal_scheme_needs_start_and_stop_on_nodes() {
         let mut s = base();
         s.solver.scheme = Some("nodal".into());
-        s.load.stop = 5.2; // h = 0.5 m
+        s.load.stop = Some(5.2); // h = 0.5 m
         let e = s.validate().unwrap_err();
         assert_eq!(e.field, "load.stop");
         assert!(
             e.message.contains("5 m (node 10) and 5.5 m (node 11)"),
             "{e}"
         );
-        s.load.stop = 5.0;
+        s.load.stop = Some(5.0);
         s.solver.time_step = Some(1e-3);
         assert_eq!(s.validate().unwrap_err().field, "solver.time_step");
     }
@@ -761,14 +821,24 @@ mod tests {
             .field,
             "profile.times"
         );
-        assert_eq!(
-            with("table", &|p| {
-                table(p);
-                p.positions = Some(vec![0.0, 2.0, 1.0, 5.0])
-            })
-            .unwrap_err()
-            .field,
-            "profile.positions"
+        // Out and back: the continuous scheme carries it, the nodal scheme refuses it.
+        let back = |p: &mut ProfileSection| {
+            table(p);
+            p.positions = Some(vec![0.0, 2.0, 1.0, 5.0])
+        };
+        assert!(with("table", &back).is_ok());
+        let mut s = base();
+        back(&mut s.profile);
+        s.profile.kind = "table".into();
+        s.profile.accel_time = None;
+        s.profile.decel_time = None;
+        s.solver.scheme = Some("nodal".into());
+        let e = s.validate().unwrap_err();
+        assert_eq!(e.field, "profile.positions");
+        assert!(
+            e.message.contains("table row 2")
+                && e.message.contains("solver.scheme = \"continuous\""),
+            "{e}"
         );
     }
 }

@@ -40,8 +40,8 @@ fn model(length: f64, elements: u64, mass: f64, scheme: &str, load_model: Option
         },
         load: LoadSection {
             mass,
-            start: 0.0,
-            stop: length,
+            start: Some(0.0),
+            stop: Some(length),
             gravity: None,
             model: load_model.map(String::from),
         },

@@ -611,6 +611,9 @@ pub fn stop_mode(model: &Model) -> Result<StopMode> {
 /// The shared state of a run: the base scenario and the simulation counter.
 struct Runner<'a> {
     base: &'a Scenario,
+    /// The base's `load.start` and `load.stop`, m.
+    start: f64,
+    stop: f64,
     nodal_h: Option<f64>,
     count: AtomicUsize,
     observer: &'a (dyn Fn(Event) + Sync),
@@ -623,7 +626,7 @@ impl Runner<'_> {
         s.profile = design.profile(tm, &self.base.profile);
         if let Some(c) = case {
             s.load.mass = self.base.load.mass * c.payload_factor;
-            s.load.stop = c.stop_m;
+            s.load.stop = Some(c.stop_m);
         }
         s
     }
@@ -661,11 +664,11 @@ impl Runner<'_> {
     /// The stop of a perturbed case: clamped to the beam, on a node for the nodal scheme.
     fn shifted_stop(&self, factor: f64) -> f64 {
         let l = self.base.beam.length;
-        let x = (self.base.load.stop * factor).clamp(0.0, l);
+        let x = (self.stop * factor).clamp(0.0, l);
         match self.nodal_h {
             Some(h) => {
                 let mut j = (x / h).round();
-                if (j * h - self.base.load.start).abs() < 0.5 * h {
+                if (j * h - self.start).abs() < 0.5 * h {
                     j += if factor > 1.0 { 1.0 } else { -1.0 };
                 }
                 (j * h).clamp(0.0, l)
@@ -1111,11 +1114,16 @@ pub fn tune(
     let tm = opts.move_time.unwrap_or_else(|| model.move_time());
     let mut base = scenario.clone();
     base.profile = UNSHAPED.profile(tm, &scenario.profile);
+    // The travel of a table profile's defaults, written out for the designed profiles.
+    base.load.start = Some(model.load.start);
+    base.load.stop = Some(model.load.stop);
     let base_model = base.validate()?;
     observer(Event::Stage("modal analysis at the stop"));
     let mode = stop_mode(&base_model)?;
     let runner = Runner {
         base: &base,
+        start: base_model.load.start,
+        stop: base_model.load.stop,
         nodal_h: match base_model.scheme {
             Scheme::Nodal { .. } => Some(base_model.beam.element_length()),
             Scheme::Continuous { .. } => None,
@@ -1223,13 +1231,13 @@ pub fn tune(
     observer(Event::Stage("robustness band"));
     let nominal = Perturbation {
         payload_factor: 1.0,
-        stop_m: base.load.stop,
+        stop_m: runner.stop,
     };
     let mut cases = vec![nominal];
     for f in opts.payload_factors() {
         let c = Perturbation {
             payload_factor: f,
-            stop_m: base.load.stop,
+            stop_m: runner.stop,
         };
         if !cases.contains(&c) {
             cases.push(c);
@@ -1241,7 +1249,7 @@ pub fn tune(
                 payload_factor: 1.0,
                 stop_m: runner.shifted_stop(f),
             };
-            if c.stop_m != base.load.start && !cases.contains(&c) {
+            if c.stop_m != runner.start && !cases.contains(&c) {
                 cases.push(c);
             }
         }
@@ -1273,7 +1281,7 @@ pub fn tune(
         })
         .collect::<Result<_>>()?;
 
-    let distance = (base.load.stop - base.load.start).abs();
+    let distance = (runner.stop - runner.start).abs();
     let mut rows = Vec::with_capacity(entries.len());
     for (r, (label, role, t, found, feasible)) in entries.into_iter().enumerate() {
         let sc = runner.scenario(&found.design, t, None);

@@ -23,7 +23,7 @@ mod error;
 mod scurve;
 mod shaped;
 mod shaper;
-mod table;
+pub mod table;
 mod trapezoidal;
 
 #[cfg(test)]

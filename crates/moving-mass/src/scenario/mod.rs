@@ -4,7 +4,46 @@
 //!
 //! All sections reject unknown keys, so a misspelt key is an error, never silently ignored.
 
+use std::io::Read;
+use std::path::Path;
+
 use serde::{Deserialize, Serialize};
+
+pub mod examples;
+#[cfg(feature = "toml")]
+mod read;
+
+/// The largest scenario text read, bytes (16 MiB); larger files are refused unread.
+pub const MAX_SCENARIO_BYTES: u64 = 16 * 1024 * 1024;
+
+/// The bytes of the file at `path`, refused if it holds more than `limit` bytes: a regular
+/// file by its size before reading, anything else (a pipe, `/dev/zero`) by reading at most
+/// `limit + 1` bytes. The error says which limit was hit.
+pub fn read_limited(path: &Path, limit: u64) -> std::io::Result<Vec<u8>> {
+    let too_big = || {
+        std::io::Error::new(
+            std::io::ErrorKind::InvalidData,
+            format!("larger than the limit of {limit} bytes"),
+        )
+    };
+    let file = std::fs::File::open(path)?;
+    let meta = file.metadata()?;
+    if meta.is_dir() {
+        return Err(std::io::Error::new(
+            std::io::ErrorKind::InvalidInput,
+            "is a directory",
+        ));
+    }
+    if meta.is_file() && meta.len() > limit {
+        return Err(too_big());
+    }
+    let mut bytes = Vec::new();
+    file.take(limit + 1).read_to_end(&mut bytes)?;
+    if bytes.len() as u64 > limit {
+        return Err(too_big());
+    }
+    Ok(bytes)
+}
 
 /// A whole scenario file.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -51,10 +90,14 @@ pub struct BeamSection {
 pub struct LoadSection {
     /// m, kg.
     pub mass: f64,
-    /// L_AC, m from A.
-    pub start: f64,
-    /// L_AD, m from A.
-    pub stop: f64,
+    /// L_AC, m from A. Required, except by a table profile, where it defaults to the table's
+    /// first position.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub start: Option<f64>,
+    /// L_AD, m from A. Required, except by a table profile, where it defaults to the table's
+    /// last position.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stop: Option<f64>,
     /// g, m/s² (default 9.81).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub gravity: Option<f64>,
@@ -105,8 +148,8 @@ pub struct ProfileSection {
     /// Table profiles: sample positions, m from A (monotone).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub positions: Option<Vec<f64>>,
-    /// Table profiles: a CSV file of `time_s, position_m` (read by the command line tool,
-    /// relative to the scenario file).
+    /// Table profiles: a CSV file with the columns `time_s` and `position_m` or
+    /// `velocity_m_s`, relative to the scenario file ([`crate::profile::table::resolve_file`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub file: Option<String>,
 }
@@ -153,11 +196,39 @@ pub struct OutputSection {
 }
 
 /// Where the response is read.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize)]
 #[serde(untagged)]
 pub enum SensorSpec {
     /// A position in m from A.
     Position(f64),
     /// `"mid"` or `"stop"`.
     Named(String),
+}
+
+/// Reads a number as a position and a string as a name; anything else is refused with the
+/// words a user knows (`must be "mid", "stop" or a position in m`), not serde's "did not match
+/// any variant of untagged enum". Names are checked by validation.
+impl<'de> Deserialize<'de> for SensorSpec {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct Visitor;
+        impl serde::de::Visitor<'_> for Visitor {
+            type Value = SensorSpec;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("\"mid\", \"stop\" or a position in m")
+            }
+            fn visit_f64<E>(self, v: f64) -> Result<SensorSpec, E> {
+                Ok(SensorSpec::Position(v))
+            }
+            fn visit_i64<E>(self, v: i64) -> Result<SensorSpec, E> {
+                Ok(SensorSpec::Position(v as f64))
+            }
+            fn visit_u64<E>(self, v: u64) -> Result<SensorSpec, E> {
+                Ok(SensorSpec::Position(v as f64))
+            }
+            fn visit_str<E>(self, v: &str) -> Result<SensorSpec, E> {
+                Ok(SensorSpec::Named(v.to_string()))
+            }
+        }
+        deserializer.deserialize_any(Visitor)
+    }
 }

@@ -54,8 +54,8 @@ pub fn constant_speed_crossing(
         beam: example1_beam(elements),
         load: LoadSection {
             mass,
-            start: 0.0,
-            stop: L,
+            start: Some(0.0),
+            stop: Some(L),
             gravity: Some(9.81),
             model: Some(load_model.into()),
         },
