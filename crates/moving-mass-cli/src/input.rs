@@ -1,51 +1,19 @@
-//! Reading scenarios: files and built-in examples, TOML errors turned into one line that names
-//! the key, and validation into a library [`Model`].
+//! Scenarios for the commands: a file or a built-in example, read and validated by the
+//! library ([`Scenario::from_toml_str`], [`moving_mass::profile::table::resolve_file`],
+//! [`Scenario::validate`]); this module only turns their errors into one line.
 
 use std::path::{Path, PathBuf};
 
+use moving_mass::error::escape;
 use moving_mass::model::Model;
-use moving_mass::scenario::Scenario;
-use serde::Deserialize;
+use moving_mass::profile::table;
+use moving_mass::scenario::{MAX_SCENARIO_BYTES, Scenario, examples, read_limited};
 
 use crate::CliError;
 
-/// Built-in scenarios: (name, description, TOML text).
-pub const EXAMPLES: &[(&str, &str, &str)] = &[
-    (
-        "example1",
-        "the paper's verification case: L = 10 m, m = 70 kg, constant speed over 3 s, nodal, n_fe = 200",
-        include_str!("../../../scenarios/example1.toml"),
-    ),
-    (
-        "table2-unshaped",
-        "Table 2, q_p = [10, 0, 10], q_v = [3, 0, 0, 2]: the unshaped move, nodal, n_fe = 200",
-        include_str!("../../../scenarios/table2-unshaped.toml"),
-    ),
-    (
-        "table2-shaped",
-        "Table 2, q_v = [3, 0.5, 0.5, 2]: the shaped move, nodal, n_fe = 200",
-        include_str!("../../../scenarios/table2-shaped.toml"),
-    ),
-    (
-        "midspan-stop",
-        "L = 10 m, stop at mid-span, t_m = 3 s, t_a = t_d = 0.3 s: continuous moving-mass model",
-        include_str!("../../../scenarios/midspan-stop.toml"),
-    ),
-];
-
 /// The TOML text of a built-in example.
 pub fn example_text(name: &str) -> Result<&'static str, CliError> {
-    EXAMPLES
-        .iter()
-        .find(|(n, _, _)| *n == name)
-        .map(|(_, _, t)| *t)
-        .ok_or_else(|| {
-            let names: Vec<_> = EXAMPLES.iter().map(|(n, _, _)| *n).collect();
-            CliError::Input(format!(
-                "--example: unknown example \"{name}\" (one of: {})",
-                names.join(", ")
-            ))
-        })
+    examples::example_text(name).map_err(|e| CliError::Input(format!("--example: {}", e.message)))
 }
 
 /// Where a scenario came from.
@@ -70,89 +38,60 @@ impl Source {
                 "give a scenario FILE or --example NAME (see `moving-mass example`)".into(),
             )),
             (None, Some(n)) => Ok(Self {
-                name: format!("example {n}"),
+                name: format!("example {}", escape(n)),
                 text: example_text(n)?.to_string(),
                 dir: PathBuf::from("."),
             }),
             (Some(p), None) => {
-                let text = std::fs::read_to_string(p).map_err(|e| {
+                let name = escape(&p.display().to_string());
+                let bytes = read_limited(p, MAX_SCENARIO_BYTES).map_err(|e| {
+                    CliError::Input(format!("{name}: cannot read the scenario file: {e}"))
+                })?;
+                let text = String::from_utf8(bytes).map_err(|e| {
                     CliError::Input(format!(
-                        "{}: cannot read the scenario file: {e}",
-                        p.display()
+                        "{name}: the scenario file is not UTF-8 text (byte {} is not valid)",
+                        e.utf8_error().valid_up_to()
                     ))
                 })?;
                 let dir = p
                     .parent()
                     .map(Path::to_path_buf)
                     .unwrap_or_else(|| PathBuf::from("."));
-                Ok(Self {
-                    name: p.display().to_string(),
-                    text,
-                    dir,
-                })
+                Ok(Self { name, text, dir })
             }
         }
     }
 
-    /// Parses the TOML into a table (for sweeps that edit keys before deserializing).
+    /// Parses the TOML into a table (for sweeps that edit keys before deserializing); the
+    /// text is checked by the library first, so its errors name the key and line.
     pub fn table(&self) -> Result<toml::Table, CliError> {
+        Scenario::from_toml_str(&self.text).map_err(|e| CliError::Input(e.located(&self.name)))?;
         self.text
             .parse::<toml::Table>()
-            .map_err(|e| toml_error(&self.name, &self.text, &e))
+            .map_err(|e| CliError::Input(format!("{}: {}", self.name, e.message())))
     }
 }
 
 /// Deserializes a scenario from an (edited) TOML table, as sweeps do.
 pub fn scenario_from_table(name: &str, table: toml::Table) -> Result<Scenario, CliError> {
-    Scenario::deserialize(toml::Value::Table(table))
-        .map_err(|e| CliError::Input(format!("{name}: {}", e.message().replace('\n', " "))))
+    let text = toml::to_string(&table)
+        .map_err(|e| CliError::Input(format!("{name}: {}", e.to_string().replace('\n', " "))))?;
+    // Lines of the regenerated text are not the file's: leave them out.
+    Scenario::from_toml_str(&text).map_err(|mut e| {
+        e.line = None;
+        CliError::Input(e.located(name))
+    })
 }
 
 /// Reads the table profile's CSV file, if the scenario names one, into `times`/`positions`.
 pub fn resolve_table_file(scenario: &mut Scenario, dir: &Path) -> Result<(), CliError> {
-    let Some(file) = scenario.profile.file.take() else {
-        return Ok(());
-    };
-    if scenario.profile.times.is_some() || scenario.profile.positions.is_some() {
-        return Err(CliError::Input(
-            "profile.file: give either file or times/positions, not both".into(),
-        ));
-    }
-    let path = dir.join(&file);
-    let mut rdr = csv::ReaderBuilder::new()
-        .trim(csv::Trim::All)
-        .comment(Some(b'#'))
-        .from_path(&path)
-        .map_err(|e| {
-            CliError::Input(format!("profile.file: cannot read {}: {e}", path.display()))
-        })?;
-    let (mut t, mut x) = (Vec::new(), Vec::new());
-    for (i, rec) in rdr.records().enumerate() {
-        let rec =
-            rec.map_err(|e| CliError::Input(format!("profile.file: {}: {e}", path.display())))?;
-        let num = |k: usize| -> Result<f64, CliError> {
-            rec.get(k)
-                .and_then(|v| v.parse::<f64>().ok())
-                .ok_or_else(|| {
-                    CliError::Input(format!(
-                        "profile.file: {} row {}: expected two numbers `time_s, position_m`",
-                        path.display(),
-                        i + 2
-                    ))
-                })
-        };
-        t.push(num(0)?);
-        x.push(num(1)?);
-    }
-    scenario.profile.times = Some(t);
-    scenario.profile.positions = Some(x);
-    Ok(())
+    table::resolve_file(scenario, dir).map_err(|e| CliError::Input(e.to_string()))
 }
 
 /// Loads and validates a scenario.
 pub fn load(source: &Source) -> Result<(Scenario, Model), CliError> {
-    let mut scenario: Scenario =
-        toml::from_str(&source.text).map_err(|e| toml_error(&source.name, &source.text, &e))?;
+    let mut scenario = Scenario::from_toml_str(&source.text)
+        .map_err(|e| CliError::Input(e.located(&source.name)))?;
     resolve_table_file(&mut scenario, &source.dir)?;
     let model = validate(&scenario)?;
     Ok((scenario, model))
@@ -163,44 +102,4 @@ pub fn validate(scenario: &Scenario) -> Result<Model, CliError> {
     scenario
         .validate()
         .map_err(|e| CliError::Input(e.to_string()))
-}
-
-/// One line naming the scenario key behind a TOML error.
-pub fn toml_error(name: &str, text: &str, e: &toml::de::Error) -> CliError {
-    let msg = e.message().replace('\n', " ");
-    let Some(span) = e.span() else {
-        return CliError::Input(format!("{name}: {msg}"));
-    };
-    let before = &text[..span.start.min(text.len())];
-    let line_no = before.matches('\n').count() + 1;
-    let mut section = String::new();
-    for line in before.lines() {
-        let l = line.trim();
-        if l.starts_with('[') && l.ends_with(']') {
-            section = l.trim_matches(|c| c == '[' || c == ']').trim().to_string();
-        }
-    }
-    let line = text.lines().nth(line_no - 1).unwrap_or("");
-    let key = if let Some(k) = msg
-        .strip_prefix("unknown field `")
-        .and_then(|r| r.split('`').next())
-    {
-        Some(k.to_string())
-    } else {
-        line.split_once('=')
-            .map(|(k, _)| k.trim().to_string())
-            .filter(|k| !k.is_empty() && !k.starts_with('['))
-    };
-    let field = match (section.is_empty(), key) {
-        (false, Some(k)) => format!("{section}.{k}"),
-        (true, Some(k)) => k,
-        (false, None) => section,
-        (true, None) => String::new(),
-    };
-    let msg = msg.replace("unknown field", "unknown key");
-    if field.is_empty() {
-        CliError::Input(format!("{name}:{line_no}: {msg}"))
-    } else {
-        CliError::Input(format!("{name}:{line_no}: {field}: {msg}"))
-    }
 }

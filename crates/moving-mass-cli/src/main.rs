@@ -1,12 +1,13 @@
 //! The `moving-mass` command: scenario files in, CSV/JSON, plots and reports out.
 //!
-//! Exit codes: 0 success, 2 bad input (one line on stderr naming the field), 3 a sweep ran but
-//! some of its points failed (their rows say why), 1 anything else.
+//! Exit codes: 0 success, 2 bad input or bad arguments (one line on stderr naming the field
+//! or the argument), 3 a sweep ran but some of its points failed (their rows say why), 1
+//! anything else.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use clap::{Args, Parser, Subcommand};
+use clap::{Args, CommandFactory, Parser, Subcommand};
 
 mod expr;
 mod input;
@@ -189,8 +190,8 @@ fn run(cli: Cli) -> Result<(), CliError> {
         }),
         Command::Tune(args) => tune::run(&args),
         Command::Example { name: None } => {
-            for (n, d, _) in input::EXAMPLES {
-                println!("{n:<16} {d}");
+            for e in moving_mass::scenario::examples::EXAMPLES {
+                println!("{:<16} {}", e.name, e.description);
             }
             Ok(())
         }
@@ -201,13 +202,59 @@ fn run(cli: Cli) -> Result<(), CliError> {
     }
 }
 
+/// One line for an argument error: clap's first paragraph (which names the argument) joined
+/// into one line, control characters escaped, then where to look. `args` are the command
+/// line's arguments after the program name.
+fn argument_error(e: &clap::Error, args: &[String]) -> String {
+    let command = Cli::command();
+    let sub = args.iter().find_map(|a| {
+        command
+            .get_subcommands()
+            .find(|s| s.get_name() == a)
+            .map(|s| s.get_name().to_string())
+    });
+    let see = match &sub {
+        Some(s) => format!("see 'moving-mass {s} --help'"),
+        None => "see 'moving-mass --help'".to_string(),
+    };
+    if e.kind() == clap::error::ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand {
+        let names: Vec<&str> = command.get_subcommands().map(|s| s.get_name()).collect();
+        return format!(
+            "a command is required (one of: {}); {see}",
+            names.join(", ")
+        );
+    }
+    let rendered = e.render().to_string();
+    let paragraph: Vec<&str> = rendered
+        .lines()
+        .map(str::trim)
+        .take_while(|l| !l.is_empty())
+        .collect();
+    let text = paragraph.join(" ");
+    let text = text.strip_prefix("error: ").unwrap_or(&text);
+    let mut line = String::new();
+    for c in text.chars().take(300) {
+        if c.is_control() || matches!(c, '\u{2028}' | '\u{2029}') {
+            line.extend(c.escape_debug());
+        } else {
+            line.push(c);
+        }
+    }
+    format!("{line}; {see}")
+}
+
 fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
         Ok(c) => c,
-        Err(e) => {
-            let code = if e.use_stderr() { 2 } else { 0 };
+        Err(e) if !e.use_stderr() => {
+            // --help and --version: printed as clap formats them, exit 0.
             let _ = e.print();
-            return ExitCode::from(code);
+            return ExitCode::SUCCESS;
+        }
+        Err(e) => {
+            let args: Vec<String> = std::env::args().skip(1).collect();
+            eprintln!("error: {}", argument_error(&e, &args));
+            return ExitCode::from(2);
         }
     };
     match run(cli) {

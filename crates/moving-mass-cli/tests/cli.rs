@@ -290,3 +290,234 @@ fn table_profile_from_a_csv_file_matches_the_profile_it_samples() {
     let (t, c) = (rms2("table.toml"), rms2("cyc.toml"));
     assert!((t - c).abs() < 0.05 * c, "table {t} vs cycloidal {c}");
 }
+
+/// Runs `args` in `dir` with `--out dir/out`; returns (exit code, stderr, whether anything
+/// was written to `out`).
+fn run_in(dir: &std::path::Path, args: &[&str]) -> (i32, String, bool) {
+    let out_dir = dir.join("out");
+    let out = cmd()
+        .current_dir(dir)
+        .args(args)
+        .arg("--out")
+        .arg(&out_dir)
+        .output()
+        .unwrap();
+    let wrote = out_dir.exists() && std::fs::read_dir(&out_dir).unwrap().next().is_some();
+    (
+        out.status.code().unwrap(),
+        String::from_utf8(out.stderr).unwrap(),
+        wrote,
+    )
+}
+
+/// Issue 9 item 6: TOML errors name the real key path and line, in a user's words.
+#[test]
+fn toml_errors_name_the_real_key_and_line() {
+    let base = example("midspan-stop");
+    let cases = [
+        (
+            base.replace("mass = 70.0\n", ""),
+            "bad.toml:13: load.mass: is required in [load]",
+        ),
+        (
+            format!("{base}\n[beam]\nlength = 2.0\n"),
+            "bad.toml:33: beam: is given twice",
+        ),
+        (
+            format!("{base}\n[extra]\nx = 1\n"),
+            "bad.toml:33: extra: unknown section or key (allowed sections: beam, load, profile, damping, solver, output)",
+        ),
+        (
+            base.replace("[beam]", "[[beam]]"),
+            "bad.toml:5: beam: must be a table [beam], not an array of tables [[beam]]",
+        ),
+        (
+            base.replace("[load]", "[[load]]"),
+            "bad.toml:13: load: must be a table [load], not an array of tables [[load]]",
+        ),
+        (
+            base.replace("sensor = \"mid\"", "sensor = [\"mid\", 4.0]"),
+            "bad.toml:31: output.sensor: must be \"mid\", \"stop\" or a position in m (got an array)",
+        ),
+    ];
+    for (text, expected) in cases {
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::write(dir.path().join("bad.toml"), &text).unwrap();
+        let (code, err, wrote) = run_in(dir.path(), &["simulate", "bad.toml"]);
+        assert_eq!(code, 2, "{err}");
+        assert_eq!(err.lines().count(), 1, "{err}");
+        assert!(err.starts_with(&format!("error: {expected}")), "{err}");
+        for word in ["f64", "u64", "struct", "untagged", "variant"] {
+            assert!(!err.contains(word), "{err}");
+        }
+        assert!(!wrote);
+    }
+}
+
+/// Issue 9 item 7: argument errors are one line naming the argument and where to look.
+#[test]
+fn argument_errors_are_one_line_with_a_pointer_to_help() {
+    for (args, expected) in [
+        (
+            &["simulate", "base.toml", "--bogus"][..],
+            "error: unexpected argument '--bogus' found; see 'moving-mass simulate --help'",
+        ),
+        (
+            &[],
+            "error: a command is required (one of: simulate, sweep, reproduce, modal, tune, example); see 'moving-mass --help'",
+        ),
+        (
+            &["sweep", "--example", "example1"],
+            "error: the following required arguments were not provided: --vary <KEY=VALUES> --out <DIR>; see 'moving-mass sweep --help'",
+        ),
+        (
+            &["modal", "--example", "example1", "--modes", "x"],
+            "error: invalid value 'x' for '--modes <K>': invalid digit found in string; see 'moving-mass modal --help'",
+        ),
+        (
+            &["frobnicate"],
+            "error: unrecognized subcommand 'frobnicate'; see 'moving-mass --help'",
+        ),
+    ] {
+        let o = cmd().args(args).output().unwrap();
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        assert_eq!(
+            String::from_utf8(o.stderr).unwrap(),
+            format!("{expected}\n")
+        );
+        assert!(o.stdout.is_empty());
+    }
+    for args in [&["--help"][..], &["--version"], &["simulate", "--help"]] {
+        let o = cmd().args(args).output().unwrap();
+        assert_eq!(o.status.code(), Some(0), "{args:?}");
+        assert!(!o.stdout.is_empty() && o.stderr.is_empty(), "{args:?}");
+    }
+}
+
+/// Issue 9 item 8: an endless or oversized input is refused by size, unread.
+#[cfg(unix)]
+#[test]
+fn endless_and_oversized_inputs_are_refused_by_size() {
+    let start = std::time::Instant::now();
+    let o = cmd().args(["simulate", "/dev/zero"]).output().unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8(o.stderr).unwrap();
+    assert_eq!(
+        err,
+        "error: /dev/zero: cannot read the scenario file: larger than the limit of 16777216 bytes\n"
+    );
+    assert!(start.elapsed().as_secs() < 20);
+
+    // A sparse 257 MiB table CSV: refused by its size, before reading.
+    let dir = tempfile::tempdir().unwrap();
+    let f = std::fs::File::create(dir.path().join("big.csv")).unwrap();
+    f.set_len(257 * 1024 * 1024).unwrap();
+    let text = example("midspan-stop")
+        .replace("move_time = 3.0\naccel_time = 0.3\ndecel_time = 0.3\n", "")
+        .replace(
+            "kind = \"trapezoidal\"",
+            "kind = \"table\"\nfile = \"big.csv\"",
+        );
+    std::fs::write(dir.path().join("t.toml"), text).unwrap();
+    let (code, err, wrote) = run_in(dir.path(), &["simulate", "t.toml"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.starts_with("error: profile.file: cannot read \"")
+            && err.ends_with("big.csv\": larger than the limit of 268435456 bytes\n"),
+        "{err}"
+    );
+    assert!(!wrote);
+}
+
+/// A scenario of `midspan-stop` with a table profile read from `csv` (written as
+/// `drive.csv`), `load.start`/`load.stop` left out, in `scheme`.
+fn table_scenario(dir: &std::path::Path, csv: &str, scheme: &str) {
+    std::fs::write(dir.join("drive.csv"), csv).unwrap();
+    let text = example("midspan-stop")
+        .replace("move_time = 3.0\naccel_time = 0.3\ndecel_time = 0.3\n", "")
+        .replace("start = 0.0\nstop = 5.0\n", "")
+        .replace(
+            "kind = \"trapezoidal\"",
+            "kind = \"table\"\nfile = \"drive.csv\"",
+        )
+        .replace("scheme = \"continuous\"\ntime_step = 1e-3", scheme);
+    std::fs::write(dir.join("t.toml"), text).unwrap();
+}
+
+/// Real logs: a velocity log with dwells at both ends, and an out-and-back position log,
+/// run in the continuous scheme; the out-and-back log is refused in the nodal scheme; an
+/// unknown header names the allowed columns.
+#[test]
+fn table_profiles_take_real_logs() {
+    let continuous = "scheme = \"continuous\"\ntime_step = 1e-3";
+    // Dwell 0.5 s, accelerate at 1 m/s² to 1 m/s, cruise, decelerate, dwell 0.5 s:
+    // 0.5 + 4 + 0.5 = 5 m of travel.
+    let mut csv = String::from("# drive log\ntime_s,velocity_m_s\n");
+    for k in 0..=120 {
+        let t = 0.05 * k as f64;
+        let v = ((t - 0.5).clamp(0.0, 1.0)).min((5.5 - t).clamp(0.0, 1.0));
+        csv.push_str(&format!("{},{v}\n", t + 100.0));
+    }
+    let dir = tempfile::tempdir().unwrap();
+    table_scenario(dir.path(), &csv, continuous);
+    // A velocity log needs the start position.
+    let (code, err, _) = run_in(dir.path(), &["simulate", "t.toml"]);
+    assert_eq!(code, 2);
+    assert!(
+        err.starts_with("error: load.start: is required with a velocity log"),
+        "{err}"
+    );
+    let text = std::fs::read_to_string(dir.path().join("t.toml")).unwrap();
+    std::fs::write(
+        dir.path().join("t.toml"),
+        text.replace("mass = 70.0\n", "mass = 70.0\nstart = 1.0\n"),
+    )
+    .unwrap();
+    let o = cmd()
+        .current_dir(dir.path())
+        .args(["simulate", "t.toml", "--json"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!(
+        v["rms"]["residual"]["dynamic_deflection_m"]
+            .as_f64()
+            .unwrap()
+            > 0.0
+    );
+
+    // Out to 6 m and back to 4 m.
+    let mut csv = String::from("time_s,position_m\n");
+    for k in 0..=40 {
+        let t = 0.1 * k as f64;
+        let u =
+            t / 4.0 - (2.0 * std::f64::consts::PI * t / 4.0).sin() / (2.0 * std::f64::consts::PI);
+        let x = 6.0 * (std::f64::consts::PI * u).sin() + 4.0 * u * u;
+        csv.push_str(&format!("{t},{}\n", x.max(0.0)));
+    }
+    let dir = tempfile::tempdir().unwrap();
+    table_scenario(dir.path(), &csv, continuous);
+    let (code, err, wrote) = run_in(dir.path(), &["simulate", "t.toml"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(wrote);
+    let dir = tempfile::tempdir().unwrap();
+    table_scenario(dir.path(), &csv, "scheme = \"nodal\"");
+    let (code, err, wrote) = run_in(dir.path(), &["simulate", "t.toml"]);
+    assert_eq!((code, err.lines().count(), wrote), (2, 1, false), "{err}");
+    assert!(
+        err.starts_with("error: profile.positions: table row ")
+            && err.contains("the nodal scheme needs a motion that never reverses"),
+        "{err}"
+    );
+
+    let dir = tempfile::tempdir().unwrap();
+    table_scenario(dir.path(), "t,x\n0,0\n1,1\n", continuous);
+    let (code, err, wrote) = run_in(dir.path(), &["simulate", "t.toml"]);
+    assert_eq!((code, wrote), (2, false));
+    assert!(
+        err.starts_with("error: profile.file: \"")
+            && err.contains("drive.csv\": line 1: unknown column \"t\" (the header must name the columns time_s and one of position_m, velocity_m_s)"),
+        "{err}"
+    );
+}
