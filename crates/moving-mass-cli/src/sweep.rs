@@ -1273,10 +1273,11 @@ mod tests {
                 panic!("{section}: accepted an unknown key");
             };
             let list = msg
-                .split("expected")
+                .split("(allowed: ")
                 .nth(1)
+                .and_then(|l| l.strip_suffix(')'))
                 .unwrap_or_else(|| panic!("{msg}"));
-            for name in list.split('`').skip(1).step_by(2) {
+            for name in list.split(", ") {
                 schema.push(format!("{section}.{name}"));
             }
         }

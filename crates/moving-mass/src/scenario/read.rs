@@ -256,18 +256,14 @@ fn backticked<'a>(message: &'a str, prefix: &str) -> Option<&'a str> {
     Some(&rest[..rest.find('`')?])
 }
 
-/// The allowed names of "…, expected one of `a`, `b`" as `a, b`.
+/// The allowed names of "…, expected `a`", "… `a` or `b`" or "… one of `a`, `b`, `c`"
+/// as `a, b, c` (serde's wordings), or `none`.
 fn allowed_names(message: &str) -> String {
     let Some((_, expected)) = message.rsplit_once(", expected ") else {
         return "none".into();
     };
-    let names: Vec<&str> = expected
-        .trim_start_matches("one of ")
-        .split(", ")
-        .map(|n| n.trim_matches('`'))
-        .filter(|n| !n.is_empty())
-        .collect();
-    if names.is_empty() || expected.starts_with("there are no") {
+    let names: Vec<&str> = expected.split('`').skip(1).step_by(2).collect();
+    if names.is_empty() {
         "none".into()
     } else {
         names.join(", ")
@@ -450,6 +446,23 @@ mod tests {
         );
         assert_eq!(e.line, Some(10));
         plain(&e);
+    }
+
+    /// serde words a list of one, two or more names differently; all read the same.
+    #[test]
+    fn allowed_lists_of_any_length() {
+        let e = err(&BASE.replace("[output]", "[damping]\nx = 1\n[output]"));
+        assert_eq!(e.field, "damping.x");
+        assert_eq!(
+            e.message,
+            "unknown key (allowed: mass_coefficient, stiffness_coefficient)"
+        );
+        let e = err(&BASE.replace("sensor = \"mid\"", "sensor = \"mid\"\nx = 1"));
+        assert_eq!(e.message, "unknown key (allowed: sensor)");
+        assert_eq!(
+            allowed_names("unknown field `x`, there are no fields"),
+            "none"
+        );
     }
 
     #[test]
