@@ -7,6 +7,8 @@
 use std::io::Read;
 use std::path::Path;
 
+pub mod validate;
+
 use serde::{Deserialize, Serialize};
 
 pub mod examples;
