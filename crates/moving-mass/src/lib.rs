@@ -4,7 +4,9 @@
 //!
 //! The library holds the numerics only: it never prints and never exits. All quantities are SI.
 //!
-//! Pipeline: [`scenario::Scenario`] (the file) → [`scenario::Scenario::validate`] →
+//! Pipeline: TOML text → `Scenario::from_toml_str` (feature `toml`, default; a table
+//! profile's CSV file by [`profile::table::resolve_file`]) → [`scenario::Scenario`] (the
+//! file) → [`scenario::Scenario::validate`] →
 //! [`model::Model`] → [`analysis::simulate`] (matrices from [`assembly`], stepping in
 //! [`integrate`], band solves in [`banded`]) → samples and [`analysis::Summary`].
 #![deny(missing_docs)]
