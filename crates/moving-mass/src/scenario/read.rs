@@ -581,6 +581,35 @@ mod tests {
         assert!(s.ends_with("…\" (50000004 characters))"), "{s}");
     }
 
+    /// Every one-line edit of the base file (a line dropped, doubled, or its value replaced
+    /// by a string, an array or a table) is read or refused with one plain line naming a key.
+    #[test]
+    fn every_line_edit_gets_a_plain_one_line_answer() {
+        let lines: Vec<String> = BASE.lines().map(String::from).collect();
+        let mut refused = 0;
+        for k in 0..lines.len() {
+            let mut edits = vec![
+                [&lines[..k], &lines[k + 1..]].concat(),
+                [&lines[..=k], &lines[k..]].concat(),
+            ];
+            if let Some((key, _)) = lines[k].split_once('=') {
+                for v in ["\"x\"", "[1, \"a\"]", "{ a = 1 }", "true"] {
+                    let edited = [format!("{key}= {v}")];
+                    edits.push([&lines[..k], &edited[..], &lines[k + 1..]].concat());
+                }
+            }
+            for edit in edits {
+                let text = edit.join("\n");
+                if let Err(e) = Scenario::from_toml_str(&text) {
+                    refused += 1;
+                    plain(&e);
+                    assert!(!e.field.is_empty() && e.line.is_some(), "{e:?}\n{text}");
+                }
+            }
+        }
+        assert!(refused > 50, "{refused}");
+    }
+
     #[cfg(unix)]
     #[test]
     fn read_limited_stops_at_the_limit_on_endless_input() {
