@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use moving_mass::error::escape;
 use moving_mass::model::Model;
 use moving_mass::profile::table;
-use moving_mass::scenario::{MAX_SCENARIO_BYTES, Scenario, examples, read_limited};
+use moving_mass::scenario::{MAX_SCENARIO_BYTES, Scenario, examples, line_of_key, read_limited};
 
 use crate::CliError;
 
@@ -93,7 +93,10 @@ pub fn load(source: &Source) -> Result<(Scenario, Model), CliError> {
     let mut scenario = Scenario::from_toml_str(&source.text)
         .map_err(|e| CliError::Input(e.located(&source.name)))?;
     resolve_table_file(&mut scenario, &source.dir)?;
-    let model = validate(&scenario)?;
+    let model = scenario.validate().map_err(|mut e| {
+        e.line = line_of_key(&source.text, &e.field);
+        CliError::Input(e.located(&source.name))
+    })?;
     Ok((scenario, model))
 }
 

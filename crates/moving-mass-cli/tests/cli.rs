@@ -339,6 +339,11 @@ fn toml_errors_name_the_real_key_and_line() {
             base.replace("sensor = \"mid\"", "sensor = [\"mid\", 4.0]"),
             "bad.toml:31: output.sensor: must be \"mid\", \"stop\" or a position in m (got an array)",
         ),
+        // Validation errors are located too.
+        (
+            base.replace("length = 10.0", "length = -10.0"),
+            "bad.toml:6: beam.length: must be a finite number > 0 m (got -10)",
+        ),
     ];
     for (text, expected) in cases {
         let dir = tempfile::tempdir().unwrap();
@@ -506,7 +511,7 @@ fn table_profiles_take_real_logs() {
     let (code, err, wrote) = run_in(dir.path(), &["simulate", "t.toml"]);
     assert_eq!((code, err.lines().count(), wrote), (2, 1, false), "{err}");
     assert!(
-        err.starts_with("error: profile.positions: table row ")
+        err.starts_with("error: t.toml:17: profile.positions: table row ")
             && err.contains("the nodal scheme needs a motion that never reverses"),
         "{err}"
     );

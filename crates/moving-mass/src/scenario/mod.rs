@@ -15,6 +15,9 @@ pub mod examples;
 #[cfg(feature = "toml")]
 mod read;
 
+#[cfg(feature = "toml")]
+pub use read::line_of_key;
+
 /// The largest scenario text read, bytes (16 MiB); larger files are refused unread.
 pub const MAX_SCENARIO_BYTES: u64 = 16 * 1024 * 1024;
 

@@ -77,6 +77,27 @@ impl Scenario {
     }
 }
 
+/// The 1-based line of `text` where the key `field` (`load.stop`, `profile.times[3]`) is
+/// written, or for a key left out the line of its section; `None` if neither is there or the
+/// text does not parse. Used to locate validation errors in their file.
+pub fn line_of_key(text: &str, field: &str) -> Option<usize> {
+    let doc = DeTable::parse(text).ok()?;
+    let mut path = Vec::new();
+    for part in field.split('.') {
+        let (key, rest) = part.split_once('[').unwrap_or((part, ""));
+        path.push(Segment::Map { key: key.into() });
+        for index in rest.split('[') {
+            if let Ok(index) = index.trim_end_matches(']').parse() {
+                path.push(Segment::Seq { index });
+            }
+        }
+    }
+    (1..=path.len())
+        .rev()
+        .find_map(|n| span_at(doc.get_ref(), &path[..n]))
+        .map(|at| line_of(text, at))
+}
+
 /// The 1-based line of byte offset `at` in `text`.
 fn line_of(text: &str, at: usize) -> usize {
     let at = at.min(text.len());
@@ -608,6 +629,16 @@ mod tests {
             }
         }
         assert!(refused > 50, "{refused}");
+    }
+
+    #[test]
+    fn validation_errors_can_be_located() {
+        assert_eq!(line_of_key(BASE, "load.stop"), Some(12));
+        assert_eq!(line_of_key(BASE, "load.gravity"), Some(9), "the section");
+        assert_eq!(line_of_key(BASE, "solver.scheme"), None);
+        let table = BASE.replace("move_time = 1.0", "times = [0.0,\n 1.0, 2.0]");
+        assert_eq!(line_of_key(&table, "profile.times[2]"), Some(17));
+        assert_eq!(line_of_key("[beam", "beam.length"), None);
     }
 
     #[cfg(unix)]
