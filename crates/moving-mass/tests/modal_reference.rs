@@ -4,7 +4,9 @@
 use moving_mass::assembly::BeamMatrices;
 use moving_mass::modal::{self, Family, Mode};
 use moving_mass::model::{Beam, Model};
-use moving_mass::scenario::{BeamSection, LoadSection, ProfileSection, Scenario, SolverSection};
+use moving_mass::scenario::{
+    BeamSection, LoadSection, ProfileSection, ProfileSpec, Scenario, SolverSection,
+};
 use moving_mass::{Error, InputError};
 
 // Example-1 of the paper.
@@ -46,8 +48,11 @@ fn model(length: f64, elements: u64, mass: f64, scheme: &str, load_model: Option
             model: load_model.map(String::from),
         },
         profile: ProfileSection {
-            kind: "trapezoidal".into(),
-            move_time: Some(3.0),
+            spec: ProfileSpec::Trapezoidal {
+                move_time: Some(3.0),
+                accel_time: None,
+                decel_time: None,
+            },
             ..Default::default()
         },
         solver: SolverSection {
@@ -451,7 +456,9 @@ fn a_mesh_too_fine_for_double_precision_is_refused_not_returned() {
     // at 20 000 elements the rounding of K moves f1 by about 60 %
     let m = BeamMatrices::assemble(&beam(10.0, 20_000), 9.81);
     match modal::natural_modes(&m, None, 1) {
-        Err(Error::Numerical(msg)) => assert!(msg.contains("too fine"), "{msg}"),
+        Err(Error::Numerical { message, .. }) => {
+            assert!(message.contains("too fine"), "{message}")
+        }
         other => panic!("expected a numerical error, got {other:?}"),
     }
     // 2 000 elements are fine: f1 to about 1e-6

@@ -16,7 +16,7 @@ use std::sync::Arc;
 use super::error::ProfileError;
 use super::{Motion, UnitMotion};
 use crate::error::{InputError, quote};
-use crate::scenario::{Scenario, read_limited};
+use crate::scenario::{ProfileSpec, Scenario, read_limited};
 
 /// A motion given as samples (time s, position m), interpolated by a **clamped cubic spline
 /// with zero end velocities**: s(t) is a cubic on each interval [t_i, t_{i+1}], passes through
@@ -520,17 +520,27 @@ pub fn read_file(path: &Path) -> Result<TableSamples, InputError> {
 /// A velocity log is integrated from `load.start`, which it then requires. Without
 /// `profile.file` nothing changes.
 pub fn resolve_file(scenario: &mut Scenario, dir: &Path) -> Result<(), InputError> {
-    let Some(file) = scenario.profile.file.clone() else {
+    let start = scenario.load.start;
+    let ProfileSpec::Table {
+        times,
+        positions,
+        file,
+        ..
+    } = &mut scenario.profile.spec
+    else {
         return Ok(());
     };
-    if scenario.profile.times.is_some() || scenario.profile.positions.is_some() {
+    let Some(name) = file.clone() else {
+        return Ok(());
+    };
+    if times.is_some() || positions.is_some() {
         return Err(InputError::new(
             "profile.file",
             "give either file or times/positions, not both",
         ));
     }
-    let samples = read_file(&dir.join(&file))?;
-    let start = match (samples.sampled, scenario.load.start) {
+    let samples = read_file(&dir.join(&name))?;
+    let start = match (samples.sampled, start) {
         (Sampled::Position, _) => 0.0,
         (Sampled::Velocity, Some(x)) => x,
         (Sampled::Velocity, None) => {
@@ -540,9 +550,9 @@ pub fn resolve_file(scenario: &mut Scenario, dir: &Path) -> Result<(), InputErro
             ));
         }
     };
-    scenario.profile.positions = Some(samples.positions(start));
-    scenario.profile.times = Some(samples.times);
-    scenario.profile.file = None;
+    *positions = Some(samples.positions(start));
+    *times = Some(samples.times);
+    *file = None;
     Ok(())
 }
 
@@ -813,18 +823,28 @@ mod tests {
         let dir = std::env::temp_dir().join(format!("mm-table-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         std::fs::write(dir.join("v.csv"), "time_s,velocity_m_s\n0,0\n1,1\n2,0\n").unwrap();
+        let table = |file: &str| ProfileSpec::Table {
+            move_time: None,
+            times: None,
+            positions: None,
+            file: Some(file.into()),
+        };
         let mut s = Scenario::default();
-        s.profile.kind = "table".into();
-        s.profile.file = Some("v.csv".into());
+        s.profile.spec = table("v.csv");
         let e = resolve_file(&mut s.clone(), &dir).unwrap_err();
         assert_eq!(e.field, "load.start");
         s.load.start = Some(1.0);
         resolve_file(&mut s, &dir).unwrap();
-        assert_eq!(s.profile.positions, Some(vec![1.0, 1.5, 2.0]));
-        assert_eq!(s.profile.file, None);
-        s.profile.file = Some("missing.csv".into());
-        s.profile.times = None;
-        s.profile.positions = None;
+        assert_eq!(
+            s.profile.spec,
+            ProfileSpec::Table {
+                move_time: None,
+                times: Some(vec![0.0, 1.0, 2.0]),
+                positions: Some(vec![1.0, 1.5, 2.0]),
+                file: None,
+            }
+        );
+        s.profile.spec = table("missing.csv");
         let e = resolve_file(&mut s, &dir).unwrap_err();
         assert!(e.message.starts_with("cannot read \""), "{e}");
         std::fs::remove_dir_all(&dir).unwrap();

@@ -77,11 +77,14 @@ impl Scenario {
     }
 }
 
-/// The 1-based line of `text` where the key `field` (`load.stop`, `profile.times[3]`) is
-/// written, or for a key left out the line of its section; `None` if neither is there or the
-/// text does not parse. Used to locate validation errors in their file.
-pub fn line_of_key(text: &str, field: &str) -> Option<usize> {
-    let doc = DeTable::parse(text).ok()?;
+/// A message of the form `key.path: what`, as the library's own checks word them.
+fn named_message(message: &str) -> Option<(&str, &str)> {
+    let (key, rest) = message.split_once(": ")?;
+    (key.contains('.') && !key.contains(char::is_whitespace)).then_some((key, rest))
+}
+
+/// The segments of a key path written `profile.times[3]`.
+fn key_path(field: &str) -> Vec<Segment> {
     let mut path = Vec::new();
     for part in field.split('.') {
         let (key, rest) = part.split_once('[').unwrap_or((part, ""));
@@ -92,6 +95,15 @@ pub fn line_of_key(text: &str, field: &str) -> Option<usize> {
             }
         }
     }
+    path
+}
+
+/// The 1-based line of `text` where the key `field` (`load.stop`, `profile.times[3]`) is
+/// written, or for a key left out the line of its section; `None` if neither is there or the
+/// text does not parse. Used to locate validation errors in their file.
+pub fn line_of_key(text: &str, field: &str) -> Option<usize> {
+    let doc = DeTable::parse(text).ok()?;
+    let path = key_path(field);
     (1..=path.len())
         .rev()
         .find_map(|n| span_at(doc.get_ref(), &path[..n]))
@@ -367,6 +379,9 @@ fn schema_error(
             .map(|(_, x)| x.to_string())
             .unwrap_or_default();
         (path.clone(), format!("must have {expected}"))
+    } else if let Some((key, rest)) = named_message(&message) {
+        // A check of the library that already names its key (`profile.jerk_time: ...`).
+        (key_path(key), rest.to_string())
     } else {
         (path.clone(), message)
     };
@@ -579,7 +594,7 @@ mod tests {
             "kind = \"table\"\ntimes = [0.0, 0.5, 1.0, 1.5]\npositions = [1.0, 2.0, 3.0, 4.5]",
         );
         let m = Scenario::from_toml_str(&table).unwrap().validate().unwrap();
-        assert_eq!((m.load.start, m.load.stop), (1.0, 4.5));
+        assert_eq!((m.load().start, m.load().stop), (1.0, 4.5));
         let e = Scenario::from_toml_str(&BASE.replace("start = 0.0\n", ""))
             .unwrap()
             .validate()
@@ -639,6 +654,15 @@ mod tests {
         let table = BASE.replace("move_time = 1.0", "times = [0.0,\n 1.0, 2.0]");
         assert_eq!(line_of_key(&table, "profile.times[2]"), Some(17));
         assert_eq!(line_of_key("[beam", "beam.length"), None);
+    }
+
+    /// A key another kind uses is refused while reading, on its own key and line.
+    #[test]
+    fn keys_refused_by_the_profile_kind_keep_their_key() {
+        let e = err(&BASE.replace("move_time = 1.0", "move_time = 1.0\njerk_time = 0.1"));
+        assert_eq!(e.field, "profile.jerk_time", "{e}");
+        assert_eq!(e.line, Some(17), "{e}");
+        plain(&e);
     }
 
     #[cfg(unix)]

@@ -1,29 +1,26 @@
 //! The `[load]` section: the moving mass and its travel.
 
-use super::{DEFAULT_GRAVITY, in_range, non_negative};
+use super::ranges::{LOAD_GRAVITY, LOAD_MASS};
+use super::{DEFAULT_GRAVITY, in_range};
 use crate::error::{InputError, quote};
 use crate::model::{Beam, Load, LoadModel};
-use crate::scenario::{LoadSection, ProfileSection};
+use crate::scenario::{LoadSection, ProfileSpec};
 
 /// Checks `[load]` against the validated beam and builds the [`Load`]; `profile` gives a
 /// table profile's default travel ([`travel_ends`]).
 pub(super) fn load(
     l: &LoadSection,
-    profile: &ProfileSection,
+    profile: &ProfileSpec,
     beam: &Beam,
 ) -> Result<Load, InputError> {
     let length = beam.length;
     let (start, stop) = travel_ends(l, profile)?;
     let load = Load {
         model: load_model(l.model.as_deref())?,
-        mass: non_negative("load.mass", l.mass, "kg")?,
+        mass: LOAD_MASS.check("load.mass", l.mass)?,
         start: in_range("load.start", start, 0.0, length, "m (on the beam)")?,
         stop: in_range("load.stop", stop, 0.0, length, "m (on the beam)")?,
-        gravity: non_negative(
-            "load.gravity",
-            l.gravity.unwrap_or(DEFAULT_GRAVITY),
-            "m/s^2",
-        )?,
+        gravity: LOAD_GRAVITY.check("load.gravity", l.gravity.unwrap_or(DEFAULT_GRAVITY))?,
     };
     if load.start == load.stop {
         return Err(InputError::new(
@@ -39,9 +36,11 @@ pub(super) fn load(
 
 /// `load.start` and `load.stop`, m: as given, or for a table profile the table's first and
 /// last positions where left out.
-fn travel_ends(l: &LoadSection, profile: &ProfileSection) -> Result<(f64, f64), InputError> {
-    let table = match (profile.kind.as_str(), &profile.positions) {
-        ("table", Some(p)) if !p.is_empty() => Some((p[0], p[p.len() - 1])),
+fn travel_ends(l: &LoadSection, profile: &ProfileSpec) -> Result<(f64, f64), InputError> {
+    let table = match profile {
+        ProfileSpec::Table {
+            positions: Some(p), ..
+        } if !p.is_empty() => Some((p[0], p[p.len() - 1])),
         _ => None,
     };
     let pick = |field: &str, given: Option<f64>, from_table: Option<f64>| {

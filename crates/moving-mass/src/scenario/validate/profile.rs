@@ -1,264 +1,153 @@
-//! The `[profile]` section: the motion s(t) of the mass, and the residual time t_r.
+//! The `[profile]` section: the motion s(t) of the mass (built by
+//! [`crate::profile::ProfileSpec::motion`], which checks every profile key), and the residual
+//! time t_r.
 //!
-//! A shaped profile's default design point (f_1 and ζ_1 with the mass at rest at the stop) is
-//! found here by a modal solve on the validated beam and load.
+//! A shaped profile that leaves out its design frequency or damping ratio takes mode 1 with the
+//! mass at rest at the stop: [`design_point`], a separate modal step run before the motion is
+//! built and only when the profile needs it.
 
-use std::sync::Arc;
-
-use super::{in_range, non_negative, not_allowed, positive};
-use crate::assembly::{BeamMatrices, Coupling, Placement};
-use crate::error::{InputError, quote};
-use crate::model::{Beam, Damping, Load, LoadModel};
-use crate::profile::{
-    BaseShape, Cycloidal, Kinematics, Motion, ProfileError, SCurve, Shaped, Shaper, TableProfile,
-    Trapezoidal, UnitMotion,
+use super::ranges::{
+    MIN_TIME_FRACTION, PROFILE_CORNER_TIME, PROFILE_MOVE_TIME, PROFILE_RESIDUAL_STEP,
+    PROFILE_RESIDUAL_TIME, PROFILE_SHAPER_DAMPING, PROFILE_SHAPER_FREQUENCY, PROFILE_TIMES, bound,
+    number,
 };
-use crate::scenario::{ProfileSection, Scenario};
+use super::solver;
+use crate::assembly::{BeamMatrices, Coupling};
+use crate::error::InputError;
+use crate::model::{Beam, Damping, Load, LoadModel};
+use crate::profile::spec::ProfileTable;
+use crate::profile::{DesignPoint, Kinematics, Motion, ProfileSpec, TableProfile};
+use crate::scenario::{ProfileSection, SolverSection};
 
 /// t_r, s (default 0).
 pub(super) fn residual_time(p: &ProfileSection) -> Result<f64, InputError> {
-    non_negative("profile.residual_time", p.residual_time.unwrap_or(0.0), "s")
+    PROFILE_RESIDUAL_TIME.check("profile.residual_time", p.residual_time.unwrap_or(0.0))
 }
 
-/// f_1 and the modal damping ratio with the mass at rest at the stop: the default design
-/// point of an input shaper.
-pub(super) fn stop_mode(
+/// Checks every number given in `[profile]` against its finite range (the kind's own rules
+/// follow in [`crate::profile::ProfileSpec::motion`]), read from its flat TOML form.
+pub(super) fn check_ranges(p: &ProfileSection) -> Result<(), InputError> {
+    let p = ProfileTable::from(p.clone());
+    let scalars = [
+        ("profile.move_time", p.move_time, PROFILE_MOVE_TIME),
+        ("profile.accel_time", p.accel_time, PROFILE_CORNER_TIME),
+        ("profile.decel_time", p.decel_time, PROFILE_CORNER_TIME),
+        ("profile.jerk_time", p.jerk_time, PROFILE_CORNER_TIME),
+        (
+            "profile.residual_time",
+            p.residual_time,
+            PROFILE_RESIDUAL_TIME,
+        ),
+        (
+            "profile.residual_step",
+            p.residual_step,
+            PROFILE_RESIDUAL_STEP,
+        ),
+        (
+            "profile.shaper_frequency",
+            p.shaper_frequency,
+            PROFILE_SHAPER_FREQUENCY,
+        ),
+        (
+            "profile.shaper_damping",
+            p.shaper_damping,
+            PROFILE_SHAPER_DAMPING,
+        ),
+    ];
+    for (field, value, range) in scalars {
+        if let Some(v) = value {
+            range.check(field, v)?;
+        }
+    }
+    if let Some(tm) = p.move_time {
+        for (field, value) in [
+            ("profile.accel_time", p.accel_time),
+            ("profile.decel_time", p.decel_time),
+            ("profile.jerk_time", p.jerk_time),
+        ] {
+            corner_time(field, value.unwrap_or(0.0), tm)?;
+        }
+    }
+    if let Some(times) = &p.times {
+        table_times(times)?;
+    }
+    Ok(())
+}
+
+/// A corner time is 0 or at least [`MIN_TIME_FRACTION`] · t_m: a shorter one (a denormal, say)
+/// makes the profile's 1/t overflow.
+fn corner_time(field: &str, t: f64, tm: f64) -> Result<(), InputError> {
+    let min = MIN_TIME_FRACTION * tm;
+    if t != 0.0 && t < min * (1.0 - 1e-12) {
+        return Err(InputError::new(
+            field,
+            format!(
+                "must be 0 or at least {MIN_TIME_FRACTION:e} t_m = {} s (got {} s)",
+                bound(min),
+                number(t)
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// Each table time in [`PROFILE_TIMES`], and increasing ones at least [`MIN_TIME_FRACTION`] of
+/// the last time apart (the spline divides by each interval).
+fn table_times(times: &[f64]) -> Result<(), InputError> {
+    for &t in times {
+        PROFILE_TIMES.check("profile.times", t)?;
+    }
+    let min = MIN_TIME_FRACTION * times.last().copied().unwrap_or(0.0);
+    for (row, w) in times.windows(2).enumerate() {
+        let gap = w[1] - w[0];
+        if gap > 0.0 && gap < min {
+            return Err(InputError::new(
+                "profile.times",
+                format!(
+                    "rows {row} and {}: times {} s and {} s must be at least {MIN_TIME_FRACTION:e} of the last time = {} s apart",
+                    row + 1,
+                    number(w[0]),
+                    number(w[1]),
+                    bound(min)
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The motion of the validated load, with the shaper's design point filled in when needed.
+pub(super) fn motion(
+    p: &ProfileSection,
+    s: &SolverSection,
     beam: &Beam,
     load: &Load,
     damping: &Damping,
-    scheme_name: &str,
-) -> Result<(f64, f64), InputError> {
-    let placement = if scheme_name == "nodal" {
-        Placement::Nodal
+) -> Result<Motion, InputError> {
+    let design = if p.spec.needs_design_point() {
+        Some(design_point(beam, load, damping, s)?)
     } else {
-        Placement::Continuous
+        None
     };
-    let matrices = BeamMatrices::assemble(beam, load.gravity);
-    let kin = Kinematics {
-        position: load.stop,
-        velocity: 0.0,
-        acceleration: 0.0,
-    };
-    let coupling = (load.model != LoadModel::Force).then(|| {
-        Coupling::at(
-            &matrices,
-            load.model,
-            placement,
-            load.mass,
-            load.gravity,
-            kin,
-        )
-    });
-    let first = crate::modal::first_bending(&matrices, coupling.as_ref()).map_err(|_| {
-        InputError::new(
-            "profile.shaper_frequency",
-            "could not be found by modal analysis at the stop; give it (Hz > 0)",
-        )
-    })?;
-    Ok((first.frequency_hz, damping.ratio_at(first.angular)))
-}
-
-impl Scenario {
-    pub(super) fn build_motion(
-        &self,
-        load: &Load,
-        stop_mode: &dyn Fn() -> Result<(f64, f64), InputError>,
-    ) -> Result<Motion, InputError> {
-        let p = &self.profile;
-        let kind = p.kind.as_str();
-        let kinds = "\"trapezoidal\", \"s-curve\", \"cycloidal\", \"shaped\" or \"table\"";
-        let why = format!("by kind = \"{kind}\"");
-        let forbid = |fields: &[(&str, bool)]| -> Result<(), InputError> {
-            match fields.iter().find(|(_, present)| *present) {
-                Some((f, _)) => Err(not_allowed(f, &why)),
-                None => Ok(()),
-            }
-        };
-        let shaper_keys = [
-            ("profile.base", p.base.is_some()),
-            ("profile.shaper", p.shaper.is_some()),
-            ("profile.shaper_frequency", p.shaper_frequency.is_some()),
-            ("profile.shaper_damping", p.shaper_damping.is_some()),
-        ];
-        let table_keys = [
-            ("profile.times", p.times.is_some()),
-            ("profile.positions", p.positions.is_some()),
-            ("profile.file", p.file.is_some()),
-        ];
-        if kind == "table" {
-            forbid(&shaper_keys)?;
-            forbid(&[
-                ("profile.accel_time", p.accel_time.is_some()),
-                ("profile.decel_time", p.decel_time.is_some()),
-                ("profile.jerk_time", p.jerk_time.is_some()),
-            ])?;
-            let (Some(t), Some(x)) = (&p.times, &p.positions) else {
-                return Err(InputError::new(
-                    "profile.times",
-                    "a table profile needs profile.times and profile.positions (or profile.file, a CSV of time_s, position_m)",
-                ));
-            };
-            if t.len() != x.len() {
-                return Err(InputError::new(
-                    "profile.positions",
-                    format!(
-                        "must have as many entries as profile.times ({} vs {})",
-                        x.len(),
-                        t.len()
-                    ),
-                ));
-            }
-            let samples: Vec<(f64, f64)> = t.iter().copied().zip(x.iter().copied()).collect();
-            let table = TableProfile::new(&samples).map_err(profile_error)?;
-            check_table_path(&table, self.solver.scheme.as_deref(), self.beam.length)?;
-            for (field, given, table_value) in [
-                ("load.start", load.start, table.start()),
-                ("load.stop", load.stop, table.stop()),
-            ] {
-                if (given - table_value).abs()
-                    > 1e-9 * load.start.abs().max(load.stop.abs()).max(1.0)
-                {
-                    return Err(InputError::new(
-                        field,
-                        format!(
-                            "must equal the table's {} position {table_value} m (got {given} m)",
-                            &field[5..]
-                        ),
-                    ));
-                }
-            }
-            if let Some(tm) = p.move_time {
-                if (tm - table.motion().move_time()).abs() > 1e-12 * tm.abs() {
-                    return Err(InputError::new(
-                        "profile.move_time",
-                        format!(
-                            "must equal the table's last time {} s, or be left out (got {tm} s)",
-                            table.motion().move_time()
-                        ),
-                    ));
-                }
-            }
-            return Ok(table.motion());
+    let motion = p.spec.motion(load.start, load.stop, design)?;
+    if let ProfileSpec::Table {
+        times: Some(t),
+        positions: Some(x),
+        ..
+    } = &p.spec
+    {
+        let samples: Vec<(f64, f64)> = t.iter().copied().zip(x.iter().copied()).collect();
+        // Built again only to ask it; it was accepted above, so this cannot fail.
+        if let Ok(table) = TableProfile::new(&samples) {
+            table_path(&table, s.scheme.as_deref(), beam.length)?;
         }
-        forbid(&table_keys)?;
-        let tm = positive(
-            "profile.move_time",
-            p.move_time
-                .ok_or_else(|| InputError::new("profile.move_time", "is required (t_m, s > 0)"))?,
-            "s",
-        )?;
-        let jerk = || {
-            p.jerk_time.ok_or_else(|| {
-                InputError::new(
-                    "profile.jerk_time",
-                    "is required by an s-curve (t_j, s, in (0, min(t_a, t_d)/2])",
-                )
-            })
-        };
-        let shape: Arc<dyn UnitMotion> = match kind {
-            "trapezoidal" => {
-                forbid(&shaper_keys)?;
-                forbid(&[("profile.jerk_time", p.jerk_time.is_some())])?;
-                Arc::new(trapezoid(p.accel_time, p.decel_time, tm)?)
-            }
-            "s-curve" => {
-                forbid(&shaper_keys)?;
-                let t = trapezoid(p.accel_time, p.decel_time, tm)?;
-                Arc::new(
-                    SCurve::new(tm, t.accel_time, t.decel_time, jerk()?).map_err(profile_error)?,
-                )
-            }
-            "cycloidal" => {
-                forbid(&shaper_keys)?;
-                forbid(&[
-                    ("profile.accel_time", p.accel_time.is_some()),
-                    ("profile.decel_time", p.decel_time.is_some()),
-                    ("profile.jerk_time", p.jerk_time.is_some()),
-                ])?;
-                Arc::new(Cycloidal::new(tm).map_err(profile_error)?)
-            }
-            "shaped" => {
-                let base = match p.base.as_deref().unwrap_or("trapezoidal") {
-                    "trapezoidal" => {
-                        forbid(&[("profile.jerk_time", p.jerk_time.is_some())])?;
-                        let (ta, td) = (p.accel_time.unwrap_or(0.0), p.decel_time.unwrap_or(0.0));
-                        non_negative("profile.accel_time", ta, "s")?;
-                        non_negative("profile.decel_time", td, "s")?;
-                        BaseShape::Trapezoidal {
-                            accel_time: ta,
-                            decel_time: td,
-                        }
-                    }
-                    "s-curve" => BaseShape::SCurve {
-                        accel_time: non_negative(
-                            "profile.accel_time",
-                            p.accel_time.unwrap_or(0.0),
-                            "s",
-                        )?,
-                        decel_time: non_negative(
-                            "profile.decel_time",
-                            p.decel_time.unwrap_or(0.0),
-                            "s",
-                        )?,
-                        jerk_time: jerk()?,
-                    },
-                    other => {
-                        return Err(InputError::new(
-                            "profile.base",
-                            format!(
-                                "must be \"trapezoidal\" or \"s-curve\" (got {})",
-                                quote(other)
-                            ),
-                        ));
-                    }
-                };
-                let (f, zeta) = match (p.shaper_frequency, p.shaper_damping) {
-                    (Some(f), Some(z)) => (f, z),
-                    (f, z) => {
-                        let (f0, z0) = stop_mode()?;
-                        (f.unwrap_or(f0), z.unwrap_or(z0))
-                    }
-                };
-                let f = positive("profile.shaper_frequency", f, "Hz")?;
-                let zeta = in_range("profile.shaper_damping", zeta, 0.0, 0.99, "")?;
-                let shaper = match p.shaper.as_deref() {
-                    Some("zv") => Shaper::zv(f, zeta),
-                    Some("zvd") => Shaper::zvd(f, zeta),
-                    Some("ei") => Shaper::ei(f, zeta, Shaper::EI_DEFAULT_TOLERANCE),
-                    Some(other) => {
-                        return Err(InputError::new(
-                            "profile.shaper",
-                            format!("must be \"zv\", \"zvd\" or \"ei\" (got {})", quote(other)),
-                        ));
-                    }
-                    None => {
-                        return Err(InputError::new(
-                            "profile.shaper",
-                            "is required by kind = \"shaped\" (\"zv\", \"zvd\" or \"ei\")",
-                        ));
-                    }
-                }
-                .map_err(profile_error)?;
-                Arc::new(Shaped::new(tm, base, shaper).map_err(profile_error)?)
-            }
-            other => {
-                return Err(InputError::new(
-                    "profile.kind",
-                    format!("must be {kinds} (got {})", quote(other)),
-                ));
-            }
-        };
-        Ok(Motion::new(load.start, load.stop, shape))
     }
+    Ok(motion)
 }
 
 /// A table's motion stays on the beam, and is monotone in the nodal scheme (the mass crosses
 /// each node once there); the continuous scheme carries any position history.
-fn check_table_path(
-    table: &TableProfile,
-    scheme: Option<&str>,
-    length: f64,
-) -> Result<(), InputError> {
+fn table_path(table: &TableProfile, scheme: Option<&str>, length: f64) -> Result<(), InputError> {
     if scheme == Some("nodal") {
         table.monotone().map_err(|e| {
             InputError::new(
@@ -281,42 +170,38 @@ fn check_table_path(
     Ok(())
 }
 
-/// A profile construction error as an input error on the scenario key it is about.
-fn profile_error(e: ProfileError) -> InputError {
-    let field = match &e {
-        ProfileError::OutOfRange { name, .. } => match *name {
-            "f_hz" => "profile.shaper_frequency".to_string(),
-            "zeta" => "profile.shaper_damping".to_string(),
-            n => format!("profile.{n}"),
-        },
-        ProfileError::ShaperTooLong { .. } => "profile.move_time".into(),
-        ProfileError::InvalidBase { source, .. } => return profile_error((**source).clone()),
-        ProfileError::EiNotConverged { .. } => "profile.shaper_damping".into(),
-        ProfileError::NonMonotonePosition { .. } | ProfileError::ZeroTravel { .. } => {
-            "profile.positions".into()
-        }
-        _ => "profile.times".into(),
+/// f_1 and the modal damping ratio of mode 1 with the mass at rest at the stop, placed as the
+/// scheme places it: the default design point of an input shaper.
+pub(super) fn design_point(
+    beam: &Beam,
+    load: &Load,
+    damping: &Damping,
+    s: &SolverSection,
+) -> Result<DesignPoint, InputError> {
+    let matrices = BeamMatrices::assemble(beam, load.gravity);
+    let kin = Kinematics {
+        position: load.stop,
+        velocity: 0.0,
+        acceleration: 0.0,
     };
-    InputError::new(field, e.to_string())
-}
-
-/// Validates (t_a, t_d) against t_m and builds the trapezoid.
-fn trapezoid(ta: Option<f64>, td: Option<f64>, tm: f64) -> Result<Trapezoidal, InputError> {
-    let ta = non_negative("profile.accel_time", ta.unwrap_or(0.0), "s")?;
-    let td = non_negative("profile.decel_time", td.unwrap_or(0.0), "s")?;
-    if ta + td > tm * (1.0 + 1e-12) {
-        return Err(InputError::new(
-            "profile.decel_time",
-            format!(
-                "t_a + t_d = {} s must not exceed t_m = {tm} s (t_d in [0, {}] s with t_a = {ta} s)",
-                ta + td,
-                (tm - ta).max(0.0)
-            ),
-        ));
-    }
-    Ok(Trapezoidal {
-        move_time: tm,
-        accel_time: ta,
-        decel_time: td.min(tm - ta),
+    let coupling = (load.model != LoadModel::Force).then(|| {
+        Coupling::at(
+            &matrices,
+            load.model,
+            solver::placement(s),
+            load.mass,
+            load.gravity,
+            kin,
+        )
+    });
+    let first = crate::modal::first_bending(&matrices, coupling.as_ref()).map_err(|_| {
+        InputError::new(
+            "profile.shaper_frequency",
+            "could not be found by modal analysis at the stop; give it (Hz > 0)",
+        )
+    })?;
+    Ok(DesignPoint {
+        frequency_hz: first.frequency_hz,
+        damping_ratio: damping.ratio_at(first.angular),
     })
 }
