@@ -61,26 +61,6 @@ impl Source {
             }
         }
     }
-
-    /// Parses the TOML into a table (for sweeps that edit keys before deserializing); the
-    /// text is checked by the library first, so its errors name the key and line.
-    pub fn table(&self) -> Result<toml::Table, CliError> {
-        Scenario::from_toml_str(&self.text).map_err(|e| CliError::Input(e.located(&self.name)))?;
-        self.text
-            .parse::<toml::Table>()
-            .map_err(|e| CliError::Input(format!("{}: {}", self.name, e.message())))
-    }
-}
-
-/// Deserializes a scenario from an (edited) TOML table, as sweeps do.
-pub fn scenario_from_table(name: &str, table: toml::Table) -> Result<Scenario, CliError> {
-    let text = toml::to_string(&table)
-        .map_err(|e| CliError::Input(format!("{name}: {}", e.to_string().replace('\n', " "))))?;
-    // Lines of the regenerated text are not the file's: leave them out.
-    Scenario::from_toml_str(&text).map_err(|mut e| {
-        e.line = None;
-        CliError::Input(e.located(name))
-    })
 }
 
 /// Reads the table profile's CSV file, if the scenario names one, into `times`/`positions`.
@@ -88,21 +68,18 @@ pub fn resolve_table_file(scenario: &mut Scenario, dir: &Path) -> Result<(), Cli
     table::resolve_file(scenario, dir).map_err(|e| CliError::Input(e.to_string()))
 }
 
+/// Parses a scenario (not yet validated); errors name the key path and line.
+pub fn parse(source: &Source) -> Result<Scenario, CliError> {
+    Scenario::from_toml_str(&source.text).map_err(|e| CliError::Input(e.located(&source.name)))
+}
+
 /// Loads and validates a scenario.
 pub fn load(source: &Source) -> Result<(Scenario, Model), CliError> {
-    let mut scenario = Scenario::from_toml_str(&source.text)
-        .map_err(|e| CliError::Input(e.located(&source.name)))?;
+    let mut scenario = parse(source)?;
     resolve_table_file(&mut scenario, &source.dir)?;
     let model = scenario.validate().map_err(|mut e| {
         e.line = line_of_key(&source.text, &e.field);
         CliError::Input(e.located(&source.name))
     })?;
     Ok((scenario, model))
-}
-
-/// Validates a scenario into a model, as a CLI input error.
-pub fn validate(scenario: &Scenario) -> Result<Model, CliError> {
-    scenario
-        .validate()
-        .map_err(|e| CliError::Input(e.to_string()))
 }

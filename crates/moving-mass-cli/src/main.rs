@@ -9,7 +9,6 @@ use std::process::ExitCode;
 
 use clap::{Args, CommandFactory, Parser, Subcommand};
 
-mod expr;
 mod input;
 mod modal;
 mod output;

@@ -3,7 +3,6 @@
 
 use crate::error::{InputError, quote};
 
-#[cfg(feature = "toml")]
 use super::Scenario;
 
 /// One built-in scenario.
@@ -62,7 +61,6 @@ pub fn example_text(name: &str) -> Result<&'static str, InputError> {
 }
 
 /// The example `name` as a scenario (not yet validated).
-#[cfg(feature = "toml")]
 pub fn example(name: &str) -> Result<Scenario, InputError> {
     Scenario::from_toml_str(example_text(name)?)
 }
@@ -71,7 +69,6 @@ pub fn example(name: &str) -> Result<Scenario, InputError> {
 mod tests {
     use super::*;
 
-    #[cfg(feature = "toml")]
     #[test]
     fn every_example_reads_and_validates() {
         for e in EXAMPLES {

@@ -7,17 +7,17 @@
 use std::io::Read;
 use std::path::Path;
 
-use serde::{Deserialize, Serialize};
-
+pub mod keys;
 pub mod validate;
 
+use serde::{Deserialize, Serialize};
+
 pub use crate::profile::ProfileSpec;
+pub use keys::{KEYS, Key, Value, ValueType};
 
 pub mod examples;
-#[cfg(feature = "toml")]
 mod read;
 
-#[cfg(feature = "toml")]
 pub use read::line_of_key;
 
 /// The largest scenario text read, bytes (16 MiB); larger files are refused unread.

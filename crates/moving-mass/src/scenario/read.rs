@@ -1,4 +1,4 @@
-//! Reading a scenario from TOML text (feature `toml`), with errors a user can act on.
+//! Reading a scenario from TOML text, with errors a user can act on.
 //!
 //! [`Scenario::from_toml_str`] works in three stages, each naming the real key path of what
 //! it refuses and the line where it is, where known:
