@@ -5,7 +5,10 @@
 //! The library holds the numerics only: it never prints and never exits. All quantities are SI.
 //!
 //! Pipeline:
-//! 1. A [`scenario::Scenario`] holds the file's keys as written (serde, unknown keys refused).
+//! 1. A [`scenario::Scenario`] holds the file's keys as written (serde, unknown keys refused),
+//!    read from TOML text by [`scenario::Scenario::from_toml_str`] (errors name the key path and
+//!    line) or a file by [`scenario::Scenario::load`], which also reads a table profile's CSV
+//!    file ([`profile::table::resolve_file`]).
 //! 2. [`scenario::Scenario::validate`] checks it section by section (beam, load, profile,
 //!    damping, solver, output) against the finite ranges of [`scenario::validate::ranges`],
 //!    builds the motion s(t) from the typed `[profile]` ([`profile::ProfileSpec::motion`]; a

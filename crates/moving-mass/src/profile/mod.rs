@@ -26,7 +26,7 @@ mod scurve;
 mod shaped;
 mod shaper;
 pub mod spec;
-mod table;
+pub mod table;
 mod trapezoidal;
 
 #[cfg(test)]

@@ -1,7 +1,7 @@
 //! The `[output]` section: where the response is read.
 
 use super::in_range;
-use crate::error::InputError;
+use crate::error::{InputError, quote};
 use crate::model::{Beam, Load};
 use crate::scenario::{OutputSection, SensorSpec};
 
@@ -14,7 +14,10 @@ pub(super) fn sensor(o: &OutputSection, beam: &Beam, load: &Load) -> Result<f64,
         Some(SensorSpec::Named(n)) if n == "stop" => Ok(load.stop),
         Some(SensorSpec::Named(n)) => Err(InputError::new(
             "output.sensor",
-            format!("must be \"mid\", \"stop\" or a position in [0, {length}] m (got \"{n}\")"),
+            format!(
+                "must be \"mid\", \"stop\" or a position in [0, {length}] m (got {})",
+                quote(n)
+            ),
         )),
         Some(SensorSpec::Position(x)) => in_range(
             "output.sensor",

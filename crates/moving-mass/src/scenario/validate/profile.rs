@@ -16,7 +16,7 @@ use crate::assembly::{BeamMatrices, Coupling};
 use crate::error::InputError;
 use crate::model::{Beam, Damping, Load, LoadModel};
 use crate::profile::spec::ProfileTable;
-use crate::profile::{DesignPoint, Kinematics, Motion};
+use crate::profile::{DesignPoint, Kinematics, Motion, ProfileSpec, TableProfile};
 use crate::scenario::{ProfileSection, SolverSection};
 
 /// t_r, s (default 0).
@@ -129,7 +129,45 @@ pub(super) fn motion(
     } else {
         None
     };
-    p.spec.motion(load.start, load.stop, design)
+    let motion = p.spec.motion(load.start, load.stop, design)?;
+    if let ProfileSpec::Table {
+        times: Some(t),
+        positions: Some(x),
+        ..
+    } = &p.spec
+    {
+        let samples: Vec<(f64, f64)> = t.iter().copied().zip(x.iter().copied()).collect();
+        // Built again only to ask it; it was accepted above, so this cannot fail.
+        if let Ok(table) = TableProfile::new(&samples) {
+            table_path(&table, s.scheme.as_deref(), beam.length)?;
+        }
+    }
+    Ok(motion)
+}
+
+/// A table's motion stays on the beam, and is monotone in the nodal scheme (the mass crosses
+/// each node once there); the continuous scheme carries any position history.
+fn table_path(table: &TableProfile, scheme: Option<&str>, length: f64) -> Result<(), InputError> {
+    if scheme == Some("nodal") {
+        table.monotone().map_err(|e| {
+            InputError::new(
+                "profile.positions",
+                format!(
+                    "{e}; the nodal scheme needs a motion that never reverses (the mass crosses each node once): use solver.scheme = \"continuous\" for out-and-back motion"
+                ),
+            )
+        })?;
+    }
+    let (lo, hi) = table.position_range();
+    if lo < 0.0 || hi > length {
+        return Err(InputError::new(
+            "profile.positions",
+            format!(
+                "the table's motion reaches {lo} m to {hi} m (between the samples too); it must stay on the beam, in [0, {length}] m"
+            ),
+        ));
+    }
+    Ok(())
 }
 
 /// f_1 and the modal damping ratio of mode 1 with the mass at rest at the stop, placed as the
