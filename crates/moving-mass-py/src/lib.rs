@@ -5,7 +5,8 @@
 //! so they equal the command line tool's to the last bit.
 //!
 //! - Library errors map to `InputError` (a `ValueError` whose `.field` is the key path and whose
-//!   message is the CLI's one line) and `NumericalError` (a `RuntimeError`).
+//!   message is the CLI's one line, without the CLI's file location) and `NumericalError`
+//!   (a `RuntimeError`).
 //! - Every call that runs the model releases the GIL; sweeps and tunes run on a worker thread
 //!   while the calling thread polls for signals, so Ctrl-C stops them within a second
 //!   ([`interrupt`]).
@@ -14,7 +15,6 @@ use pyo3::create_exception;
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 
-mod compat;
 mod interrupt;
 mod run;
 mod scenario;

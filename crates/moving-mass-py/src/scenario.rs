@@ -1,16 +1,17 @@
 //! `moving_mass.Scenario`: a scenario file's content, read, edited by key path and written by
 //! the library.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use moving_mass::model::Model;
+use moving_mass::profile::table;
 use moving_mass::scenario::Scenario as Inner;
+use moving_mass::scenario::examples as builtin;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyFloat, PyInt, PyString};
 
 use moving_mass::scenario::Value;
 
-use crate::compat;
 use crate::{argument_error, input_error, to_py};
 
 /// A scenario: the inputs of a scenario file, in SI units.
@@ -22,29 +23,26 @@ use crate::{argument_error, input_error, to_py};
 #[derive(Clone)]
 pub struct Scenario {
     pub(crate) inner: Inner,
-    /// The directory that `profile.file` is resolved against.
-    dir: PathBuf,
 }
 
 impl Scenario {
-    fn new(inner: Inner, dir: PathBuf) -> Self {
-        Self { inner, dir }
-    }
-
-    /// Validates into a model (reading a table profile's CSV file first, if it names one).
-    pub(crate) fn model(&self) -> PyResult<Model> {
-        let resolved =
-            compat::resolve_table_file(&self.inner, &self.dir).map_err(|e| input_error(&e))?;
-        resolved.validate().map_err(|e| to_py(e.into()))
-    }
-
-    /// The scenario with its table profile's file read, for library calls that take a scenario.
+    /// The scenario with a table profile's `profile.file` read (relative to the current
+    /// directory; `Scenario.load` has already read it relative to the scenario file).
     pub(crate) fn resolved(&self) -> PyResult<Inner> {
-        compat::resolve_table_file(&self.inner, &self.dir).map_err(|e| input_error(&e))
+        let mut s = self.inner.clone();
+        table::resolve_file(&mut s, Path::new(".")).map_err(|e| input_error(&e))?;
+        Ok(s)
     }
 
-    pub(crate) fn from_inner(inner: Inner) -> Self {
-        Self::new(inner, PathBuf::from("."))
+    /// Validates into a model.
+    pub(crate) fn model(&self) -> PyResult<Model> {
+        self.resolved()?.validate().map_err(|e| to_py(e.into()))
+    }
+
+    fn wrap(inner: Result<Inner, moving_mass::InputError>) -> PyResult<Self> {
+        inner
+            .map(|inner| Self { inner })
+            .map_err(|e| input_error(&e))
     }
 }
 
@@ -81,32 +79,19 @@ impl Scenario {
     /// A built-in example by name (see `moving_mass.examples()`).
     #[staticmethod]
     fn example(name: &str) -> PyResult<Self> {
-        let inner = compat::example(name).map_err(|e| input_error(&e))?;
-        Ok(Self::from_inner(inner))
+        Self::wrap(builtin::example(name))
     }
 
     /// A scenario from TOML text; `profile.file` is resolved against the current directory.
     #[staticmethod]
     fn from_toml(text: &str) -> PyResult<Self> {
-        let inner = compat::from_toml_str(text).map_err(|e| input_error(&e))?;
-        Ok(Self::from_inner(inner))
+        Self::wrap(Inner::from_toml_str(text))
     }
 
-    /// A scenario file; `profile.file` is resolved against the file's directory.
+    /// A scenario file; `profile.file` is read relative to the file's directory.
     #[staticmethod]
     fn load(path: PathBuf) -> PyResult<Self> {
-        let text = std::fs::read_to_string(&path).map_err(|e| {
-            argument_error(
-                "path",
-                format!("{}: cannot read the scenario file: {e}", path.display()),
-            )
-        })?;
-        let inner = compat::from_toml_str(&text).map_err(|e| input_error(&e))?;
-        let dir = path
-            .parent()
-            .map(PathBuf::from)
-            .unwrap_or_else(|| PathBuf::from("."));
-        Ok(Self::new(inner, dir))
+        Self::wrap(Inner::load(&path))
     }
 
     /// A scenario from a dict shaped like the TOML file (`{"beam": {"length": 10.0, ...}, ...}`).
@@ -175,5 +160,5 @@ impl Scenario {
 /// The names of the built-in example scenarios.
 #[pyfunction]
 pub fn examples() -> Vec<&'static str> {
-    compat::example_names()
+    builtin::EXAMPLES.iter().map(|e| e.name).collect()
 }

@@ -82,7 +82,9 @@ def test_invalid_value_raises_the_clis_line(cli, tmp_path):
     path.write_text(s.to_toml())
     p = cli("simulate", path, check=False)
     assert p.returncode == 2
-    assert p.stderr.strip() == f"error: {e.value}"
+    # The CLI's line is the same, located in its file: `error: FILE:LINE: <message>`.
+    line = p.stderr.strip()
+    assert line.startswith(f"error: {path}:") and line.endswith(f": {e.value}"), line
 
 
 def test_exception_classes():
