@@ -5,6 +5,7 @@ formatting, serde_json), so parsing the CLI's files gives the exact values: ever
 here is `==` (tolerance 0)."""
 
 import csv
+import math
 import json
 
 import numpy as np
@@ -95,3 +96,22 @@ def test_tune_arguments_are_input_errors():
     with pytest.raises(mm.InputError) as e:
         mm.tune(coarse(), kinds=["trapezoidal"], threads=0)
     assert e.value.field == "threads"
+
+
+def test_table_profile_file_is_read_beside_the_scenario(cli, tmp_path, monkeypatch):
+    # 31 samples of a cycloid from 0 to 5 m over 3 s, in a CSV file beside the scenario.
+    rows = ["time_s,position_m"]
+    for i in range(31):
+        t = 3.0 * i / 30
+        rows.append(f"{t!r},{5.0 * (t / 3.0 - math.sin(2 * math.pi * t / 3.0) / (2 * math.pi))!r}")
+    (tmp_path / "drive.csv").write_text("\n".join(rows) + "\n")
+    d = mm.Scenario.example("midspan-stop").to_dict()
+    d["profile"] = {"kind": "table", "file": "drive.csv", "residual_time": 1.0}
+    path = tmp_path / "table.toml"
+    path.write_text(mm.Scenario.from_dict(d).to_toml())
+    monkeypatch.chdir("/")  # the file is found beside the scenario, not in the working directory
+    s = mm.Scenario.load(path)
+    assert s["profile.kind"] == "table"
+    out = tmp_path / "out"
+    cli("simulate", path, "--out", out)
+    assert mm.simulate(s).summary == json.loads((out / "summary.json").read_text())
