@@ -9,6 +9,7 @@ use std::process::ExitCode;
 use clap::{Args, Parser, Subcommand};
 
 mod expr;
+mod format;
 mod input;
 mod modal;
 mod output;

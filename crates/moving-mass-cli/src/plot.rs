@@ -78,6 +78,8 @@ const LINE_WIDTH: u32 = 2;
 const Y_PAD: f64 = 0.05;
 /// Fraction of the data range added on each side of the x axis.
 const X_PAD: f64 = 0.01;
+/// Fewest tick labels on any axis.
+const MIN_TICKS: usize = 4;
 
 /// Whether a line is drawn solid or dashed.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
@@ -365,6 +367,22 @@ struct Prepared<'a> {
     y_ticks: usize,
 }
 
+impl Prepared<'_> {
+    /// The label of an x tick.
+    fn x_label(&self, v: f64) -> String {
+        self.x_fmt.format(snap_zero(v, self.x))
+    }
+
+    /// The label of a y tick (log axes hold log10 values, where 0 is a real tick: 1).
+    fn y_label(&self, v: f64) -> String {
+        if self.panel.log_y {
+            self.y_fmt.format(v)
+        } else {
+            self.y_fmt.format(snap_zero(v, self.y))
+        }
+    }
+}
+
 fn prepare(panel: &Panel, plot_w: u32, plot_h: u32) -> Prepared<'_> {
     let segments: Vec<Vec<Vec<(f64, f64)>>> = panel
         .series
@@ -386,13 +404,18 @@ fn prepare(panel: &Panel, plot_w: u32, plot_h: u32) -> Prepared<'_> {
     let y = min_max(points().map(|p| p.1)).unwrap_or((0.0, 1.0));
     let x = pad_range(x, X_PAD, false);
     let y = pad_range(y, Y_PAD, panel.log_y);
-    // About one x label per 110 px and one y label per 50 px.
-    let x_ticks = ((plot_w / 110) as usize).clamp(3, 12);
+    // About one x label per 110 px and one y label per 50 px, and never fewer than
+    // MIN_TICKS labels on an axis.
+    let x_ticks = tick_request(x, ((plot_w / 110) as usize).clamp(MIN_TICKS, 12));
     let y_ticks = if panel.log_y {
         // Whole decades when they fit, so labels read 0.01, 0.1, 1, ...
-        (((y.1 - y.0).floor() as usize) + 1).clamp(3, ((plot_h / 32) as usize).max(3))
+        let decades = ((y.1 - y.0).floor() as usize) + 1;
+        tick_request(
+            y,
+            decades.clamp(MIN_TICKS, ((plot_h / 32) as usize).max(MIN_TICKS)),
+        )
     } else {
-        ((plot_h / 50) as usize).clamp(3, 10)
+        tick_request(y, ((plot_h / 50) as usize).clamp(MIN_TICKS, 10))
     };
     let x_fmt = TickFormat::linear(x, x_ticks);
     let y_fmt = if panel.log_y {
@@ -409,6 +432,26 @@ fn prepare(panel: &Panel, plot_w: u32, plot_h: u32) -> Prepared<'_> {
         y_fmt,
         x_ticks,
         y_ticks,
+    }
+}
+
+/// The smallest request, from `want` up, for which plotters' key points put at least
+/// [`MIN_TICKS`] labels on `range` (it rounds the step to 1, 2 or 5 × 10ⁿ, so asking for 4
+/// can give 3).
+fn tick_request(range: (f64, f64), want: usize) -> usize {
+    let count = |n| RangedCoordf64::from(range.0..range.1).key_points(n).len();
+    (want..=want + 40)
+        .find(|&n| count(n) >= MIN_TICKS)
+        .unwrap_or(want)
+}
+
+/// A tick value with float noise around zero removed: |v| below 10⁻⁹ of the axis width is
+/// zero, so a tick computed as −1e-19 on a ±1 axis reads `0`.
+fn snap_zero(v: f64, range: (f64, f64)) -> f64 {
+    if v.abs() <= 1e-9 * (range.1 - range.0).abs() {
+        0.0
+    } else {
+        v
     }
 }
 
@@ -702,7 +745,7 @@ fn draw_figure<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, fig: &Figure) 
         let ticks = RangedCoordf64::from(p.y.0..p.y.1).key_points(p.y_ticks);
         let mut widest = 0;
         for t in ticks {
-            widest = widest.max(text_width(&p.y_fmt.format(t), TICK_SIZE)?);
+            widest = widest.max(text_width(&p.y_label(t), TICK_SIZE)?);
         }
         y_area = y_area.max(widest);
     }
@@ -769,9 +812,8 @@ fn draw_panel<DB: DrawingBackend>(
         }
     }
 
-    let (x_fmt, y_fmt) = (p.x_fmt, p.y_fmt);
-    let x_formatter = move |v: &f64| x_fmt.format(*v);
-    let y_formatter = move |v: &f64| y_fmt.format(*v);
+    let x_formatter = |v: &f64| p.x_label(*v);
+    let y_formatter = |v: &f64| p.y_label(*v);
     chart
         .configure_mesh()
         .x_desc(panel.x_label.as_str())
@@ -1184,6 +1226,36 @@ mod tests {
         assert_eq!(TickFormat::Log.format(0.5), "3.16");
         assert_eq!(decimals_for(0.2), 1);
         assert_eq!(decimals_for(0.025), 3);
+    }
+
+    #[test]
+    fn every_axis_has_four_ticks_and_zero_reads_zero() {
+        // Data ranges from nanometres to kilometres, symmetric and one-sided; the tick
+        // request must give at least four key points on each, and a tick within 1e-9 of
+        // the axis width of zero prints as a plain zero.
+        let ranges = [
+            (0.0, 1.0),
+            (-4.1e-7, 3.9e-7),
+            (-0.3, 0.1),
+            (1.0, 1.2),
+            (0.0, 3.0e-5),
+            (-41.8, 0.0),
+            (0.0, 2.0e3),
+            (-1.0e-9, 1.0e-9),
+        ];
+        for r in ranges {
+            for want in [3, 4, 6, 10] {
+                let n = tick_request(r, want);
+                let ticks = RangedCoordf64::from(r.0..r.1).key_points(n);
+                assert!(ticks.len() >= MIN_TICKS, "{r:?} asked {want}: {ticks:?}");
+            }
+        }
+        let y = pad_range((-1.0, 1.0), Y_PAD, false);
+        assert_eq!(snap_zero(-1e-19, y), 0.0);
+        assert_eq!(snap_zero(0.2, y), 0.2);
+        let f = TickFormat::linear((-4.1e-7, 3.9e-7), 6);
+        assert_eq!(f.format(snap_zero(-1e-19, (-4.1e-7, 3.9e-7))), "0");
+        assert_ne!(f.format(-1e-19), "0", "without snapping the noise shows");
     }
 
     #[test]

@@ -4,6 +4,7 @@ use std::path::Path;
 
 use moving_mass::analysis::{self, Simulation, Summary};
 
+use crate::format::{self, FIGURES, PAPER_FIGURES, sig};
 use crate::output::{self, write_atomic};
 use crate::plot::{Figure, LineStyle, Marker, Panel, Series, Span};
 use crate::{CliError, ScenarioArgs, input};
@@ -39,15 +40,15 @@ pub fn run(args: &ScenarioArgs, out: Option<&Path>, json: bool) -> Result<(), Cl
     Ok(())
 }
 
-fn mm(x: Option<f64>) -> String {
-    x.map_or("-".into(), |v| format!("{:.3} mm", v * 1e3))
+fn len_or_dash(x: Option<f64>) -> String {
+    x.map_or("-".into(), format::length)
 }
 
-fn ms2(x: Option<f64>) -> String {
-    x.map_or("-".into(), |v| format!("{v:.3} m/s²"))
+fn acc_or_dash(x: Option<f64>) -> String {
+    x.map_or("-".into(), format::acceleration)
 }
 
-/// The short readable summary.
+/// The short readable summary, in significant figures (see [`format`]).
 pub fn print_summary(name: &str, sim: &Simulation) {
     let s: &Summary = &sim.summary;
     println!(
@@ -55,30 +56,37 @@ pub fn print_summary(name: &str, sim: &Simulation) {
         s.scheme, s.load_model, s.steps
     );
     if let (Some(dt), Some(b)) = (s.time_step_s, &s.time_step_basis) {
-        println!("  time step            {dt:.6} s ({b})");
+        println!("  time step            {} s ({b})", sig(dt, FIGURES));
     }
-    println!("  sensor at            {:.4} m from A", s.sensor_position_m);
     println!(
-        "  initial deflection   {:.4} mm",
-        s.initial_deflection_m * 1e3
+        "  sensor at            {} m from A",
+        sig(s.sensor_position_m, FIGURES)
     );
     println!(
-        "  min deflection       {:.4} mm at t = {:.4} s",
-        s.min_deflection_m * 1e3,
-        s.min_deflection_time_s
+        "  initial deflection   {}",
+        format::length(s.initial_deflection_m)
+    );
+    println!(
+        "  min deflection       {} at t = {} s",
+        format::length(s.min_deflection_m),
+        sig(s.min_deflection_time_s, FIGURES)
     );
     if let (Some(f), Some(t)) = (s.f1_stop_hz, s.t1_stop_s) {
-        println!("  f_1m = {f:.4} Hz, T_1m = {t:.4} s (mass at the stop)");
+        println!(
+            "  f_1m = {} Hz, T_1m = {} s (mass at the stop)",
+            sig(f, PAPER_FIGURES),
+            sig(t, FIGURES)
+        );
     }
     println!(
         "  rms while moving     dynamic deflection {}, acceleration {}",
-        mm(s.rms.motion.dynamic_deflection_m),
-        ms2(s.rms.motion.acceleration_m_s2)
+        len_or_dash(s.rms.motion.dynamic_deflection_m),
+        acc_or_dash(s.rms.motion.acceleration_m_s2)
     );
     println!(
         "  rms after stopping   dynamic deflection {}, acceleration {}",
-        mm(s.rms.residual.dynamic_deflection_m),
-        ms2(s.rms.residual.acceleration_m_s2)
+        len_or_dash(s.rms.residual.dynamic_deflection_m),
+        acc_or_dash(s.rms.residual.acceleration_m_s2)
     );
 }
 
@@ -99,8 +107,23 @@ pub fn region_spans(summary: &Summary) -> Vec<Span> {
     spans
 }
 
+/// The prefix that the largest finite magnitude among `columns` calls for.
+fn prefix_of(columns: &[&[f64]]) -> format::Prefix {
+    let max = columns
+        .iter()
+        .flat_map(|c| c.iter())
+        .filter(|v| v.is_finite())
+        .fold(0.0_f64, |m, v| m.max(v.abs()));
+    format::Prefix::for_magnitude(max)
+}
+
+fn times(values: &[f64], k: f64) -> Vec<f64> {
+    values.iter().map(|v| v * k).collect()
+}
+
 /// Deflection (total, static, dynamic) and acceleration at the sensor against time, the two
-/// regions shaded (the paper's Figs. 5 and 7-9).
+/// regions shaded (the paper's Figs. 5 and 7-9), and the mass's own velocity and acceleration.
+/// Deflections are drawn in m, mm, µm or nm, whichever their largest magnitude calls for.
 pub fn response_plot(name: &str, sim: &Simulation, stem: &Path) -> anyhow::Result<()> {
     let t: Vec<f64> = sim.samples.iter().map(|s| s.time).collect();
     let col = |f: &dyn Fn(&moving_mass::integrate::Sample) -> f64| {
@@ -113,65 +136,82 @@ pub fn response_plot(name: &str, sim: &Simulation, stem: &Path) -> anyhow::Resul
         if s.end_time_s > s.move_time_s + t1 {
             markers.push(Marker {
                 x: s.move_time_s + t1,
-                label: format!("t_m + T_1m (T_1m = {t1:.3} s)"),
+                label: format!("t_m + T_1m (T_1m = {} s)", sig(t1, FIGURES)),
             });
         }
     }
-    let x_label = "time (s)".to_string();
-    let deflection = Panel {
-        title: format!("Deflection at x = {:.3} m", s.sensor_position_m),
-        x_label: x_label.clone(),
-        y_label: "deflection (mm)".into(),
-        series: vec![
-            Series::new(
-                "total",
-                t.clone(),
-                col(&|p| p.deflection * 1e3),
-                LineStyle::solid(0),
-            ),
+    let panel = |title: String, y_label: String, series: Vec<Series>| Panel {
+        title,
+        x_label: "time (s)".into(),
+        y_label,
+        series,
+        spans: spans.clone(),
+        markers: markers.clone(),
+        log_y: false,
+    };
+    // Total and static deflection share one axis, so one prefix for both.
+    let (total, stat) = (col(&|p| p.deflection), col(&|p| p.static_deflection));
+    let p = prefix_of(&[&total, &stat]);
+    let deflection = panel(
+        format!("Deflection at x = {} m", sig(s.sensor_position_m, FIGURES)),
+        format!("deflection ({}m)", p.symbol),
+        vec![
+            Series::new("total", t.clone(), times(&total, p.scale), LineStyle::solid(0)),
             Series::new(
                 "static (mass held in place)",
                 t.clone(),
-                col(&|p| p.static_deflection * 1e3),
+                times(&stat, p.scale),
                 LineStyle::dashed(1),
             ),
         ],
-        spans: spans.clone(),
-        markers: markers.clone(),
-        log_y: false,
-    };
-    let dynamic = Panel {
-        title: "Dynamic deflection (total − static)".into(),
-        x_label: x_label.clone(),
-        y_label: "dynamic deflection (mm)".into(),
-        series: vec![Series::new(
+    );
+    let dynamic = col(&|p| p.dynamic_deflection());
+    let p = prefix_of(&[&dynamic]);
+    let dynamic = panel(
+        "Dynamic deflection (total − static)".into(),
+        format!("dynamic deflection ({}m)", p.symbol),
+        vec![Series::new(
             "dynamic",
             t.clone(),
-            col(&|p| p.dynamic_deflection() * 1e3),
+            times(&dynamic, p.scale),
             LineStyle::solid(2),
         )],
-        spans: spans.clone(),
-        markers: markers.clone(),
-        log_y: false,
-    };
-    let accel = Panel {
-        title: "Acceleration".into(),
-        x_label,
-        y_label: "acceleration (m/s²)".into(),
-        series: vec![Series::new(
+    );
+    let accel = panel(
+        "Acceleration at the sensor".into(),
+        "acceleration (m/s²)".into(),
+        vec![Series::new(
             "acceleration",
-            t,
+            t.clone(),
             col(&|p| p.acceleration),
             LineStyle::solid(3),
         )],
-        spans,
-        markers,
-        log_y: false,
-    };
+    );
+    let mass = panel(
+        "Motion of the mass (the profile the drive follows)".into(),
+        "ṡ (m/s), s̈ (m/s²)".into(),
+        vec![
+            Series::new(
+                "velocity ṡ (m/s)",
+                t.clone(),
+                col(&|p| p.kinematics.velocity),
+                LineStyle::solid(4),
+            ),
+            Series::new(
+                "acceleration s̈ (m/s²)",
+                t,
+                col(&|p| p.kinematics.acceleration),
+                LineStyle::dashed(5),
+            ),
+        ],
+    );
     let title = format!(
         "{name}: {} scheme, load model \"{}\"",
         s.scheme, s.load_model
     );
-    crate::plot::write_figure(&Figure::new(title, vec![deflection, dynamic, accel]), stem)?;
+    crate::plot::write_figure(
+        &Figure::new(title, vec![deflection, dynamic, accel, mass]),
+        stem,
+    )?;
     Ok(())
 }
