@@ -165,7 +165,7 @@ mod tests {
         assert_eq!(sig(-9.999_6, 4), "-10.00");
         // The paper's frequencies keep their trailing zero.
         assert_eq!(sig(1.582_97, PAPER_FIGURES), "1.5830");
-        assert_eq!(sig(2.745_55, PAPER_FIGURES), "2.7455");
+        assert_eq!(sig(2.745_547, PAPER_FIGURES), "2.7455");
         assert_eq!(sig(0.631_7, 1), "0.6");
     }
 
