@@ -28,7 +28,9 @@ pub fn sig(x: f64, n: usize) -> String {
     let n = n.max(1);
     let e = format!("{:.*e}", n - 1, x);
     let (mantissa, exp) = e.split_once('e').expect("exponent formatting has an `e`");
-    let exp: i32 = exp.parse().expect("exponent formatting gives an integer exponent");
+    let exp: i32 = exp
+        .parse()
+        .expect("exponent formatting gives an integer exponent");
     if !(-4..6).contains(&exp) {
         return e;
     }

@@ -129,9 +129,12 @@ enum Command {
         /// One position instead, m from A.
         #[arg(long, value_name = "X", allow_negative_numbers = true)]
         at: Option<f64>,
-        /// Number of modes (lowest first, bending and axial merged).
+        /// Number of bending modes (lowest first); with --axial also of axial modes.
         #[arg(long, value_name = "K", default_value_t = 3)]
         modes: usize,
+        /// Also report the axial modes, in their own columns (a1 …, `axial_f1_hz` …).
+        #[arg(long)]
+        axial: bool,
         /// Print JSON on stdout.
         #[arg(long)]
         json: bool,
@@ -178,6 +181,7 @@ fn run(cli: Cli) -> Result<(), CliError> {
             positions,
             at,
             modes,
+            axial,
             json,
             out,
         } => modal::run(&modal::ModalArgs {
@@ -185,6 +189,7 @@ fn run(cli: Cli) -> Result<(), CliError> {
             positions,
             at,
             modes,
+            axial,
             json,
             out: out.as_deref(),
         }),

@@ -5,16 +5,19 @@ use std::path::Path;
 use moving_mass::modal::{self, Family, Mode};
 use serde::Serialize;
 
+use crate::format::{FIGURES, PAPER_FIGURES, sig};
 use crate::output::{self, write_atomic};
 use crate::plot::{Figure, LineStyle, Marker, Panel, Series};
 use crate::{CliError, ScenarioArgs, input};
 
-/// One position's frequencies, as printed in JSON.
+/// One position's frequencies, as printed in JSON: the bending modes, and the axial ones only
+/// when asked for (`--axial`), so `bending_hz[k]` is always the (k+1)-th bending mode.
 #[derive(Serialize)]
 struct PositionModes {
     position_m: f64,
-    frequencies_hz: Vec<f64>,
-    families: Vec<&'static str>,
+    bending_hz: Vec<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    axial_hz: Option<Vec<f64>>,
 }
 
 #[derive(Serialize)]
@@ -23,12 +26,8 @@ struct ModalReport {
     positions: Vec<PositionModes>,
 }
 
-fn row(position: f64, modes: &[Mode]) -> PositionModes {
-    PositionModes {
-        position_m: position,
-        frequencies_hz: modes.iter().map(|m| m.frequency_hz).collect(),
-        families: modes.iter().map(|m| m.family.name()).collect(),
-    }
+fn frequencies(modes: &[Mode]) -> Vec<f64> {
+    modes.iter().map(|m| m.frequency_hz).collect()
 }
 
 /// What `modal` was asked for.
@@ -39,38 +38,29 @@ pub struct ModalArgs<'a> {
     pub positions: Option<usize>,
     /// One position instead, m from A.
     pub at: Option<f64>,
-    /// Number of modes.
+    /// Number of modes of each family reported.
     pub modes: usize,
+    /// Also report the axial modes, in their own columns.
+    pub axial: bool,
     /// Print JSON.
     pub json: bool,
     /// Output directory.
     pub out: Option<&'a Path>,
 }
 
-/// Runs `modal`.
-pub fn run(a: &ModalArgs) -> Result<(), CliError> {
-    let source = a.scenario.source()?;
-    let (_, model) = input::load(&source)?;
-    let (start, stop, length) = (model.load.start, model.load.stop, model.beam.length);
-    if a.modes == 0 {
-        return Err(CliError::Input(format!(
-            "--modes: must be a whole number in [1, {}] (got 0)",
-            3 * model.beam.elements
-        )));
-    }
-    let positions: Vec<f64> = match (a.at, a.positions) {
-        (Some(_), Some(_)) => {
-            return Err(CliError::Input(
-                "give either --at or --positions, not both".into(),
-            ));
-        }
+/// The positions asked for: `--at X`, or `--positions N` (default 21) from the start to the stop.
+fn positions(a: &ModalArgs, start: f64, stop: f64, length: f64) -> Result<Vec<f64>, CliError> {
+    match (a.at, a.positions) {
+        (Some(_), Some(_)) => Err(CliError::Input(
+            "give either --at or --positions, not both".into(),
+        )),
         (Some(x), None) => {
             if !(x.is_finite() && (0.0..=length).contains(&x)) {
                 return Err(CliError::Input(format!(
                     "--at: must be a position in [0, {length}] m on the beam (got {x})"
                 )));
             }
-            vec![x]
+            Ok(vec![x])
         }
         (None, n) => {
             let n = n.unwrap_or(21);
@@ -79,48 +69,98 @@ pub fn run(a: &ModalArgs) -> Result<(), CliError> {
                     "--positions: must be a whole number in [2, 100000] (got {n})"
                 )));
             }
-            (0..n)
+            Ok((0..n)
                 .map(|i| start + (stop - start) * i as f64 / (n - 1) as f64)
-                .collect()
+                .collect())
         }
-    };
-    let mut all = positions.clone();
-    all.push(stop);
-    let results = modal::frequency_sweep(&model, &all, a.modes).map_err(|e| match e {
+    }
+}
+
+/// One family's modes at every position, a bad count reported against `--modes`.
+fn sweep(
+    model: &moving_mass::model::Model,
+    at: &[f64],
+    family: Family,
+    count: usize,
+) -> Result<Vec<(f64, Vec<Mode>)>, CliError> {
+    modal::family_sweep(model, at, family, count).map_err(|e| match e {
         moving_mass::Error::Input(i) if i.field == "modes" => {
             CliError::Input(format!("--modes: {}", i.message))
         }
         other => other.into(),
-    })?;
-    let (stop_pos, stop_modes) = results.last().expect("the stop was added");
+    })
+}
+
+/// modal.csv: `position_m`, `bending_f1_hz` …, then `axial_f1_hz` … with `--axial`.
+fn modal_csv(report: &ModalReport, modes: usize, axial: bool) -> anyhow::Result<Vec<u8>> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let mut header = vec!["position_m".to_string()];
+    header.extend((1..=modes).map(|k| format!("bending_f{k}_hz")));
+    if axial {
+        header.extend((1..=modes).map(|k| format!("axial_f{k}_hz")));
+    }
+    w.write_record(&header)?;
+    for r in &report.positions {
+        let mut rec = vec![r.position_m.to_string()];
+        rec.extend(r.bending_hz.iter().map(|f| f.to_string()));
+        rec.extend(r.axial_hz.iter().flatten().map(|f| f.to_string()));
+        w.write_record(&rec)?;
+    }
+    Ok(w.into_inner().map_err(|e| anyhow::anyhow!("{e}"))?)
+}
+
+/// The table on stdout: bending columns f1 … fK, then axial a1 … aK with `--axial`.
+fn print_table(report: &ModalReport, modes: usize, axial: bool) {
+    print!("{:>12}", "position_m");
+    for k in 1..=modes {
+        print!(" {:>10}", format!("f{k}"));
+    }
+    if axial {
+        for k in 1..=modes {
+            print!(" {:>10}", format!("a{k}"));
+        }
+    }
+    println!();
+    for r in &report.positions {
+        print!("{:>12}", sig(r.position_m, FIGURES));
+        for f in r.bending_hz.iter().chain(r.axial_hz.iter().flatten()) {
+            print!(" {:>10}", sig(*f, PAPER_FIGURES));
+        }
+        println!();
+    }
+}
+
+/// Runs `modal`.
+pub fn run(a: &ModalArgs) -> Result<(), CliError> {
+    let source = a.scenario.source()?;
+    let (_, model) = input::load(&source)?;
+    let (start, stop, length) = (model.load.start, model.load.stop, model.beam.length);
+    let positions = positions(a, start, stop, length)?;
+    let mut all = positions.clone();
+    all.push(stop);
+    let bending = sweep(&model, &all, Family::Bending, a.modes)?;
+    let axial = if a.axial {
+        Some(sweep(&model, &all, Family::Axial, a.modes)?)
+    } else {
+        None
+    };
+    let row = |i: usize| PositionModes {
+        position_m: bending[i].0,
+        bending_hz: frequencies(&bending[i].1),
+        axial_hz: axial.as_ref().map(|ax| frequencies(&ax[i].1)),
+    };
     let report = ModalReport {
-        stop: row(*stop_pos, stop_modes),
-        positions: results[..positions.len()]
-            .iter()
-            .map(|(x, m)| row(*x, m))
-            .collect(),
+        stop: row(positions.len()),
+        positions: (0..positions.len()).map(row).collect(),
     };
-    let first_bending = |m: &[Mode]| {
-        m.iter()
-            .find(|m| m.family == Family::Bending)
-            .map(|m| m.frequency_hz)
-    };
-    let f1m = first_bending(stop_modes);
+    let stop_modes = &bending[positions.len()].1;
+    let f1m = stop_modes.first().map(|m| m.frequency_hz);
 
     if let Some(dir) = a.out {
         output::ensure_dir(dir)?;
-        let mut w = csv::Writer::from_writer(Vec::new());
-        let mut header = vec!["position_m".to_string()];
-        header.extend((1..=a.modes).map(|k| format!("f{k}_hz")));
-        w.write_record(&header).map_err(anyhow::Error::from)?;
-        for r in &report.positions {
-            let mut rec = vec![r.position_m.to_string()];
-            rec.extend(r.frequencies_hz.iter().map(|f| f.to_string()));
-            w.write_record(&rec).map_err(anyhow::Error::from)?;
-        }
         write_atomic(
             &dir.join("modal.csv"),
-            &w.into_inner().map_err(|e| anyhow::anyhow!("{e}"))?,
+            &modal_csv(&report, a.modes, a.axial)?,
         )?;
         write_atomic(&dir.join("modal.json"), &output::json_bytes(&report)?)?;
         plots(&source.name, &report, stop_modes, f1m, length, dir)?;
@@ -130,36 +170,23 @@ pub fn run(a: &ModalArgs) -> Result<(), CliError> {
         return Ok(());
     }
     println!(
-        "{}: natural frequencies (Hz) with the mass m = {} kg at rest",
-        source.name, model.load.mass
-    );
-    print!("{:>12}", "position_m");
-    for k in 1..=a.modes {
-        print!(" {:>10}", format!("f{k}"));
-    }
-    println!();
-    for r in &report.positions {
-        print!("{:>12.4}", r.position_m);
-        for (f, fam) in r.frequencies_hz.iter().zip(&r.families) {
-            print!(
-                " {:>10}",
-                format!("{f:.4}{}", if *fam == "axial" { "a" } else { "" })
-            );
+        "{}: natural frequencies (Hz) with the mass m = {} kg at rest: bending f1 … f{}{}",
+        source.name,
+        sig(model.load.mass, FIGURES),
+        a.modes,
+        if a.axial {
+            format!(", axial a1 … a{}", a.modes)
+        } else {
+            String::new()
         }
-        println!();
-    }
-    if report.stop.families.contains(&"axial")
-        || report
-            .positions
-            .iter()
-            .any(|r| r.families.contains(&"axial"))
-    {
-        println!("(a: an axial mode)");
-    }
+    );
+    print_table(&report, a.modes, a.axial);
     if let Some(f) = f1m {
         println!(
-            "f_1m = {f:.4} Hz, T_1m = {:.4} s (mass at the stop, x = {stop} m)",
-            1.0 / f
+            "f_1m = {} Hz, T_1m = {} s (mass at the stop, x = {} m)",
+            sig(f, PAPER_FIGURES),
+            sig(1.0 / f, FIGURES),
+            sig(stop, FIGURES)
         );
     }
     if let Some(dir) = a.out {
@@ -183,19 +210,13 @@ fn plots(
     let f1: Vec<f64> = r
         .positions
         .iter()
-        .map(|p| {
-            p.frequencies_hz
-                .iter()
-                .zip(&p.families)
-                .find(|(_, f)| **f == "bending")
-                .map_or(f64::NAN, |(f, _)| *f)
-        })
+        .map(|p| p.bending_hz.first().copied().unwrap_or(f64::NAN))
         .collect();
     let markers = f1m
         .map(|f| {
             vec![Marker {
                 x: r.stop.position_m,
-                label: format!("stop: f_1m = {f:.4} Hz"),
+                label: format!("stop: f_1m = {} Hz", sig(f, PAPER_FIGURES)),
             }]
         })
         .unwrap_or_default();
@@ -220,7 +241,11 @@ fn plots(
         .enumerate()
         .map(|(i, m)| {
             Series::new(
-                format!("mode {} ({:.4} Hz)", m.order, m.frequency_hz),
+                format!(
+                    "mode {} ({} Hz)",
+                    m.order,
+                    sig(m.frequency_hz, PAPER_FIGURES)
+                ),
                 xs.clone(),
                 m.shape_on(&xs),
                 LineStyle::solid(i),

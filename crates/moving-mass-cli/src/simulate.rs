@@ -156,7 +156,12 @@ pub fn response_plot(name: &str, sim: &Simulation, stem: &Path) -> anyhow::Resul
         format!("Deflection at x = {} m", sig(s.sensor_position_m, FIGURES)),
         format!("deflection ({}m)", p.symbol),
         vec![
-            Series::new("total", t.clone(), times(&total, p.scale), LineStyle::solid(0)),
+            Series::new(
+                "total",
+                t.clone(),
+                times(&total, p.scale),
+                LineStyle::solid(0),
+            ),
             Series::new(
                 "static (mass held in place)",
                 t.clone(),

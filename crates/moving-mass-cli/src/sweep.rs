@@ -38,6 +38,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::expr::Expr;
+use crate::format::{FIGURES, sig};
 use crate::input::{self, Source};
 use crate::output::{self, write_atomic};
 use crate::plot::{Figure, LineStyle, Marker, Panel, Series};
@@ -866,7 +867,7 @@ pub fn progress_bar(len: usize, quiet: bool) -> ProgressBar {
         pb.set_style(style.with_key(
             "rate",
             |state: &indicatif::ProgressState, w: &mut dyn std::fmt::Write| {
-                let _ = write!(w, "{:.1} points/s", state.per_sec());
+                let _ = write!(w, "{} points/s", sig(state.per_sec(), 3));
             },
         ));
     }
@@ -1128,10 +1129,10 @@ pub fn t1_markers(
         .iter()
         .all(|(_, t)| (t - first).abs() <= 1e-9 * first.abs());
     let list: Vec<(String, f64)> = if all_equal {
-        vec![(format!("T_1m = {first:.3} s"), first)]
+        vec![(format!("T_1m = {} s", sig(first, FIGURES)), first)]
     } else {
         t1.into_iter()
-            .map(|(l, t)| (format!("T_1m = {t:.3} s ({l})"), t))
+            .map(|(l, t)| (format!("T_1m = {} s ({l})", sig(t, FIGURES)), t))
             .collect()
     };
     list.into_iter()
@@ -1162,13 +1163,13 @@ pub fn run(args: &SweepArgs) -> Result<(), CliError> {
         print!("{}", String::from_utf8_lossy(&output::json_bytes(&report)?));
     } else {
         println!(
-            "{}: {} points ({} computed, {} from the journal), {} failed, {:.2} s",
+            "{}: {} points ({} computed, {} from the journal), {} failed, {} s",
             plan.source.name,
             report.points,
             report.computed,
             report.reused,
             report.failed,
-            report.seconds
+            sig(report.seconds, 3)
         );
         let names: Vec<String> = report
             .files

@@ -9,6 +9,7 @@ use moving_mass::analysis::tune::{self, Event, Kind, Objective, Options, Report,
 use moving_mass::analysis::{self, Simulation};
 use rayon::prelude::*;
 
+use crate::format::{FIGURES, PAPER_FIGURES, sig, sig_or_dash};
 use crate::output::{self, write_atomic};
 use crate::plot::{Figure, LineStyle, Marker, Panel, Series, Span};
 use crate::{CliError, ScenarioArgs};
@@ -160,15 +161,15 @@ fn flag_error(e: &moving_mass::InputError) -> String {
 }
 
 fn mm(x: Option<f64>) -> String {
-    x.map_or("-".into(), |v| format!("{:.5}", v * 1e3))
+    sig_or_dash(x.map(|v| v * 1e3), FIGURES)
 }
 
-fn num(x: Option<f64>, digits: usize) -> String {
-    x.map_or("-".into(), |v| format!("{v:.digits$}"))
+fn num(x: Option<f64>) -> String {
+    sig_or_dash(x, FIGURES)
 }
 
 fn pct(x: f64) -> String {
-    format!("{:.2} %", 100.0 * x)
+    format!("{} %", sig(100.0 * x, FIGURES))
 }
 
 /// "X % below" (or "X % above" for a negative reduction).
@@ -184,32 +185,39 @@ fn below(x: f64) -> String {
 pub fn print_report(name: &str, r: &Report) {
     let m = &r.stop_mode;
     println!(
-        "{name}: f_1m = {:.4} Hz, T_1m = {:.4} s, ζ_1m = {:.4} (mode 1 with the mass at the stop, {:.3} m)",
-        m.frequency_hz, m.period_s, m.damping_ratio, m.position_m
+        "{name}: f_1m = {} Hz, T_1m = {} s, ζ_1m = {} (mode 1 with the mass at the stop, {} m)",
+        sig(m.frequency_hz, PAPER_FIGURES),
+        sig(m.period_s, FIGURES),
+        sig(m.damping_ratio, FIGURES),
+        sig(m.position_m, FIGURES)
     );
     if r.rule.capped {
         println!(
-            "  rule t_a = t_d = T_1m: 2·T_1m = {:.4} s > t_m = {:.4} s, capped at t_a = t_d = t_m/2 = {:.4} s",
-            2.0 * m.period_s,
-            r.move_time_s,
-            r.rule.accel_time
+            "  rule t_a = t_d = T_1m: 2·T_1m = {} s > t_m = {} s, capped at t_a = t_d = t_m/2 = {} s",
+            sig(2.0 * m.period_s, FIGURES),
+            sig(r.move_time_s, FIGURES),
+            sig(r.rule.accel_time, FIGURES)
         );
     } else {
-        println!("  rule: t_a = t_d = T_1m = {:.4} s", r.rule.accel_time);
+        println!(
+            "  rule: t_a = t_d = T_1m = {} s",
+            sig(r.rule.accel_time, FIGURES)
+        );
     }
     match r.objective {
         Objective::MinResidual { move_time_s } => println!(
-            "  objective: lowest Region-2 dynamic-deflection rms at t_m = {move_time_s:.4} s"
+            "  objective: lowest Region-2 dynamic-deflection rms at t_m = {} s",
+            sig(move_time_s, FIGURES)
         ),
         Objective::ShortestMoveTime {
             max_residual_m,
             range_s,
         } => println!(
-            "  objective: shortest t_m with Region-2 dynamic-deflection rms ≤ {:.4} mm; t_m searched in [{:.4}, {:.4}] s \
+            "  objective: shortest t_m with Region-2 dynamic-deflection rms ≤ {} mm; t_m searched in [{}, {}] s \
              (geometric scan of {} move times, then {} bisections below the first feasible one)",
-            max_residual_m * 1e3,
-            range_s.0,
-            range_s.1,
+            sig(max_residual_m * 1e3, FIGURES),
+            sig(range_s.0, FIGURES),
+            sig(range_s.1, FIGURES),
             r.options.move_time_scan,
             r.options.move_time_bisections
         ),
@@ -217,7 +225,7 @@ pub fn print_report(name: &str, r: &Report) {
     let cases: Vec<String> = r
         .cases
         .iter()
-        .map(|c| format!("{:.2}×m@{:.3}m", c.payload_factor, c.stop_m))
+        .map(|c| format!("{}×m@{}m", sig(c.payload_factor, 3), sig(c.stop_m, FIGURES)))
         .collect();
     println!(
         "  robustness band: worst reduction over {} cases, profiles frozen: {}",
@@ -247,16 +255,16 @@ pub fn print_report(name: &str, r: &Report) {
             " "
         };
         println!(
-            "{mark} {:<12} {:>7.4} {:>8.4} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>8}  {}",
+            "{mark} {:<12} {:>7} {:>8} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>8}  {}",
             row.label,
-            row.move_time_s,
-            row.peak_velocity_m_s,
+            sig(row.move_time_s, FIGURES),
+            sig(row.peak_velocity_m_s, FIGURES),
             row.peak_acceleration_m_s2
-                .map_or("∞".to_string(), |a| format!("{a:.4}")),
+                .map_or("∞".to_string(), |a| sig(a, FIGURES)),
             mm(row.rms.motion.dynamic_deflection_m),
-            num(row.rms.motion.acceleration_m_s2, 4),
+            num(row.rms.motion.acceleration_m_s2),
             mm(row.rms.residual.dynamic_deflection_m),
-            num(row.rms.residual.acceleration_m_s2, 4),
+            num(row.rms.residual.acceleration_m_s2),
             pct(row.reduction),
             pct(row.robustness.worst_reduction),
             row.design.describe()
@@ -282,10 +290,10 @@ pub fn print_report(name: &str, r: &Report) {
             let row = &r.rows[i];
             let rule = r.rows.iter().find(|x| x.role == Role::Rule);
             println!(
-                "* recommended: {} ({}), t_m = {:.4} s: Region-2 rms {} mm, {} the unshaped move{}; robust to {}",
+                "* recommended: {} ({}), t_m = {} s: Region-2 rms {} mm, {} the unshaped move{}; robust to {}",
                 row.label,
                 row.design.describe(),
-                row.move_time_s,
+                sig(row.move_time_s, FIGURES),
                 mm(row.rms.residual.dynamic_deflection_m),
                 below(row.reduction),
                 rule.map_or(String::new(), |x| format!(
@@ -306,13 +314,13 @@ fn header(name: &str, r: &Report, row: &Row) -> String {
     format!(
         "# moving-mass tune: the recommended profile for {name}\n\
          # {} ({}), t_m = {} s: Region-2 dynamic-deflection rms {} mm, {} the unshaped move.\n\
-         # f_1m = {:.6} Hz with the mass at the stop. `moving-mass simulate` on this file reproduces it.\n\n",
+         # f_1m = {} Hz with the mass at the stop. `moving-mass simulate` on this file reproduces it.\n\n",
         row.label,
         row.design.describe(),
         row.move_time_s,
         mm(row.rms.residual.dynamic_deflection_m),
         below(row.reduction),
-        r.stop_mode.frequency_hz
+        sig(r.stop_mode.frequency_hz, 7)
     )
 }
 
@@ -369,7 +377,7 @@ fn residual_plot(
         if !markers.iter().any(|m| m.x == row.move_time_s) {
             markers.push(Marker {
                 x: row.move_time_s,
-                label: format!("t_m = {:.3} s", row.move_time_s),
+                label: format!("t_m = {} s", sig(row.move_time_s, FIGURES)),
             });
         }
     }

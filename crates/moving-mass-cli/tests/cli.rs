@@ -171,11 +171,15 @@ fn modal_reports_the_stop_and_the_positions() {
     // the paper's Fig. 6 range: 2.7455 Hz with the mass on the pin, 1.5830 Hz at mid-span
     let stop = &v["stop"];
     assert_eq!(stop["position_m"].as_f64(), Some(5.0));
-    let f1m = stop["frequencies_hz"][0].as_f64().unwrap();
+    assert!(
+        stop.get("axial_hz").is_none(),
+        "axial modes only with --axial"
+    );
+    let f1m = stop["bending_hz"][0].as_f64().unwrap();
     assert!((f1m - 1.58297).abs() < 1e-4, "{f1m}");
     let positions = v["positions"].as_array().unwrap();
     assert_eq!(positions.len(), 5);
-    let f_pin = positions[0]["frequencies_hz"][0].as_f64().unwrap();
+    let f_pin = positions[0]["bending_hz"][0].as_f64().unwrap();
     assert!((f_pin - 2.74555).abs() < 1e-4, "{f_pin}");
     let dir = tempfile::tempdir().unwrap();
     let o = cmd()
@@ -187,7 +191,7 @@ fn modal_reports_the_stop_and_the_positions() {
     let text = String::from_utf8(o.stdout).unwrap();
     assert!(text.contains("f_1m = 2.7455 Hz, T_1m = 0.3642 s"), "{text}");
     let csv = std::fs::read_to_string(dir.path().join("modal.csv")).unwrap();
-    assert!(csv.starts_with("position_m,f1_hz,f2_hz,f3_hz\n"));
+    assert!(csv.starts_with("position_m,bending_f1_hz,bending_f2_hz,bending_f3_hz\n"));
     for f in [
         "frequency.svg",
         "frequency.png",
@@ -196,6 +200,65 @@ fn modal_reports_the_stop_and_the_positions() {
     ] {
         assert!(dir.path().join(f).exists(), "{f}");
     }
+}
+
+#[test]
+fn modal_keeps_bending_and_axial_modes_apart() {
+    // A 0.8 m Example-1 beam: bending 429, 1716, 3861 Hz; axial (held at A only) 1607 Hz,
+    // which a merged list would report as its second mode.
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("short.toml");
+    let text = example("midspan-stop")
+        .replacen("length = 10.0", "length = 0.8", 1)
+        .replacen("elements = 100", "elements = 40", 1)
+        .replacen("stop = 5.0", "stop = 0.4", 1);
+    std::fs::write(&path, text).unwrap();
+    let run = |extra: &[&str]| {
+        let o = cmd()
+            .arg("modal")
+            .arg(&path)
+            .args(["--at", "0", "--modes", "3", "--json"])
+            .args(extra)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        serde_json::from_slice::<serde_json::Value>(&o.stdout).unwrap()
+    };
+    // Bare-beam closed forms (the mass sits on the pin at x = 0).
+    let (e, rho, a, i, l) = (206.8e9_f64, 7820.0_f64, 9.0024e-4, 1.04e-6, 0.8_f64);
+    let f1 = std::f64::consts::PI / (2.0 * l * l) * (e * i / (rho * a)).sqrt();
+    let axial1 = (e / rho).sqrt() / (4.0 * l);
+    let bending_only = run(&[]);
+    let p = &bending_only["positions"][0];
+    assert!(p.get("axial_hz").is_none());
+    for k in 0..3 {
+        let f = p["bending_hz"][k].as_f64().unwrap();
+        let exact = ((k + 1) * (k + 1)) as f64 * f1;
+        assert!(
+            ((f - exact) / exact).abs() < 1e-5,
+            "bending mode {}: {f}",
+            k + 1
+        );
+    }
+    let both = run(&["--axial"]);
+    let p = &both["positions"][0];
+    assert_eq!(p["bending_hz"], bending_only["positions"][0]["bending_hz"]);
+    let a1 = p["axial_hz"][0].as_f64().unwrap();
+    assert!(((a1 - axial1) / axial1).abs() < 1e-3, "axial mode 1: {a1}");
+    let out = dir.path().join("out");
+    let o = cmd()
+        .arg("modal")
+        .arg(&path)
+        .args(["--modes", "2", "--axial", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success());
+    let csv = std::fs::read_to_string(out.join("modal.csv")).unwrap();
+    assert!(
+        csv.starts_with("position_m,bending_f1_hz,bending_f2_hz,axial_f1_hz,axial_f2_hz\n"),
+        "{csv}"
+    );
 }
 
 #[test]

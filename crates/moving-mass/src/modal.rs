@@ -175,6 +175,38 @@ fn free(sys: &Subsystem) -> usize {
     sys.n() - sys.fixed.len()
 }
 
+/// Number of free DOFs of one family: 2 n_fe bending or n_fe axial, the largest number of
+/// modes of that family.
+pub fn family_dofs(matrices: &BeamMatrices, family: Family) -> usize {
+    match family {
+        Family::Bending => free(&matrices.bending),
+        Family::Axial => free(&matrices.axial),
+    }
+}
+
+/// Checks a requested number of modes of one family against its free DOFs.
+pub fn check_family_count(
+    count: usize,
+    family: Family,
+    matrices: &BeamMatrices,
+) -> Result<(), InputError> {
+    let n = family_dofs(matrices, family);
+    if count == 0 || count > n {
+        let what = match family {
+            Family::Bending => "2 n_fe",
+            Family::Axial => "n_fe",
+        };
+        return Err(InputError::new(
+            "modes",
+            format!(
+                "must be a whole number in [1, {n}] (the free {} DOFs of the model, {what}) (got {count})",
+                family.name()
+            ),
+        ));
+    }
+    Ok(())
+}
+
 /// Checks a requested number of modes against the model's free DOFs.
 pub fn check_count(count: usize, free_dofs: usize) -> Result<(), InputError> {
     if count == 0 || count > free_dofs {
@@ -248,6 +280,35 @@ impl<'a> ModalSolver<'a> {
     /// exceeds [`RESIDUAL_LIMIT`] (a mesh too fine for double precision).
     pub fn modes(&self, coupling: Option<&Coupling>, count: usize) -> Result<Vec<Mode>> {
         check_count(count, self.free_dofs())?;
+        let bending = self.lowest(coupling, Family::Bending, count)?;
+        let axial = self.lowest(coupling, Family::Axial, count)?;
+        Ok(merge(bending, axial, count))
+    }
+
+    /// The lowest `count` natural modes of one family only (bending: transverse, axial:
+    /// longitudinal), in ascending frequency; mode k of the result is the k-th mode of that
+    /// family, whatever the other family's frequencies.
+    ///
+    /// # Errors
+    /// [`Error::Input`] naming `modes` if `count` is 0 or above [`family_dofs`]; otherwise as
+    /// [`ModalSolver::modes`].
+    pub fn family_modes(
+        &self,
+        coupling: Option<&Coupling>,
+        family: Family,
+        count: usize,
+    ) -> Result<Vec<Mode>> {
+        check_family_count(count, family, self.matrices)?;
+        self.lowest(coupling, family, count)
+    }
+
+    /// The lowest `count` modes of `family` (fewer if it has fewer DOFs).
+    fn lowest(
+        &self,
+        coupling: Option<&Coupling>,
+        family: Family,
+        count: usize,
+    ) -> Result<Vec<Mode>> {
         let m = self.matrices;
         let (bb, ba) = match coupling {
             Some(c) => {
@@ -272,23 +333,18 @@ impl<'a> ModalSolver<'a> {
             }
             None => (None, None),
         };
-        let bending = Problem {
-            sys: &m.bending,
-            f: &self.bending,
-            added: bb,
-            family: Family::Bending,
+        let (sys, f, added) = match family {
+            Family::Bending => (&m.bending, &self.bending, bb),
+            Family::Axial => (&m.axial, &self.axial, ba),
+        };
+        Problem {
+            sys,
+            f,
+            added,
+            family,
             mesh: m.mesh,
         }
-        .lowest(count)?;
-        let axial = Problem {
-            sys: &m.axial,
-            f: &self.axial,
-            added: ba,
-            family: Family::Axial,
-            mesh: m.mesh,
-        }
-        .lowest(count)?;
-        Ok(merge(bending, axial, count))
+        .lowest(count)
     }
 }
 
@@ -419,10 +475,7 @@ pub fn frequency_sweep(
 ) -> Result<Vec<(f64, Vec<Mode>)>> {
     let matrices = BeamMatrices::assemble(&model.beam, model.load.gravity);
     check_count(count, free_dofs(&matrices))?;
-    for (i, &x) in positions.iter().enumerate() {
-        check_position("position", x, model.beam.length)
-            .map_err(|e| InputError::new(e.field, format!("{} (positions[{i}])", e.message)))?;
-    }
+    check_positions(model, positions)?;
     let solver = ModalSolver::new(&matrices)?;
     let results: Vec<Result<Vec<Mode>>> = positions
         .par_iter()
@@ -436,6 +489,45 @@ pub fn frequency_sweep(
         .zip(results)
         .map(|(&x, r)| r.map(|m| (x, m)))
         .collect()
+}
+
+/// [`frequency_sweep`] for one family only: at each of `positions`, the lowest `count` modes
+/// of `family` ([`ModalSolver::family_modes`]), so column k is always the k-th bending (or
+/// axial) mode. K is factorized once; positions run in parallel, results in input order.
+///
+/// # Errors
+/// As [`frequency_sweep`], with `count` checked against [`family_dofs`].
+pub fn family_sweep(
+    model: &Model,
+    positions: &[f64],
+    family: Family,
+    count: usize,
+) -> Result<Vec<(f64, Vec<Mode>)>> {
+    let matrices = BeamMatrices::assemble(&model.beam, model.load.gravity);
+    check_family_count(count, family, &matrices)?;
+    check_positions(model, positions)?;
+    let solver = ModalSolver::new(&matrices)?;
+    let results: Vec<Result<Vec<Mode>>> = positions
+        .par_iter()
+        .map(|&x| {
+            let c = mass_coupling(model, &matrices, x)?;
+            solver.family_modes(c.as_ref(), family, count)
+        })
+        .collect();
+    positions
+        .iter()
+        .zip(results)
+        .map(|(&x, r)| r.map(|m| (x, m)))
+        .collect()
+}
+
+/// Every position on the beam, or an error naming the first one that is not.
+fn check_positions(model: &Model, positions: &[f64]) -> Result<(), InputError> {
+    for (i, &x) in positions.iter().enumerate() {
+        check_position("position", x, model.beam.length)
+            .map_err(|e| InputError::new(e.field, format!("{} (positions[{i}])", e.message)))?;
+    }
+    Ok(())
 }
 
 /// One subsystem's eigenproblem.
@@ -1045,5 +1137,43 @@ mod tests {
             }
         }
         assert_eq!(natural_modes(&m, None, 12).unwrap().len(), 12);
+    }
+
+    #[test]
+    fn one_family_at_a_time_keeps_columns_apart() {
+        // A 0.8 m Example-1 section: bending f_k = k² (π/2L²)√(EI/ρA) = 429, 1716, 3860 Hz;
+        // the bar is held axially at A only (pin and roller), so axial f_1 = (1/4L)√(E/ρ) =
+        // 1607 Hz and the merged list's second mode is axial.
+        let beam = Beam {
+            length: 0.8,
+            ..Beam::example1(40)
+        };
+        let m = BeamMatrices::assemble(&beam, 9.81);
+        let merged = natural_modes(&m, None, 3).unwrap();
+        assert_eq!(merged[1].family, Family::Axial);
+        let solver = ModalSolver::new(&m).unwrap();
+        let bending = solver.family_modes(None, Family::Bending, 3).unwrap();
+        for (k, mode) in bending.iter().enumerate() {
+            assert_eq!(mode.family, Family::Bending);
+            let exact = beam.bare_frequency(k + 1);
+            assert!(((mode.frequency_hz - exact) / exact).abs() < 1e-5, "{k}");
+        }
+        let axial = solver.family_modes(None, Family::Axial, 1).unwrap();
+        let exact = (beam.youngs_modulus / beam.density).sqrt() / (4.0 * beam.length);
+        assert_eq!(axial[0].family, Family::Axial);
+        assert!(((axial[0].frequency_hz - exact) / exact).abs() < 1e-3);
+        assert_eq!(axial[0].frequency_hz, merged[1].frequency_hz);
+        assert_eq!(family_dofs(&m, Family::Bending), 80);
+        assert_eq!(family_dofs(&m, Family::Axial), 40);
+        for (family, bad) in [
+            (Family::Bending, 81),
+            (Family::Axial, 41),
+            (Family::Axial, 0),
+        ] {
+            match solver.family_modes(None, family, bad) {
+                Err(Error::Input(e)) => assert_eq!(e.field, "modes"),
+                other => panic!("{other:?}"),
+            }
+        }
     }
 }

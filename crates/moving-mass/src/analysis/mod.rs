@@ -1,5 +1,6 @@
 //! Reductions of a run: vibration levels by region, extremes, and the full time series.
 
+pub mod reference;
 pub mod tune;
 
 use serde::Serialize;
