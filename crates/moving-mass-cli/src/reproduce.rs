@@ -23,140 +23,175 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use moving_mass::analysis::{self, Simulation};
+use moving_mass::analysis::reference::{self, first_deep_minimum, lowest_point};
+use moving_mass::analysis::{self, Levels};
 use moving_mass::modal;
 use moving_mass::model::Beam;
+use moving_mass::scenario::Scenario;
 
+use crate::format::{FIGURES, sig};
 use crate::input::{self, Source};
 use crate::output::{self, write_atomic};
 use crate::plot::{Figure, LineStyle, Marker, Panel, Series};
 use crate::sweep::{self, Plan, Row};
 use crate::{CliError, simulate};
 
-/// Exact first bending frequency (Hz) of a simply supported Euler-Bernoulli beam carrying a
-/// point mass `mass` at rest at `a` (m from A): the lowest root of the 4×4 determinant of the
-/// segment-wise solution w₁ = A sin λx + B sinh λx on [0, a], w₂ = C sin λ(L−x) + D sinh λ(L−x)
-/// on [a, L] with continuity of w, w′, w″ and the shear jump EI (w₂‴ − w₁‴) = M ω² w(a),
-/// λ⁴ = ρA ω² / EI.
-pub fn exact_f1(beam: &Beam, mass: f64, a: f64) -> f64 {
-    let l = beam.length;
-    let rho_a = beam.rho_a();
-    let det = |lam: f64| {
-        let (s1, c1) = (lam * a).sin_cos();
-        let (sh1, ch1) = ((lam * a).sinh(), (lam * a).cosh());
-        let (s2, c2) = (lam * (l - a)).sin_cos();
-        let (sh2, ch2) = ((lam * (l - a)).sinh(), (lam * (l - a)).cosh());
-        let mu = mass * lam / rho_a;
-        det4([
-            [s1, sh1, -s2, -sh2],
-            [c1, ch1, c2, ch2],
-            [-s1, sh1, s2, -sh2],
-            [c1 - mu * s1, -ch1 - mu * sh1, c2, -ch2],
-        ])
-    };
-    let top = 1.01 * std::f64::consts::PI / l;
-    let n = 4000;
-    let mut lo = 0.02 * top;
-    let mut dlo = det(lo);
-    let mut root = f64::NAN;
-    for i in 1..=n {
-        let hi = 0.02 * top + (top - 0.02 * top) * i as f64 / n as f64;
-        let dhi = det(hi);
-        if dlo == 0.0 {
-            root = lo;
-            break;
-        }
-        if dlo.signum() != dhi.signum() {
-            let (mut a0, mut b0, mut da) = (lo, hi, dlo);
-            for _ in 0..200 {
-                let m = 0.5 * (a0 + b0);
-                let dm = det(m);
-                if dm == 0.0 || b0 - a0 <= 1e-15 * m {
-                    a0 = m;
-                    b0 = m;
-                    break;
-                }
-                if dm.signum() == da.signum() {
-                    a0 = m;
-                    da = dm;
-                } else {
-                    b0 = m;
-                }
-            }
-            root = 0.5 * (a0 + b0);
-            break;
-        }
-        lo = hi;
-        dlo = dhi;
-    }
-    root * root * (beam.ei() / rho_a).sqrt() / (2.0 * std::f64::consts::PI)
+/// One Table 2 row as the paper prints it, with the notes' independent re-implementation.
+struct Table2Row {
+    /// The quantity, with the unit of the printed numbers.
+    label: &'static str,
+    /// The paper's value for the unshaped move q_v = [3, 0, 0, 2].
+    unshaped: f64,
+    /// The paper's value for the shaped move q_v = [3, 0.5, 0.5, 2].
+    shaped: f64,
+    /// The paper's reduction, %.
+    reduction_pct: u32,
+    /// From SI to the printed unit.
+    scale: f64,
+    /// The re-implementation (plain rms), unshaped and shaped.
+    reimplementation: (f64, f64),
 }
 
-fn det4(mut m: [[f64; 4]; 4]) -> f64 {
-    let mut d = 1.0;
-    for c in 0..4 {
-        let p = (c..4)
-            .max_by(|&i, &j| m[i][c].abs().total_cmp(&m[j][c].abs()))
-            .unwrap_or(c);
-        if m[p][c] == 0.0 {
-            return 0.0;
-        }
-        if p != c {
-            m.swap(p, c);
-            d = -d;
-        }
-        d *= m[c][c];
-        for r in c + 1..4 {
-            let f = m[r][c] / m[c][c];
-            for k in c..4 {
-                m[r][k] -= f * m[c][k];
-            }
-        }
-    }
-    d
+/// Fig. 12's f_1m and T_1m as the paper prints them, for one beam length.
+struct Fig12Row {
+    /// L_AB, m.
+    length_m: f64,
+    /// f_1m, Hz, as printed.
+    f1m_hz: &'static str,
+    /// T_1m, s, as printed.
+    t1m_s: &'static str,
 }
 
-/// Plain rms of the samples (the paper's), Region-1 = samples with t ≤ t_m and Region-2 =
-/// samples with t ≥ t_m: [R1 dynamic deflection, R1 acceleration, R2 dyn. defl., R2 accel.].
-pub fn plain_rms(sim: &Simulation) -> [Option<f64>; 4] {
-    let rms = |s: &[moving_mass::integrate::Sample],
-               f: &dyn Fn(&moving_mass::integrate::Sample) -> f64| {
-        (s.len() > 1).then(|| (s.iter().map(|x| f(x) * f(x)).sum::<f64>() / s.len() as f64).sqrt())
-    };
-    let k = sim.stop_index.min(sim.samples.len().saturating_sub(1));
-    let (r1, r2) = (&sim.samples[..=k], &sim.samples[k..]);
-    let dd = |x: &moving_mass::integrate::Sample| x.dynamic_deflection();
-    let acc = |x: &moving_mass::integrate::Sample| x.acceleration;
-    [rms(r1, &dd), rms(r1, &acc), rms(r2, &dd), rms(r2, &acc)]
+/// Every number of the paper that the report compares with, in one place (as printed there).
+struct PaperNumbers {
+    /// Example-1: the mid-span deflection at t = 0, mm.
+    initial_deflection_mm: &'static str,
+    /// Fig. 6: the range of f_1 over the positions, Hz.
+    fig6_range_hz: &'static str,
+    /// Fig. 6: the bare beam's f_1, Hz.
+    bare_f1_hz: &'static str,
+    /// Fig. 6: f_1 with the mass at mid-span, Hz.
+    midspan_f1_hz: &'static str,
+    /// Table 2 (rms of Region-1 and Region-2), in the order of [`Levels`] read as
+    /// [R1 deflection, R1 acceleration, R2 deflection, R2 acceleration].
+    table2: [Table2Row; 4],
+    /// Fig. 12.
+    fig12: [Fig12Row; 3],
 }
 
-fn example(name: &str) -> Result<Source, CliError> {
-    input::Source::from_args(None, Some(name))
+/// The paper's numbers.
+const PAPER: PaperNumbers = PaperNumbers {
+    initial_deflection_mm: "−20.9058",
+    fig6_range_hz: "1.5830–2.7455",
+    bare_f1_hz: "2.7455",
+    midspan_f1_hz: "1.5830",
+    table2: [
+        Table2Row {
+            label: "Region-1 dynamic deflection, mm",
+            unshaped: 3.32,
+            shaped: 1.14,
+            reduction_pct: 66,
+            scale: 1e3,
+            reimplementation: (3.317, 1.135),
+        },
+        Table2Row {
+            label: "Region-1 acceleration, m/s²",
+            unshaped: 0.62,
+            shaped: 0.17,
+            reduction_pct: 68,
+            scale: 1.0,
+            reimplementation: (0.617, 0.174),
+        },
+        Table2Row {
+            label: "Region-2 dynamic deflection, mm",
+            unshaped: 5.41,
+            shaped: 1.25,
+            reduction_pct: 77,
+            scale: 1e3,
+            reimplementation: (5.447, 1.258),
+        },
+        Table2Row {
+            label: "Region-2 acceleration, m/s²",
+            unshaped: 1.64,
+            shaped: 0.37,
+            reduction_pct: 77,
+            scale: 1.0,
+            reimplementation: (1.651, 0.376),
+        },
+    ],
+    fig12: [
+        Fig12Row {
+            length_m: 5.0,
+            f1m_hz: "4.9",
+            t1m_s: "0.20",
+        },
+        Fig12Row {
+            length_m: 7.5,
+            f1m_hz: "2.55",
+            t1m_s: "0.39",
+        },
+        Fig12Row {
+            length_m: 10.0,
+            f1m_hz: "1.58",
+            t1m_s: "0.63",
+        },
+    ],
+};
+
+/// A part of the report: its Markdown and the files it wrote, in order.
+#[derive(Default)]
+struct Section {
+    markdown: String,
+    files: Vec<PathBuf>,
 }
 
-/// An example with textual edits (each `from` must occur), under a new display name.
-fn edited(name: &str, base: &str, edits: &[(&str, &str)]) -> Result<Source, CliError> {
-    let mut s = example(base)?;
-    for (from, to) in edits {
-        if !s.text.contains(from) {
-            return Err(CliError::Other(anyhow::anyhow!(
-                "example {base} has no `{from}` to edit"
-            )));
-        }
-        s.text = s.text.replacen(from, to, 1);
-    }
-    s.name = name.to_string();
-    Ok(s)
+/// The four rms of [`Levels`] in the order of the paper's Table 2.
+fn table2_order(l: &Levels) -> [Option<f64>; 4] {
+    [
+        l.motion.dynamic_deflection_m,
+        l.motion.acceleration_m_s2,
+        l.residual.dynamic_deflection_m,
+        l.residual.acceleration_m_s2,
+    ]
+}
+
+/// A built-in example as a value.
+fn example_scenario(name: &str) -> Result<Scenario, CliError> {
+    let text = input::example_text(name)?;
+    toml::from_str(text).map_err(|e| input::toml_error(name, text, &e))
+}
+
+/// A scenario value as the source of a study, under a display name.
+fn source_of(name: &str, scenario: &Scenario) -> Result<Source, CliError> {
+    Ok(Source {
+        name: name.to_string(),
+        text: toml::to_string(scenario).map_err(anyhow::Error::from)?,
+        dir: PathBuf::from("."),
+    })
+}
+
+/// The exact f_1 (Hz) of a beam with the mass at rest at `x`; NaN if none is bracketed.
+fn exact_f1(beam: &Beam, mass: f64, x: f64) -> f64 {
+    reference::point_mass_frequency(beam, mass, x).unwrap_or(f64::NAN)
+}
+
+/// The Fig. 12 case: Table 2's unshaped move from A to mid-span of the 10 m beam, n_fe = 100.
+fn fig12_scenario() -> Result<Source, CliError> {
+    let mut s = example_scenario("table2-unshaped")?;
+    s.beam.elements = 100;
+    s.load.stop = 5.0;
+    source_of("Fig. 12 (A to mid-span, t_m = 3 s, n_fe = 100)", &s)
 }
 
 /// Whether our f_1m and T_1m round to the paper's printed values, in words.
-fn f1m_agreement(f1m: &[(f64, f64, Option<f64>)], paper: &[(f64, &str, &str)]) -> String {
+fn f1m_agreement(f1m: &[(f64, f64, Option<f64>)], paper: &[Fig12Row]) -> String {
     let rounds_to = |v: f64, printed: &str| {
         let d = printed.split_once('.').map_or(0, |(_, f)| f.len());
         format!("{v:.d$}") == printed
     };
     let mut off = Vec::new();
-    for (&(l, e, fe), &(_, pf, pt)) in f1m.iter().zip(paper) {
+    for (&(l, e, fe), p) in f1m.iter().zip(paper) {
+        let (pf, pt) = (p.f1m_hz, p.t1m_s);
         let f = fe.unwrap_or(e);
         if !rounds_to(f, pf) {
             let d = pf.split_once('.').map_or(0, |(_, x)| x.len());
@@ -237,20 +272,25 @@ impl Study {
         sweep::failures(&self.rows)
     }
 
-    /// For each curve: (label, value at the first x, (x, min) of metric `m`).
-    fn minima(&self, m: usize) -> Vec<(String, f64, f64, f64)> {
+    /// Each curve's label, x and metric `m`.
+    fn curves(&self, m: usize) -> Vec<(String, Vec<f64>, Vec<f64>)> {
         sweep::curves(&self.plan)
             .into_iter()
             .map(|c| {
-                let first = self.metric(c.rows[0], m);
-                let (mut bx, mut bv) = (f64::NAN, f64::INFINITY);
-                for &r in &c.rows {
-                    let v = self.metric(r, m);
-                    if v < bv {
-                        (bx, bv) = (self.x(r), v);
-                    }
-                }
-                (c.label, first, bx, bv)
+                let x = c.rows.iter().map(|&r| self.x(r)).collect();
+                let y = c.rows.iter().map(|&r| self.metric(r, m)).collect();
+                (c.label, x, y)
+            })
+            .collect()
+    }
+
+    /// For each curve: (label, value at the first x, (x, min) of metric `m`).
+    fn minima(&self, m: usize) -> Vec<(String, f64, f64, f64)> {
+        self.curves(m)
+            .into_iter()
+            .map(|(label, x, y)| {
+                let (bx, bv) = lowest_point(&x, &y).unwrap_or((f64::NAN, f64::INFINITY));
+                (label, y[0], bx, bv)
             })
             .collect()
     }
@@ -258,14 +298,9 @@ impl Study {
     /// For each curve: the first interior local minimum of metric `m` below half its value at
     /// the first x, as (x, value).
     fn first_minima(&self, m: usize) -> Vec<Option<(f64, f64)>> {
-        sweep::curves(&self.plan)
+        self.curves(m)
             .into_iter()
-            .map(|c| {
-                let v: Vec<f64> = c.rows.iter().map(|&r| self.metric(r, m)).collect();
-                (1..v.len().saturating_sub(1))
-                    .find(|&i| v[i] <= v[i - 1] && v[i] <= v[i + 1] && v[i] < 0.5 * v[0])
-                    .map(|i| (self.x(c.rows[i]), v[i]))
-            })
+            .map(|(_, x, y)| first_deep_minimum(&x, &y, 0.5))
             .collect()
     }
 
@@ -286,11 +321,8 @@ impl Study {
     }
 }
 
-/// Runs `reproduce`.
-pub fn run(out: &Path, quiet: bool) -> Result<(), CliError> {
-    let start = Instant::now();
-    output::ensure_dir(out)?;
-    let mut files: Vec<PathBuf> = Vec::new();
+/// The report's heading.
+fn heading() -> String {
     let mut md = String::new();
     let _ = writeln!(
         md,
@@ -304,9 +336,16 @@ pub fn run(out: &Path, quiet: bool) -> Result<(), CliError> {
         env!("CARGO_PKG_VERSION")
     );
 
-    // ---- Example-1 (Fig. 5) -------------------------------------------------------------
-    let ex1 = example("example1")?;
-    let (_, model) = input::load(&ex1)?;
+    md
+}
+
+/// Example-1 (Fig. 5): the time series, the response plot and the static deflection.
+fn fig5(out: &Path) -> Result<Section, CliError> {
+    let mut sec = Section::default();
+    let md = &mut sec.markdown;
+    let files = &mut sec.files;
+    let ex1 = example_scenario("example1")?;
+    let model = input::validate(&ex1)?;
     let sim = analysis::simulate(&model)?;
     write_atomic(
         &out.join("fig5-example1.csv"),
@@ -327,12 +366,13 @@ pub fn run(out: &Path, quiet: bool) -> Result<(), CliError> {
          (deflection, static and dynamic deflection, acceleration at mid-span), \
          `fig5-example1.csv`.\n\n\
          | quantity | paper | ours | exact |\n|---|---|---|---|\n\
-         | mid-span deflection at t = 0, mm | −20.9058 | {:.4} | {:.4} (5qL⁴/384EI) |\n\
+         | mid-span deflection at t = 0, mm | {} | {:.4} | {:.4} (5qL⁴/384EI) |\n\
          | largest mid-span deflection, mm | (Fig. 5 only) | {:.4} at t = {:.3} s | |\n\n\
          The paper's initial value is exactly half the physical one (erratum 1 of the notes: \
          −20.9058 × 2 = −41.8116 mm); our FE model reproduces 5qL⁴/384EI with q = ρAg = {:.4} N/m \
          to {:.1e} relative. The curve to compare with Fig. 5 is the total deflection in \
          `fig5-example1.png` (top panel).\n",
+        PAPER.initial_deflection_mm,
         s.initial_deflection_m * 1e3,
         exact_static * 1e3,
         s.min_deflection_m * 1e3,
@@ -341,7 +381,16 @@ pub fn run(out: &Path, quiet: bool) -> Result<(), CliError> {
         ((s.initial_deflection_m - exact_static) / exact_static).abs()
     );
 
-    // ---- Fig. 6 -------------------------------------------------------------------------
+    Ok(sec)
+}
+
+/// Fig. 6: f_1 against the position of the mass at rest, exact and FE.
+fn fig6(out: &Path) -> Result<Section, CliError> {
+    let mut sec = Section::default();
+    let md = &mut sec.markdown;
+    let files = &mut sec.files;
+    let model = input::validate(&example_scenario("example1")?)?;
+    let b = model.beam;
     let xs: Vec<f64> = (0..=100).map(|i| i as f64 / 10.0).collect();
     let exact: Vec<f64> = xs
         .iter()
@@ -423,76 +472,43 @@ pub fn run(out: &Path, quiet: bool) -> Result<(), CliError> {
         "## Fig. 6: f_1 against the position of the mass\n\n\
          Files: `fig6-f1-position.svg/png/csv` (positions 0…10 m in steps of 0.1 m).\n\n\
          | quantity | paper | exact | FE |\n|---|---|---|---|\n\
-         | range of f_1, Hz | 1.5830–2.7455 | {emin:.4}–{emax:.4} | {fe_range} |\n\
-         | bare beam (π/2L²)√(EI/ρA), Hz | 2.7455 | {:.5} | {} |\n\
-         | f_1 with the mass at mid-span, Hz | 1.5830 | {:.5} | {} |\n\n\
+         | range of f_1, Hz | {} | {emin:.4}–{emax:.4} | {fe_range} |\n\
+         | bare beam (π/2L²)√(EI/ρA), Hz | {} | {:.5} | {} |\n\
+         | f_1 with the mass at mid-span, Hz | {} | {:.5} | {} |\n\n\
          The minimum is at mid-span and the maximum with the mass on a support (the bare beam), \
          as the paper says. \"Exact\" solves the segment-wise frequency equation of a simply \
-         supported beam with a point mass (see `exact_f1` in `reproduce.rs`); \"FE\" is the \
+         supported beam with a point mass (see `moving_mass::analysis::reference`); \"FE\" is the \
          library's modal analysis (`moving_mass::modal`) of the n_fe = 200 mesh with the mass \
          at rest on the node, as the nodal scheme places it.\n",
+        PAPER.fig6_range_hz,
+        PAPER.bare_f1_hz,
         b.bare_frequency(1),
         opt(fe[0], 1.0, 5),
+        PAPER.midspan_f1_hz,
         exact[50],
         opt(fe[50], 1.0, 5),
     );
 
-    // ---- Table 2 -------------------------------------------------------------------------
+    Ok(sec)
+}
+
+/// Table 2: the unshaped and the shaped move, plain and time-weighted rms.
+fn table2(out: &Path) -> Result<Section, CliError> {
+    let mut sec = Section::default();
+    let md = &mut sec.markdown;
+    let files = &mut sec.files;
     let mut cases = Vec::new();
     for name in ["table2-unshaped", "table2-shaped"] {
-        let src = example(name)?;
-        let (_, m) = input::load(&src)?;
+        let m = input::validate(&example_scenario(name)?)?;
         let sim = analysis::simulate(&m)?;
         simulate::response_plot(&format!("example {name}"), &sim, &out.join(name))?;
         files.push(out.join(format!("{name}.svg")));
         files.push(out.join(format!("{name}.png")));
-        let tw = sim.summary.rms;
-        let tw = [
-            tw.motion.dynamic_deflection_m,
-            tw.motion.acceleration_m_s2,
-            tw.residual.dynamic_deflection_m,
-            tw.residual.acceleration_m_s2,
-        ];
-        cases.push((plain_rms(&sim), tw));
+        cases.push((
+            table2_order(&reference::plain_rms(&sim)),
+            table2_order(&sim.summary.rms),
+        ));
     }
-    let paper = [
-        (
-            "Region-1 dynamic deflection, mm",
-            3.32,
-            1.14,
-            66,
-            1e3,
-            3.317,
-            1.135,
-        ),
-        (
-            "Region-1 acceleration, m/s²",
-            0.62,
-            0.17,
-            68,
-            1.0,
-            0.617,
-            0.174,
-        ),
-        (
-            "Region-2 dynamic deflection, mm",
-            5.41,
-            1.25,
-            77,
-            1e3,
-            5.447,
-            1.258,
-        ),
-        (
-            "Region-2 acceleration, m/s²",
-            1.64,
-            0.37,
-            77,
-            1.0,
-            1.651,
-            0.376,
-        ),
-    ];
     let _ = writeln!(
         md,
         "## Table 2: `--example table2-unshaped`, `--example table2-shaped`\n\n\
@@ -504,7 +520,15 @@ pub fn run(out: &Path, quiet: bool) -> Result<(), CliError> {
          | quantity | paper [3,0,0,2] | ours plain | ours time-weighted | re-impl. | paper [3,0.5,0.5,2] | ours plain | ours time-weighted | re-impl. | paper reduction | ours (plain) | ours (time-weighted) |\n\
          |---|---|---|---|---|---|---|---|---|---|---|---|"
     );
-    for (k, (label, pu, ps, pr, scale, ru, rs)) in paper.iter().enumerate() {
+    for (k, row) in PAPER.table2.iter().enumerate() {
+        let (label, pu, ps, pr, scale) = (
+            row.label,
+            row.unshaped,
+            row.shaped,
+            row.reduction_pct,
+            &row.scale,
+        );
+        let (ru, rs) = row.reimplementation;
         let (u, s) = (&cases[0], &cases[1]);
         let _ = writeln!(
             md,
@@ -519,8 +543,12 @@ pub fn run(out: &Path, quiet: bool) -> Result<(), CliError> {
     }
     // The largest relative difference to the paper's printed values, plain rms.
     let mut worst = (0.0_f64, String::new());
-    for (k, (label, pu, ps, _, scale, _, _)) in paper.iter().enumerate() {
-        for (case, theirs, which) in [(0, pu, "[3,0,0,2]"), (1, ps, "[3,0.5,0.5,2]")] {
+    for (k, row) in PAPER.table2.iter().enumerate() {
+        let (label, scale) = (row.label, row.scale);
+        for (case, theirs, which) in [
+            (0, &row.unshaped, "[3,0,0,2]"),
+            (1, &row.shaped, "[3,0.5,0.5,2]"),
+        ] {
             if let Some(o) = cases[case].0[k] {
                 let d = (o * scale - theirs).abs() / theirs;
                 if d > worst.0 {
@@ -547,9 +575,42 @@ pub fn run(out: &Path, quiet: bool) -> Result<(), CliError> {
         worst.1
     );
 
-    // ---- Fig. 10 -------------------------------------------------------------------------
+    Ok(sec)
+}
+
+/// The table of each curve's lowest Region-2 rms (deflection and acceleration) of a study.
+fn minima_table(md: &mut String, st: &Study, what: &str) {
+    let _ = writeln!(
+        md,
+        "| curve | rms_2 deflection at t_d = 0, mm | lowest rms_2 deflection, mm | at t_d, s | reduction | lowest rms_2 acceleration, m/s² | at t_d, s |\n|---|---|---|---|---|---|---|"
+    );
+    let acc = st.minima(3);
+    for ((label, first, bx, bv), (_, _, ax, av)) in st.minima(2).into_iter().zip(acc) {
+        let _ = writeln!(
+            md,
+            "| {label} | {:.3} | {:.4} | {bx} | {:.0} % | {av:.4} | {ax} |",
+            first * 1e3,
+            bv * 1e3,
+            100.0 * (first - bv) / first
+        );
+    }
+    let _ = writeln!(
+        md,
+        "\n{} points; {} of them have t_a + t_d > t_m ({what}) and are invalid by \
+         construction: they are the gaps at the right end of the shorter curves.\n",
+        st.plan.len(),
+        st.failed()
+    );
+}
+
+/// Fig. 10: equal speed v_0 = 10/3 m/s over four distances.
+fn fig10(out: &Path, quiet: bool) -> Result<Section, CliError> {
+    let mut sec = Section::default();
     let f10 = Plan::new(
-        edited("Fig. 10 (L = 10 m, v_0 = 10/3 m/s)", "table2-unshaped", &[])?,
+        source_of(
+            "Fig. 10 (L = 10 m, v_0 = 10/3 m/s)",
+            &example_scenario("table2-unshaped")?,
+        )?,
         &strings(&["profile.decel_time=0:1.5:0.025", "load.stop=2.5,5,7.5,10"]),
         &strings(&[
             "profile.move_time=(load.stop-load.start)*3/10",
@@ -565,11 +626,29 @@ pub fn run(out: &Path, quiet: bool) -> Result<(), CliError> {
         &[0, 1, 2, 3],
         Vec::new(),
     );
-    f10.write(out, "fig10-distances", fig, &mut files)?;
+    f10.write(out, "fig10-distances", fig, &mut sec.files)?;
+    let md = &mut sec.markdown;
+    let _ = writeln!(
+        md,
+        "## Fig. 10: different travelling distances with equal v_0\n\n\
+         The paper gives neither the distances nor v_0. Chosen: L_AB = 10 m, from A (L_AC = 0) to \
+         L_AD = 2.5, 5, 7.5, 10 m, all at the Table 2 speed v_0 = L_CD / t_m = 10/3 m/s (so \
+         t_m = 0.75, 1.5, 2.25, 3 s: `--tie profile.move_time=(load.stop-load.start)*3/10`), \
+         t_a = t_d from 0 to 0.5 t_m in steps of 0.025 s, n_fe = 200, sensor at mid-span. Files: \
+         `fig10-distances.svg/png/csv`.\n"
+    );
+    minima_table(md, &f10, "t_d > 0.5 t_m");
+    Ok(sec)
+}
 
-    // ---- Fig. 11 -------------------------------------------------------------------------
+/// Fig. 11: the full traverse at four move times.
+fn fig11(out: &Path, quiet: bool) -> Result<Section, CliError> {
+    let mut sec = Section::default();
     let f11 = Plan::new(
-        edited("Fig. 11 (q_p = [10, 0, 10])", "table2-unshaped", &[])?,
+        source_of(
+            "Fig. 11 (q_p = [10, 0, 10])",
+            &example_scenario("table2-unshaped")?,
+        )?,
         &strings(&[
             "profile.decel_time=0:2.5:0.025",
             "profile.move_time=2,3,4,5",
@@ -584,18 +663,29 @@ pub fn run(out: &Path, quiet: bool) -> Result<(), CliError> {
         &[0, 1, 2, 3],
         Vec::new(),
     );
-    f11.write(out, "fig11-velocities", fig, &mut files)?;
+    f11.write(out, "fig11-velocities", fig, &mut sec.files)?;
+    let md = &mut sec.markdown;
+    let _ = writeln!(
+        md,
+        "## Fig. 11: different travelling velocities\n\n\
+         The paper does not give the velocities. Chosen: the full traverse q_p = [10, 0, 10] with \
+         t_m = 2, 3, 4, 5 s (v_0 = 5, 3.33, 2.5, 2 m/s), t_a = t_d from 0 to 0.5 t_m in steps of \
+         0.025 s, n_fe = 200. Files: `fig11-velocities.svg/png/csv`.\n"
+    );
+    minima_table(md, &f11, "t_d > 0.5 t_m");
+    let _ = writeln!(
+        md,
+        "As the paper observes, Region-2 is much more sensitive to t_d than Region-1, and at \
+         every distance and speed some t_d removes most of the residual vibration.\n"
+    );
+    Ok(sec)
+}
 
-    // ---- Fig. 12 -------------------------------------------------------------------------
-    let f12_source = edited(
-        "Fig. 12 (A to mid-span, t_m = 3 s, n_fe = 100)",
-        "table2-unshaped",
-        &[
-            ("elements = 200", "elements = 100"),
-            ("stop = 10.0", "stop = 5.0"),
-        ],
-    )?;
-    let lengths = [5.0, 7.5, 10.0];
+/// Fig. 12: three beam lengths, stop at mid-span; f_1m, T_1m and the rule t_d = T_1m.
+fn fig12(out: &Path, quiet: bool) -> Result<Section, CliError> {
+    let mut sec = Section::default();
+    let f12_source = fig12_scenario()?;
+    let lengths = PAPER.fig12.map(|r| r.length_m);
     let f12 = Plan::new(
         f12_source.clone(),
         &strings(&["profile.decel_time=0:1.5:0.01", "beam.length=5,7.5,10"]),
@@ -605,7 +695,7 @@ pub fn run(out: &Path, quiet: bool) -> Result<(), CliError> {
         ]),
     )?;
     let f12 = Study::run(f12, quiet);
-    // f_1m and T_1m for each length: exact, and FE when the library has a modal analysis.
+    // f_1m and T_1m for each length: exact, and FE.
     let n0 = f12.plan.varies[0].values.len();
     let mut f1m = Vec::new();
     for (k, &l) in lengths.iter().enumerate() {
@@ -619,7 +709,7 @@ pub fn run(out: &Path, quiet: bool) -> Result<(), CliError> {
         .iter()
         .map(|&(l, e, fe)| Marker {
             x: t1(e, fe),
-            label: format!("T_1m = {:.3} s (L = {l} m)", t1(e, fe)),
+            label: format!("T_1m = {} s (L = {l} m)", sig(t1(e, fe), FIGURES)),
         })
         .collect();
     let fig = sweep::rms_figure(
@@ -631,7 +721,7 @@ pub fn run(out: &Path, quiet: bool) -> Result<(), CliError> {
         markers,
     )
     .map(log_y);
-    f12.write(out, "fig12-lengths", fig, &mut files)?;
+    f12.write(out, "fig12-lengths", fig, &mut sec.files)?;
     // rms_2 with t_a = t_d = T_1m exactly, for the rule of thumb.
     let mut at_t1 = Vec::new();
     for &(l, e, fe) in &f1m {
@@ -649,88 +739,7 @@ pub fn run(out: &Path, quiet: bool) -> Result<(), CliError> {
         let row = p.evaluate(0);
         at_t1.push(sweep::num(&row[4 + 2]));
     }
-
-    // ---- Mesh dependence: nodal against continuous --------------------------------------
-    let nodal_mesh = Plan::new(
-        f12_source.clone(),
-        &strings(&["profile.decel_time=0:1.5:0.01", "beam.elements=50,100,200"]),
-        &strings(&["profile.accel_time=profile.decel_time"]),
-    )?;
-    let nodal_mesh = Study::run(nodal_mesh, quiet);
-    let fig = sweep::rms_figure(
-        &nodal_mesh.plan,
-        &nodal_mesh.rows,
-        "Nodal scheme: residual rms against t_a = t_d for three meshes (L = 10 m, stop at mid-span)"
-            .into(),
-        &[2],
-        sweep::default_markers(&nodal_mesh.plan, &nodal_mesh.rows),
-    )
-    .map(log_y);
-    nodal_mesh.write(out, "mesh-nodal", fig, &mut files)?;
-    let cont_mesh = Plan::new(
-        example("midspan-stop")?,
-        &strings(&["profile.decel_time=0:1.5:0.05", "beam.elements=25,50,100"]),
-        &strings(&["profile.accel_time=profile.decel_time"]),
-    )?;
-    let cont_mesh = Study::run(cont_mesh, quiet);
-    let fig = sweep::rms_figure(
-        &cont_mesh.plan,
-        &cont_mesh.rows,
-        "Continuous scheme: residual rms against t_a = t_d for three meshes (L = 10 m, stop at mid-span)"
-            .into(),
-        &[2],
-        sweep::default_markers(&cont_mesh.plan, &cont_mesh.rows),
-    )
-    .map(log_y);
-    cont_mesh.write(out, "mesh-continuous", fig, &mut files)?;
-
-    // ---- Report of the sweeps --------------------------------------------------------------
-    let minima_table = |md: &mut String, st: &Study, what: &str| {
-        let _ = writeln!(
-            md,
-            "| curve | rms_2 deflection at t_d = 0, mm | lowest rms_2 deflection, mm | at t_d, s | reduction | lowest rms_2 acceleration, m/s² | at t_d, s |\n|---|---|---|---|---|---|---|"
-        );
-        let acc = st.minima(3);
-        for ((label, first, bx, bv), (_, _, ax, av)) in st.minima(2).into_iter().zip(acc) {
-            let _ = writeln!(
-                md,
-                "| {label} | {:.3} | {:.4} | {bx} | {:.0} % | {av:.4} | {ax} |",
-                first * 1e3,
-                bv * 1e3,
-                100.0 * (first - bv) / first
-            );
-        }
-        let _ = writeln!(
-            md,
-            "\n{} points; {} of them have t_a + t_d > t_m ({what}) and are invalid by \
-             construction: they are the gaps at the right end of the shorter curves.\n",
-            st.plan.len(),
-            st.failed()
-        );
-    };
-    let _ = writeln!(
-        md,
-        "## Fig. 10: different travelling distances with equal v_0\n\n\
-         The paper gives neither the distances nor v_0. Chosen: L_AB = 10 m, from A (L_AC = 0) to \
-         L_AD = 2.5, 5, 7.5, 10 m, all at the Table 2 speed v_0 = L_CD / t_m = 10/3 m/s (so \
-         t_m = 0.75, 1.5, 2.25, 3 s: `--tie profile.move_time=(load.stop-load.start)*3/10`), \
-         t_a = t_d from 0 to 0.5 t_m in steps of 0.025 s, n_fe = 200, sensor at mid-span. Files: \
-         `fig10-distances.svg/png/csv`.\n"
-    );
-    minima_table(&mut md, &f10, "t_d > 0.5 t_m");
-    let _ = writeln!(
-        md,
-        "## Fig. 11: different travelling velocities\n\n\
-         The paper does not give the velocities. Chosen: the full traverse q_p = [10, 0, 10] with \
-         t_m = 2, 3, 4, 5 s (v_0 = 5, 3.33, 2.5, 2 m/s), t_a = t_d from 0 to 0.5 t_m in steps of \
-         0.025 s, n_fe = 200. Files: `fig11-velocities.svg/png/csv`.\n"
-    );
-    minima_table(&mut md, &f11, "t_d > 0.5 t_m");
-    let _ = writeln!(
-        md,
-        "As the paper observes, Region-2 is much more sensitive to t_d than Region-1, and at \
-         every distance and speed some t_d removes most of the residual vibration.\n"
-    );
+    let md = &mut sec.markdown;
     let _ = writeln!(
         md,
         "## Fig. 12: different beam lengths\n\n\
@@ -740,14 +749,10 @@ pub fn run(out: &Path, quiet: bool) -> Result<(), CliError> {
          | L_AB, m | paper f_1m, Hz | exact f_1m, Hz | FE f_1m, Hz | paper T_1m, s | our T_1m, s | first deep minimum of rms_2 at t_d, s | t_d of lowest rms_2, s | rms_2 at t_d = 0, mm | rms_2 at t_d = T_1m, mm | lowest rms_2, mm | reduction at T_1m | best reduction |\n\
          |---|---|---|---|---|---|---|---|---|---|---|---|---|"
     );
-    let paper12 = [
-        (5.0, "4.9", "0.20"),
-        (7.5, "2.55", "0.39"),
-        (10.0, "1.58", "0.63"),
-    ];
     let mins = f12.minima(2);
     let firsts = f12.first_minima(2);
-    for (k, ((l, e, fe), (_, pf, pt))) in f1m.iter().zip(paper12).enumerate() {
+    for (k, ((l, e, fe), p)) in f1m.iter().zip(&PAPER.fig12).enumerate() {
+        let (pf, pt) = (p.f1m_hz, p.t1m_s);
         let (_, first, bx, bv) = &mins[k];
         let _ = writeln!(
             md,
@@ -787,7 +792,7 @@ pub fn run(out: &Path, quiet: bool) -> Result<(), CliError> {
         } else {
             "1/f_1m of the exact frequency equation (the FE modal analysis is not in this build)"
         },
-        f1m_agreement(&f1m, &paper12),
+        f1m_agreement(&f1m, &PAPER.fig12),
         if increasing {
             "The first deep minimum moves to larger t_d as the beam gets longer, as the paper \
              observes."
@@ -814,7 +819,59 @@ pub fn run(out: &Path, quiet: bool) -> Result<(), CliError> {
             "see the table for how the value at t_d = T_1m compares with the best one.".into()
         }
     );
-    // Mesh dependence.
+    Ok(sec)
+}
+
+/// A mesh study: t_a = t_d swept for three meshes, residual rms plotted on a log axis.
+fn mesh_study(
+    out: &Path,
+    quiet: bool,
+    source: Source,
+    vary: [&str; 2],
+    title: &str,
+    stem: &str,
+    files: &mut Vec<PathBuf>,
+) -> Result<Study, CliError> {
+    let plan = Plan::new(
+        source,
+        &strings(&vary),
+        &strings(&["profile.accel_time=profile.decel_time"]),
+    )?;
+    let st = Study::run(plan, quiet);
+    let fig = sweep::rms_figure(
+        &st.plan,
+        &st.rows,
+        title.into(),
+        &[2],
+        sweep::default_markers(&st.plan, &st.rows),
+    )
+    .map(log_y);
+    st.write(out, stem, fig, files)?;
+    Ok(st)
+}
+
+/// Mesh dependence: the nodal scheme (Fig. 12's case) against the continuous one.
+fn mesh(out: &Path, quiet: bool) -> Result<Section, CliError> {
+    let mut sec = Section::default();
+    let nodal_mesh = mesh_study(
+        out,
+        quiet,
+        fig12_scenario()?,
+        ["profile.decel_time=0:1.5:0.01", "beam.elements=50,100,200"],
+        "Nodal scheme: residual rms against t_a = t_d for three meshes (L = 10 m, stop at mid-span)",
+        "mesh-nodal",
+        &mut sec.files,
+    )?;
+    let cont_mesh = mesh_study(
+        out,
+        quiet,
+        source_of("example midspan-stop", &example_scenario("midspan-stop")?)?,
+        ["profile.decel_time=0:1.5:0.05", "beam.elements=25,50,100"],
+        "Continuous scheme: residual rms against t_a = t_d for three meshes (L = 10 m, stop at mid-span)",
+        "mesh-continuous",
+        &mut sec.files,
+    )?;
+    let md = &mut sec.markdown;
     let _ = writeln!(
         md,
         "## Mesh dependence: the nodal scheme against the continuous one\n\n\
@@ -851,6 +908,12 @@ pub fn run(out: &Path, quiet: bool) -> Result<(), CliError> {
          case (1.045 mm at n_fe = 50, 0.620 mm at n_fe = 100) are in the first rows. The nodal \
          numbers above (Table 2, Figs. 10-12) are the paper's method, not converged values.\n"
     );
+    Ok(sec)
+}
+
+/// Why our numbers can differ from the paper's.
+fn differences() -> String {
+    let mut md = String::new();
     let _ = writeln!(
         md,
         "## Why our numbers can differ from the paper's\n\n\
@@ -873,46 +936,41 @@ pub fn run(out: &Path, quiet: bool) -> Result<(), CliError> {
          - **t_d = T_1m is a rule of thumb,** see Fig. 12: the optimum found by sweeping is \
            lower and not exactly at T_1m.\n"
     );
+    md
+}
+
+/// Runs `reproduce`.
+pub fn run(out: &Path, quiet: bool) -> Result<(), CliError> {
+    let start = Instant::now();
+    output::ensure_dir(out)?;
+    let mut md = heading();
+    let mut files: Vec<PathBuf> = Vec::new();
+    let figures: [&dyn Fn() -> Result<Section, CliError>; 7] = [
+        &|| fig5(out),
+        &|| fig6(out),
+        &|| table2(out),
+        &|| fig10(out, quiet),
+        &|| fig11(out, quiet),
+        &|| fig12(out, quiet),
+        &|| mesh(out, quiet),
+    ];
+    for figure in figures {
+        let sec = figure()?;
+        md.push_str(&sec.markdown);
+        files.extend(sec.files);
+    }
+    md.push_str(&differences());
     let report = out.join("report.md");
     write_atomic(&report, md.as_bytes())?;
     files.push(report);
     println!(
-        "reproduce: {} files in {} ({:.1} s)",
+        "reproduce: {} files in {} ({} s)",
         files.len(),
         out.display(),
-        start.elapsed().as_secs_f64()
+        sig(start.elapsed().as_secs_f64(), 3)
     );
     for f in &files {
         println!("  {}", f.display());
     }
     Ok(())
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn beam(length: f64) -> Beam {
-        Beam {
-            length,
-            elements: 100,
-            youngs_modulus: 206.8e9,
-            density: 7820.0,
-            area: 9.0024e-4,
-            second_moment: 1.04e-6,
-        }
-    }
-
-    #[test]
-    fn exact_frequency_matches_the_bare_beam_and_the_notes() {
-        let b = beam(10.0);
-        let bare = b.bare_frequency(1);
-        assert!((exact_f1(&b, 0.0, 3.0) - bare).abs() < 1e-9 * bare);
-        assert!((exact_f1(&b, 70.0, 0.0) - bare).abs() < 1e-9 * bare);
-        assert!((bare - 2.74555).abs() < 1e-5);
-        assert!((exact_f1(&b, 70.0, 5.0) - 1.58297).abs() < 1e-5);
-        // The paper's f_1m for the shorter beams.
-        assert!((exact_f1(&beam(7.5), 70.0, 3.75) - 2.55).abs() < 0.01);
-        assert!((exact_f1(&beam(5.0), 70.0, 2.5) - 4.9).abs() < 0.05);
-    }
 }
