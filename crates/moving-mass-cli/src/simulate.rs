@@ -194,16 +194,16 @@ pub fn response_plot(name: &str, sim: &Simulation, stem: &Path) -> anyhow::Resul
     );
     let mass = panel(
         "Motion of the mass (the profile the drive follows)".into(),
-        "ṡ (m/s), s̈ (m/s²)".into(),
+        "velocity (m/s), acceleration (m/s²)".into(),
         vec![
             Series::new(
-                "velocity ṡ (m/s)",
+                "velocity of the mass (m/s)",
                 t.clone(),
                 col(&|p| p.kinematics.velocity),
                 LineStyle::solid(4),
             ),
             Series::new(
-                "acceleration s̈ (m/s²)",
+                "acceleration of the mass (m/s²)",
                 t,
                 col(&|p| p.kinematics.acceleration),
                 LineStyle::dashed(5),
