@@ -353,3 +353,46 @@ fn table_profile_from_a_csv_file_matches_the_profile_it_samples() {
     let (t, c) = (rms2("table.toml"), rms2("cyc.toml"));
     assert!((t - c).abs() < 0.05 * c, "table {t} vs cycloidal {c}");
 }
+
+/// Every scenario file shipped in `scenarios/` (one per profile kind among them) simulates
+/// cleanly: exit 0, the files written, and a summary whose rms are finite numbers.
+#[test]
+fn every_shipped_scenario_simulates() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios");
+    let mut files: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    files.sort();
+    let mut kinds = std::collections::BTreeSet::new();
+    for path in &files {
+        let text = std::fs::read_to_string(path).unwrap();
+        let table: toml::Table = text.parse().unwrap();
+        kinds.insert(table["profile"]["kind"].as_str().unwrap().to_string());
+        let out = tempfile::tempdir().unwrap();
+        let o = cmd()
+            .arg("simulate")
+            .arg(path)
+            .arg("--json")
+            .arg("--out")
+            .arg(out.path())
+            .output()
+            .unwrap();
+        let name = path.display();
+        assert!(
+            o.status.success(),
+            "{name}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        let rms = v["rms"]["motion"]["dynamic_deflection_m"].as_f64();
+        assert!(rms.is_some_and(f64::is_finite), "{name}: {v}");
+        for f in ["timeseries.csv", "summary.json", "response.png"] {
+            assert!(out.path().join(f).exists(), "{name}: {f}");
+        }
+    }
+    for kind in ["trapezoidal", "s-curve", "cycloidal", "shaped", "table"] {
+        assert!(kinds.contains(kind), "no scenario of kind {kind} in scenarios/");
+    }
+}
