@@ -393,6 +393,9 @@ fn every_shipped_scenario_simulates() {
         }
     }
     for kind in ["trapezoidal", "s-curve", "cycloidal", "shaped", "table"] {
-        assert!(kinds.contains(kind), "no scenario of kind {kind} in scenarios/");
+        assert!(
+            kinds.contains(kind),
+            "no scenario of kind {kind} in scenarios/"
+        );
     }
 }

@@ -2,7 +2,7 @@
 //!
 //! Local DOF order of the bending part: (v_j, r_j, v_k, r_k), with r the rotation itself (rad)
 //! rather than the paper's h·r; the axial part is (u_j, u_k). Both choices describe the same
-//! physics when used consistently (see `shared/notes/paper-notes.md`).
+//! physics when used consistently (see `docs/paper-notes.md`).
 
 /// 4×4 bending stiffness of an element of length h (m) and bending stiffness EI (N·m²):
 /// k = EI/h³ [[12, 6h, −12, 6h], [6h, 4h², −6h, 2h²], [−12, −6h, 12, −6h], [6h, 2h², −6h, 4h²]].

@@ -1,5 +1,5 @@
 //! Newmark integration of the time-varying system (paper, "Newmark Method"; erratum 3 of
-//! `shared/notes/paper-notes.md`): with matrices and loads at the new time t_{i+1},
+//! `docs/paper-notes.md`): with matrices and loads at the new time t_{i+1},
 //!
 //! [a₀M + a₁C + K]_{i+1} d_{i+1} = f_{i+1} + M_{i+1}(a₀d_i + a₂ḋ_i + a₃d̈_i)
 //!                                         + C_{i+1}(a₁d_i + a₄ḋ_i + a₅d̈_i),

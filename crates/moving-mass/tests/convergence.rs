@@ -113,7 +113,7 @@ fn halving_the_time_step_cuts_the_error_by_four() {
 /// than 1 % in the continuous scheme (the scenario as it is: γ = 0.005, Δt = 1e-3 s). The
 /// nodal scheme on the same case is not converged (each jump of the mass from node to node
 /// excites the beam); its values are printed and checked against the independent NumPy
-/// re-implementation of `shared/notes/paper-notes.md` (1.045 mm at 50, 0.620 mm at 100), to
+/// re-implementation of `docs/paper-notes.md` (1.045 mm at 50, 0.620 mm at 100), to
 /// within 2 %, the agreement one expects between two codes of the same equations (the Table 2
 /// figures agree to < 1 %).
 #[test]

@@ -3,7 +3,7 @@
 //! Tolerances: the issue asks for the first column within 5 % and the four reductions within
 //! 10 percentage points. The paper prints plain sample rms; we report the time-weighted rms,
 //! which equals it on the uniform steps of the unshaped case. The independent NumPy
-//! re-implementation in `shared/notes/paper-notes.md` gives 3.317 / 0.617 / 5.447 / 1.651 for
+//! re-implementation in `docs/paper-notes.md` gives 3.317 / 0.617 / 5.447 / 1.651 for
 //! the unshaped column, and the time-weighted 1.099 / 0.191 / 1.258 / 0.376 for the shaped one;
 //! we also hold our numbers to those within 1 % (a different code of the same equations should
 //! agree far more closely than the paper's rounding).
