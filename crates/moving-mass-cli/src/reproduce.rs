@@ -36,7 +36,8 @@ use crate::plot::{Figure, LineStyle, Marker, Panel, Series};
 use crate::sweep::{self, Plan, Row};
 use crate::{CliError, simulate};
 
-/// One Table 2 row as the paper prints it, with the notes' independent re-implementation.
+/// One Table 2 row as the paper prints it, with the independent re-implementation of
+/// `docs/paper-notes.md`.
 struct Table2Row {
     /// The quantity, with the unit of the printed numbers.
     label: &'static str,
@@ -368,7 +369,7 @@ fn fig5(out: &Path) -> Result<Section, CliError> {
          | quantity | paper | ours | exact |\n|---|---|---|---|\n\
          | mid-span deflection at t = 0, mm | {} | {:.4} | {:.4} (5qL⁴/384EI) |\n\
          | largest mid-span deflection, mm | (Fig. 5 only) | {:.4} at t = {:.3} s | |\n\n\
-         The paper's initial value is exactly half the physical one (erratum 1 of the notes: \
+         The paper's initial value is exactly half the physical one (erratum 1 of `docs/paper-notes.md`: \
          −20.9058 × 2 = −41.8116 mm); our FE model reproduces 5qL⁴/384EI with q = ρAg = {:.4} N/m \
          to {:.1e} relative. The curve to compare with Fig. 5 is the total deflection in \
          `fig5-example1.png` (top panel).\n",
@@ -515,7 +516,7 @@ fn table2(out: &Path) -> Result<Section, CliError> {
          q_p = [10, 0, 10], q_v = [3, 0, 0, 2] and [3, 0.5, 0.5, 2], n_fe = 200, Δt_r = 0.005 s. \
          \"plain\" is the rms of the samples, as the paper takes it; \"time-weighted\" is \
          √(∫x² dt / T), what `simulate` and `sweep` report. The re-implementation column is the \
-         independent NumPy check of the notes (plain rms). Files: `table2-unshaped.svg/png`, \
+         independent NumPy check of `docs/paper-notes.md` (plain rms). Files: `table2-unshaped.svg/png`, \
          `table2-shaped.svg/png` (the responses, as in Figs. 7-9).\n\n\
          | quantity | paper [3,0,0,2] | ours plain | ours time-weighted | re-impl. | paper [3,0.5,0.5,2] | ours plain | ours time-weighted | re-impl. | paper reduction | ours (plain) | ours (time-weighted) |\n\
          |---|---|---|---|---|---|---|---|---|---|---|---|"
@@ -563,7 +564,7 @@ fn table2(out: &Path) -> Result<Section, CliError> {
     let _ = writeln!(
         md,
         "\nWith the paper's plain rms our eight numbers equal the independent re-implementation \
-         of the notes to the digits shown and differ from the paper's by at most {:.1} % ({}). \
+         of `docs/paper-notes.md` to the digits shown and differ from the paper's by at most {:.1} % ({}). \
          The paper's Region-1 acceleration reduction of 68 % does not follow from its own 0.62 \
          and 0.17, which give 73 %; its other three reductions do follow from its numbers. In \
          the nodal scheme the steps are not uniform while the mass accelerates, so the \
