@@ -106,7 +106,7 @@ fn modal_csv(report: &ModalReport, modes: usize, axial: bool) -> anyhow::Result<
         rec.extend(r.axial_hz.iter().flatten().map(|f| f.to_string()));
         w.write_record(&rec)?;
     }
-    Ok(w.into_inner().map_err(|e| anyhow::anyhow!("{e}"))?)
+    w.into_inner().map_err(|e| anyhow::anyhow!("{e}"))
 }
 
 /// The table on stdout: bending columns f1 … fK, then axial a1 … aK with `--axial`.

@@ -1259,6 +1259,38 @@ mod tests {
     }
 
     #[test]
+    fn a_one_sample_spike_is_inside_the_axis() {
+        // An abrupt stop: the acceleration is small except for one sample. The y range comes
+        // from the true extremes plus the margin, so the spike is never clipped.
+        let x: Vec<f64> = (0..3000).map(|i| i as f64 * 1e-3).collect();
+        let mut y = vec![0.01; 3000];
+        y[1500] = -250.0;
+        y[1501] = 120.0;
+        let panel = Panel {
+            title: String::new(),
+            x_label: "t".into(),
+            y_label: "a".into(),
+            series: vec![Series::new("a", x, y, LineStyle::solid(0))],
+            spans: vec![],
+            markers: vec![],
+            log_y: false,
+        };
+        let p = prepare(&panel, 1000, 300);
+        assert!(p.y.0 < -250.0 && p.y.1 > 120.0, "{:?}", p.y);
+        let pad = Y_PAD * 370.0;
+        assert!((p.y.0 + 250.0 + pad).abs() < 1e-9 && (p.y.1 - 120.0 - pad).abs() < 1e-9);
+        // Decimation to the plot width keeps both extremes.
+        let pts: Vec<(f64, f64)> = panel.series[0]
+            .x
+            .iter()
+            .copied()
+            .zip(panel.series[0].y.iter().copied())
+            .collect();
+        let kept = decimate(&pts, p.x, 800);
+        assert!(kept.iter().any(|q| q.1 == -250.0) && kept.iter().any(|q| q.1 == 120.0));
+    }
+
+    #[test]
     fn ranges_are_padded_and_never_empty() {
         assert_eq!(pad_range((0.0, 0.0), 0.05, false), (-1.0, 1.0));
         let (lo, hi) = pad_range((5.0, 5.0), 0.05, false);
