@@ -117,7 +117,8 @@ fn prefix_of(columns: &[&[f64]]) -> format::Prefix {
     format::Prefix::for_magnitude(max)
 }
 
-fn times(values: &[f64], k: f64) -> Vec<f64> {
+/// `values` multiplied by `k` (base units to the prefixed unit).
+fn scaled(values: &[f64], k: f64) -> Vec<f64> {
     values.iter().map(|v| v * k).collect()
 }
 
@@ -159,13 +160,13 @@ pub fn response_plot(name: &str, sim: &Simulation, stem: &Path) -> anyhow::Resul
             Series::new(
                 "total",
                 t.clone(),
-                times(&total, p.scale),
+                scaled(&total, p.scale),
                 LineStyle::solid(0),
             ),
             Series::new(
                 "static (mass held in place)",
                 t.clone(),
-                times(&stat, p.scale),
+                scaled(&stat, p.scale),
                 LineStyle::dashed(1),
             ),
         ],
@@ -178,7 +179,7 @@ pub fn response_plot(name: &str, sim: &Simulation, stem: &Path) -> anyhow::Resul
         vec![Series::new(
             "dynamic",
             t.clone(),
-            times(&dynamic, p.scale),
+            scaled(&dynamic, p.scale),
             LineStyle::solid(2),
         )],
     );

@@ -399,3 +399,29 @@ fn every_shipped_scenario_simulates() {
         );
     }
 }
+
+/// Readable at any scale: a 3 m aluminium gantry sags by a quarter of a millimetre and its
+/// residual vibration is tens of nanometres; the summary prints them with significant figures
+/// and a fitting prefix, never as `0.000 mm`.
+#[test]
+fn tiny_deflections_print_with_significant_figures() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/gantry.toml");
+    let o = cmd().arg("simulate").arg(&path).output().unwrap();
+    assert!(o.status.success());
+    let text = String::from_utf8(o.stdout).unwrap();
+    // Mid-span sag under self-weight with the mass on the pin: 5 q L⁴ / (384 E I),
+    // q = ρ A g = 2700 · 1.9e-3 · 9.81 N/m, L = 3 m, E I = 70e9 · 2.9e-6 N·m² → 261.45 µm.
+    let q = 2700.0 * 1.9e-3 * 9.81;
+    let exact_um = 5.0 * q * 3.0_f64.powi(4) / (384.0 * 70e9 * 2.9e-6) * 1e6;
+    assert!((exact_um - 261.45).abs() < 0.01, "{exact_um}");
+    assert!(text.contains("initial deflection   -261.5 µm"), "{text}");
+    let residual = text
+        .lines()
+        .find(|l| l.contains("rms after stopping"))
+        .unwrap();
+    assert!(residual.contains(" nm,"), "{residual}");
+    assert!(
+        !text.contains("0.000 mm") && !text.contains(" 0.000 "),
+        "{text}"
+    );
+}
