@@ -410,10 +410,10 @@ fn tiny_deflections_print_with_significant_figures() {
     assert!(o.status.success());
     let text = String::from_utf8(o.stdout).unwrap();
     // Mid-span sag under self-weight with the mass on the pin: 5 q L⁴ / (384 E I),
-    // q = ρ A g = 2700 · 1.9e-3 · 9.81 N/m, L = 3 m, E I = 70e9 · 2.9e-6 N·m² → 261.45 µm.
+    // q = ρ A g = 2700 · 1.9e-3 · 9.81 N/m, L = 3 m, E I = 70e9 · 2.9e-6 N·m² → 261.465 µm.
     let q = 2700.0 * 1.9e-3 * 9.81;
     let exact_um = 5.0 * q * 3.0_f64.powi(4) / (384.0 * 70e9 * 2.9e-6) * 1e6;
-    assert!((exact_um - 261.45).abs() < 0.01, "{exact_um}");
+    assert!((exact_um - 261.465).abs() < 1e-3, "{exact_um}");
     assert!(text.contains("initial deflection   -261.5 µm"), "{text}");
     let residual = text
         .lines()
