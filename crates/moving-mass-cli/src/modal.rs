@@ -134,7 +134,10 @@ fn print_table(report: &ModalReport, modes: usize, axial: bool) {
 pub fn run(a: &ModalArgs) -> Result<(), CliError> {
     let source = a.scenario.source()?;
     let (_, model) = input::load(&source)?;
-    let (start, stop, length) = (model.load.start, model.load.stop, model.beam.length);
+    let (start, stop, length) = (model.load().start, model.load().stop, model.beam().length);
+    for w in model.warnings() {
+        eprintln!("warning: {w}");
+    }
     let positions = positions(a, start, stop, length)?;
     let mut all = positions.clone();
     all.push(stop);
@@ -172,7 +175,7 @@ pub fn run(a: &ModalArgs) -> Result<(), CliError> {
     println!(
         "{}: natural frequencies (Hz) with the mass m = {} kg at rest: bending f1 … f{}{}",
         source.name,
-        sig(model.load.mass, FIGURES),
+        sig(model.load().mass, FIGURES),
         a.modes,
         if a.axial {
             format!(", axial a1 … a{}", a.modes)
