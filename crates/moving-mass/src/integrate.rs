@@ -421,7 +421,7 @@ pub struct RunInfo {
 /// sample is not handed on), or when a band solve breaks down (marked with the step).
 pub fn run(model: &Model, observer: &mut dyn Observer) -> Result<RunInfo> {
     let grid = TimeGrid::of(model)?;
-    let matrices = BeamMatrices::assemble(&model.beam(), model.load().gravity);
+    let matrices = BeamMatrices::assemble(model.beam(), model.load().gravity);
     run_on(model, &matrices, &grid, observer)
 }
 
@@ -547,7 +547,7 @@ pub fn run_on(
                     placement,
                     load.mass,
                     load.gravity,
-                    left_limit(&model.motion(), t),
+                    left_limit(model.motion(), t),
                 );
                 (left.bending != c.bending).then_some(left)
             }

@@ -399,7 +399,7 @@ pub fn first_bending(matrices: &BeamMatrices, coupling: Option<&Coupling>) -> Re
 /// # Errors
 /// As [`modes_at`].
 pub fn first_bending_at(model: &Model, position: f64) -> Result<Mode> {
-    let matrices = BeamMatrices::assemble(&model.beam(), model.load().gravity);
+    let matrices = BeamMatrices::assemble(model.beam(), model.load().gravity);
     let coupling = mass_coupling(model, &matrices, position)?;
     first_bending(&matrices, coupling.as_ref())
 }
@@ -451,7 +451,7 @@ fn check_position(field: &str, x: f64, length: f64) -> Result<(), InputError> {
 /// # Errors
 /// [`Error::Input`] naming `position` (outside [0, L]) or `modes`; see [`ModalSolver::modes`].
 pub fn modes_at(model: &Model, position: f64, count: usize) -> Result<Vec<Mode>> {
-    let matrices = BeamMatrices::assemble(&model.beam(), model.load().gravity);
+    let matrices = BeamMatrices::assemble(model.beam(), model.load().gravity);
     check_count(count, free_dofs(&matrices))?;
     let coupling = mass_coupling(model, &matrices, position)?;
     natural_modes(&matrices, coupling.as_ref(), count)
@@ -469,7 +469,7 @@ pub fn frequency_sweep(
     positions: &[f64],
     count: usize,
 ) -> Result<Vec<(f64, Vec<Mode>)>> {
-    let matrices = BeamMatrices::assemble(&model.beam(), model.load().gravity);
+    let matrices = BeamMatrices::assemble(model.beam(), model.load().gravity);
     check_count(count, free_dofs(&matrices))?;
     check_positions(model, positions)?;
     let solver = ModalSolver::new(&matrices)?;
@@ -499,7 +499,7 @@ pub fn family_sweep(
     family: Family,
     count: usize,
 ) -> Result<Vec<(f64, Vec<Mode>)>> {
-    let matrices = BeamMatrices::assemble(&model.beam(), model.load().gravity);
+    let matrices = BeamMatrices::assemble(model.beam(), model.load().gravity);
     check_family_count(count, family, &matrices)?;
     check_positions(model, positions)?;
     let solver = ModalSolver::new(&matrices)?;

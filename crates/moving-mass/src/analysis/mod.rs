@@ -280,7 +280,7 @@ pub struct Simulation {
 /// the same matrices.
 fn run_summarized(model: &Model, each: &mut dyn FnMut(&Sample)) -> Result<(Summary, RunInfo)> {
     let grid = integrate::TimeGrid::of(model)?;
-    let matrices = crate::assembly::BeamMatrices::assemble(&model.beam(), model.load().gravity);
+    let matrices = crate::assembly::BeamMatrices::assemble(model.beam(), model.load().gravity);
     let mut summary = SummaryObserver::new(grid.stop_index);
     let info = integrate::run_on(model, &matrices, &grid, &mut |s: &Sample| {
         summary.observe(s);

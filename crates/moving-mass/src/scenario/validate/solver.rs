@@ -156,7 +156,7 @@ fn check_on_node(field: &str, x: f64, h: f64, elements: usize) -> Result<(), Inp
 
 /// The nodal scheme's `n` steps (a float, so that no count overflows) against [`MAX_STEPS`].
 fn check_steps(n: f64, residual_time: f64) -> Result<(), InputError> {
-    if !(n <= MAX_STEPS as f64) {
+    if n.is_nan() || n > MAX_STEPS as f64 {
         return Err(InputError::new(
             "profile.residual_step",
             format!(
