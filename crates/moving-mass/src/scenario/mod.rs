@@ -4,11 +4,13 @@
 //!
 //! All sections reject unknown keys, so a misspelt key is an error, never silently ignored.
 
+pub mod keys;
 pub mod validate;
 
 use serde::{Deserialize, Serialize};
 
 pub use crate::profile::ProfileSpec;
+pub use keys::{KEYS, Key, Value, ValueType};
 
 /// A whole scenario file.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
