@@ -99,7 +99,7 @@ pub fn table_csv(data: &[u8]) {
     let Ok(mut s) = Scenario::deserialize(toml::Value::Table(table)) else {
         return;
     };
-    s.load.start = start;
-    s.load.stop = stop;
+    s.load.start = Some(start);
+    s.load.stop = Some(stop);
     let _ = s.validate();
 }

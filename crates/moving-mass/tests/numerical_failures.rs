@@ -168,8 +168,8 @@ fn a_singular_solve_carries_the_band_row() {
         },
         load: LoadSection {
             mass: 1e7,
-            start: 0.0,
-            stop: 1e-6,
+            start: Some(0.0),
+            stop: Some(1e-6),
             gravity: Some(100.0),
             model: None,
         },

@@ -547,6 +547,9 @@ pub fn stop_mode(model: &Model) -> Result<StopMode> {
 /// The shared state of a run: the base scenario and the simulation counter.
 struct Runner<'a> {
     base: &'a Scenario,
+    /// The base's `load.start` and `load.stop`, m.
+    start: f64,
+    stop: f64,
     nodal_h: Option<f64>,
     count: AtomicUsize,
     observer: &'a (dyn Fn(Event) + Sync),
@@ -559,7 +562,7 @@ impl Runner<'_> {
         s.profile.spec = design.spec(tm);
         if let Some(c) = case {
             s.load.mass = self.base.load.mass * c.payload_factor;
-            s.load.stop = c.stop_m;
+            s.load.stop = Some(c.stop_m);
         }
         s
     }
@@ -597,11 +600,11 @@ impl Runner<'_> {
     /// The stop of a perturbed case: clamped to the beam, on a node for the nodal scheme.
     fn shifted_stop(&self, factor: f64) -> f64 {
         let l = self.base.beam.length;
-        let x = (self.base.load.stop * factor).clamp(0.0, l);
+        let x = (self.stop * factor).clamp(0.0, l);
         match self.nodal_h {
             Some(h) => {
                 let mut j = (x / h).round();
-                if (j * h - self.base.load.start).abs() < 0.5 * h {
+                if (j * h - self.start).abs() < 0.5 * h {
                     j += if factor > 1.0 { 1.0 } else { -1.0 };
                 }
                 (j * h).clamp(0.0, l)
@@ -628,6 +631,8 @@ pub fn tune(
     let mode = stop_mode(&base_model)?;
     let runner = Runner {
         base: &base,
+        start: base_model.load().start,
+        stop: base_model.load().stop,
         nodal_h: match base_model.scheme() {
             Scheme::Nodal { .. } => Some(base_model.beam().element_length()),
             Scheme::Continuous { .. } => None,
@@ -677,6 +682,9 @@ fn unshaped_base(scenario: &Scenario, opts: &Options) -> Result<(Scenario, Model
     let tm = opts.move_time.unwrap_or_else(|| model.move_time());
     let mut base = scenario.clone();
     base.profile.spec = search::UNSHAPED.spec(tm);
+    // A table profile's default travel, written out for the designed profiles.
+    base.load.start = Some(model.load().start);
+    base.load.stop = Some(model.load().stop);
     let base_model = base.validate()?;
     Ok((base, base_model, tm))
 }
@@ -798,7 +806,7 @@ fn build_row(runner: &Runner, e: Entry, robustness: Robustness) -> Result<Row> {
     let sc = runner.scenario(&e.found.design, e.move_time, None);
     let m = sc.validate()?;
     let (pv, pa) = peak_velocity_and_acceleration(m.motion().shape(), PEAK_SAMPLES);
-    let distance = (runner.base.load.stop - runner.base.load.start).abs();
+    let distance = (runner.stop - runner.start).abs();
     Ok(Row {
         label: e.label,
         role: e.role,

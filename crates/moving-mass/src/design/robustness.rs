@@ -48,16 +48,15 @@ pub struct Robustness {
 /// The cases of the band: nominal first, then the payload factors, then the stop shifts
 /// (duplicates, and a stop on the start, left out).
 pub(super) fn cases(runner: &Runner, opts: &Options) -> Vec<Perturbation> {
-    let base = runner.base;
     let nominal = Perturbation {
         payload_factor: 1.0,
-        stop_m: base.load.stop,
+        stop_m: runner.stop,
     };
     let mut cases = vec![nominal];
     for f in opts.payload_factors() {
         let c = Perturbation {
             payload_factor: f,
-            stop_m: base.load.stop,
+            stop_m: runner.stop,
         };
         if !cases.contains(&c) {
             cases.push(c);
@@ -69,7 +68,7 @@ pub(super) fn cases(runner: &Runner, opts: &Options) -> Vec<Perturbation> {
                 payload_factor: 1.0,
                 stop_m: runner.shifted_stop(f),
             };
-            if c.stop_m != base.load.start && !cases.contains(&c) {
+            if c.stop_m != runner.start && !cases.contains(&c) {
                 cases.push(c);
             }
         }

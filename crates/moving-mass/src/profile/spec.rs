@@ -21,7 +21,7 @@ use super::{
     BaseShape, Cycloidal, Motion, ProfileError, SCurve, Shaped, Shaper, TableProfile, Trapezoidal,
     UnitMotion,
 };
-use crate::error::InputError;
+use crate::error::{InputError, quote};
 use crate::validate::{in_range, non_negative, not_allowed, positive};
 
 /// The profile kinds, as spelt by `profile.kind`.
@@ -588,8 +588,8 @@ impl TryFrom<ProfileTable> for crate::scenario::ProfileSection {
             InputError::new(
                 "profile.kind",
                 format!(
-                    "must be \"trapezoidal\", \"s-curve\", \"cycloidal\", \"shaped\" or \"table\" (got \"{}\")",
-                    t.kind
+                    "must be \"trapezoidal\", \"s-curve\", \"cycloidal\", \"shaped\" or \"table\" (got {})",
+                    quote(&t.kind)
                 ),
             )
         })?;
@@ -684,8 +684,9 @@ fn parse_named<T>(
 ) -> Result<Option<T>, InputError> {
     given
         .map(|s| {
-            parse(s)
-                .ok_or_else(|| InputError::new(field, format!("must be {allowed} (got \"{s}\")")))
+            parse(s).ok_or_else(|| {
+                InputError::new(field, format!("must be {allowed} (got {})", quote(s)))
+            })
         })
         .transpose()
 }
@@ -927,9 +928,17 @@ mod tests {
             invalid(&table("[0.0, 1.0, 1.0, 3.0]", "[0.0, 1.0, 4.0, 5.0]")),
             "profile.times"
         );
-        assert_eq!(
-            invalid(&table("[0.0, 1.0, 2.0, 3.0]", "[0.0, 2.0, 1.0, 5.0]")),
-            "profile.positions"
+        // Out and back: the continuous scheme carries it, the nodal scheme refuses it.
+        let back = table("[0.0, 1.0, 2.0, 3.0]", "[0.0, 2.0, 1.0, 5.0]");
+        assert!(read(&back).unwrap().validate().is_ok());
+        let mut s = read(&back).unwrap();
+        s.solver.scheme = Some("nodal".into());
+        let e = s.validate().unwrap_err();
+        assert_eq!(e.field, "profile.positions");
+        assert!(
+            e.message.contains("table row 2")
+                && e.message.contains("solver.scheme = \"continuous\""),
+            "{e}"
         );
     }
 

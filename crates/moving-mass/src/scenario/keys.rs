@@ -581,7 +581,7 @@ mod tests {
             },
             ..Scenario::default()
         };
-        s.load.stop = 5.0;
+        s.load.stop = Some(5.0);
         s.set("profile.kind", Value::Text(kind.into())).unwrap();
         table_of(&s).unwrap()
     }

@@ -72,7 +72,7 @@ impl Scenario {
     /// the scenario key and the allowed range.
     pub fn validate(&self) -> Result<Model, InputError> {
         let beam = beam::beam(&self.beam)?;
-        let load = load::load(&self.load, &beam)?;
+        let load = load::load(&self.load, &self.profile.spec, &beam)?;
         let damping = damping::damping(&self.damping)?;
         let gamma = solver::gamma(&self.solver)?;
         let initial = solver::initial(&self.solver)?;
@@ -117,8 +117,8 @@ mod tests {
             },
             load: LoadSection {
                 mass: 70.0,
-                start: 0.0,
-                stop: 5.0,
+                start: Some(0.0),
+                stop: Some(5.0),
                 ..Default::default()
             },
             profile: ProfileSection {
@@ -168,9 +168,9 @@ mod tests {
         rejects("beam.area", |s| s.beam.area = -1e-4);
         rejects("beam.second_moment", |s| s.beam.second_moment = 0.0);
         rejects("load.mass", |s| s.load.mass = -70.0);
-        rejects("load.stop", |s| s.load.stop = 10.5);
-        rejects("load.start", |s| s.load.start = -0.1);
-        rejects("load.stop", |s| s.load.stop = 0.0);
+        rejects("load.stop", |s| s.load.stop = Some(10.5));
+        rejects("load.start", |s| s.load.start = Some(-0.1));
+        rejects("load.stop", |s| s.load.stop = Some(0.0));
         rejects("load.gravity", |s| s.load.gravity = Some(f64::NAN));
         rejects("load.model", |s| s.load.model = Some("masss".into()));
         let trap = |tm, ta, td| move |s: &mut Scenario| s.profile.spec = trapezoid(tm, ta, td);
@@ -310,14 +310,14 @@ mod tests {
     fn nodal_scheme_needs_start_and_stop_on_nodes() {
         let mut s = base();
         s.solver.scheme = Some("nodal".into());
-        s.load.stop = 5.2; // h = 0.5 m
+        s.load.stop = Some(5.2); // h = 0.5 m
         let e = s.validate().unwrap_err();
         assert_eq!(e.field, "load.stop");
         assert!(
             e.message.contains("5 m (node 10) and 5.5 m (node 11)"),
             "{e}"
         );
-        s.load.stop = 5.0;
+        s.load.stop = Some(5.0);
         s.solver.time_step = Some(1e-3);
         assert_eq!(s.validate().unwrap_err().field, "solver.time_step");
     }

@@ -4,7 +4,7 @@
 use super::ranges::{PROFILE_RESIDUAL_STEP, SOLVER_GAMMA, SOLVER_TIME_STEP};
 use super::{DEFAULT_GAMMA, DEFAULT_RESIDUAL_STEP, not_allowed};
 use crate::assembly::Placement;
-use crate::error::InputError;
+use crate::error::{InputError, quote};
 use crate::model::{Beam, Initial, Load, LoadModel, MAX_STEPS, Scheme, TimeStepBasis};
 use crate::scenario::{ProfileSection, SolverSection};
 
@@ -20,7 +20,10 @@ pub(super) fn initial(s: &SolverSection) -> Result<Initial, InputError> {
         "undeformed" => Ok(Initial::Undeformed),
         other => Err(InputError::new(
             "solver.initial",
-            format!("must be \"static\" or \"undeformed\" (got \"{other}\")"),
+            format!(
+                "must be \"static\" or \"undeformed\" (got {})",
+                quote(other)
+            ),
         )),
     }
 }
@@ -62,7 +65,7 @@ pub(super) fn scheme(
         "continuous" => continuous(s, p, g),
         other => Err(InputError::new(
             "solver.scheme",
-            format!("must be \"continuous\" or \"nodal\" (got \"{other}\")"),
+            format!("must be \"continuous\" or \"nodal\" (got {})", quote(other)),
         )),
     }
 }
