@@ -571,6 +571,8 @@ fn tiny_deflections_print_with_significant_figures() {
     assert!(
         !text.contains("0.000 mm") && !text.contains(" 0.000 "),
         "{text}"
+    );
+}
 
 /// Runs `args` in `dir` with `--out dir/out`; returns (exit code, stderr, whether anything
 /// was written to `out`).
