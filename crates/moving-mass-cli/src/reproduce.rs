@@ -30,7 +30,7 @@ use moving_mass::model::Beam;
 use moving_mass::scenario::Scenario;
 
 use crate::format::{FIGURES, sig};
-use crate::input::{self, Source};
+use crate::input::Source;
 use crate::output::{self, write_atomic};
 use crate::plot::{Figure, LineStyle, Marker, Panel, Series};
 use crate::sweep::{self, Plan, Row};
@@ -158,8 +158,14 @@ fn table2_order(l: &Levels) -> [Option<f64>; 4] {
 
 /// A built-in example as a value.
 fn example_scenario(name: &str) -> Result<Scenario, CliError> {
-    let text = input::example_text(name)?;
-    toml::from_str(text).map_err(|e| input::toml_error(name, text, &e))
+    moving_mass::scenario::examples::example(name).map_err(|e| CliError::Input(e.to_string()))
+}
+
+/// A scenario validated into a model, as a CLI input error.
+fn validate(scenario: &Scenario) -> Result<moving_mass::model::Model, CliError> {
+    scenario
+        .validate()
+        .map_err(|e| CliError::Input(e.to_string()))
 }
 
 /// A scenario value as the source of a study, under a display name.
@@ -180,7 +186,7 @@ fn exact_f1(beam: &Beam, mass: f64, x: f64) -> f64 {
 fn fig12_scenario() -> Result<Source, CliError> {
     let mut s = example_scenario("table2-unshaped")?;
     s.beam.elements = 100;
-    s.load.stop = 5.0;
+    s.load.stop = Some(5.0);
     source_of("Fig. 12 (A to mid-span, t_m = 3 s, n_fe = 100)", &s)
 }
 
@@ -345,7 +351,7 @@ fn fig5(out: &Path) -> Result<Section, CliError> {
     let md = &mut sec.markdown;
     let files = &mut sec.files;
     let ex1 = example_scenario("example1")?;
-    let model = input::validate(&ex1)?;
+    let model = validate(&ex1)?;
     let sim = analysis::simulate(&model)?;
     write_atomic(
         &out.join("fig5-example1.csv"),
@@ -389,7 +395,7 @@ fn fig6(out: &Path) -> Result<Section, CliError> {
     let mut sec = Section::default();
     let md = &mut sec.markdown;
     let files = &mut sec.files;
-    let model = input::validate(&example_scenario("example1")?)?;
+    let model = validate(&example_scenario("example1")?)?;
     let b = model.beam();
     let xs: Vec<f64> = (0..=100).map(|i| i as f64 / 10.0).collect();
     let exact: Vec<f64> = xs
@@ -499,7 +505,7 @@ fn table2(out: &Path) -> Result<Section, CliError> {
     let files = &mut sec.files;
     let mut cases = Vec::new();
     for name in ["table2-unshaped", "table2-shaped"] {
-        let m = input::validate(&example_scenario(name)?)?;
+        let m = validate(&example_scenario(name)?)?;
         let sim = analysis::simulate(&m)?;
         simulate::response_plot(&format!("example {name}"), &sim, &out.join(name))?;
         files.push(out.join(format!("{name}.svg")));
