@@ -65,14 +65,15 @@ pub fn simulate(py: Python<'_>, scenario: &Scenario) -> PyResult<Simulation> {
 
 /// Natural frequencies with the mass at rest along its travel and at the stop (a dict with the
 /// structure of `modal --json`). `positions` is a count of positions evenly spread from the
-/// start to the stop, or a sequence of positions in m from A.
+/// start to the stop, or a sequence of positions in m from A; `axial` adds the axial modes.
 #[pyfunction]
-#[pyo3(signature = (scenario, positions = None, modes = 3))]
+#[pyo3(signature = (scenario, positions = None, modes = 3, axial = false))]
 pub fn modal<'py>(
     py: Python<'py>,
     scenario: &Scenario,
     positions: Option<&Bound<'py, PyAny>>,
     modes: usize,
+    axial: bool,
 ) -> PyResult<Bound<'py, PyAny>> {
     let model = scenario.model()?;
     let xs: Vec<f64> = match positions {
@@ -87,8 +88,8 @@ pub fn modal<'py>(
             )
         })?,
     };
-    let (table, _) = py
-        .detach(|| modes::frequency_table(&model, &xs, modes))
+    let table = py
+        .detach(|| modes::frequency_table(&model, &xs, modes, axial))
         .map_err(to_py)?;
     json_like(py, &table)
 }

@@ -50,6 +50,9 @@ def test_modal_equals_the_cli(cli, tmp_path):
         cli("modal", path, "--positions", 7, "--modes", 4, "--json").stdout
     )
     assert mm.modal(s) == json.loads(cli("modal", path, "--json").stdout)
+    assert mm.modal(s, positions=5, modes=2, axial=True) == json.loads(
+        cli("modal", path, "--positions", 5, "--modes", 2, "--axial", "--json").stdout
+    )
     at = mm.modal(s, positions=[2.5], modes=2)
     assert at == json.loads(cli("modal", path, "--at", 2.5, "--modes", 2, "--json").stdout)
 

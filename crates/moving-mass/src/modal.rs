@@ -176,6 +176,38 @@ fn free(sys: &Subsystem) -> usize {
     sys.n() - sys.fixed.len()
 }
 
+/// Number of free DOFs of one family: 2 n_fe bending or n_fe axial, the largest number of
+/// modes of that family.
+pub fn family_dofs(matrices: &BeamMatrices, family: Family) -> usize {
+    match family {
+        Family::Bending => free(&matrices.bending),
+        Family::Axial => free(&matrices.axial),
+    }
+}
+
+/// Checks a requested number of modes of one family against its free DOFs.
+pub fn check_family_count(
+    count: usize,
+    family: Family,
+    matrices: &BeamMatrices,
+) -> Result<(), InputError> {
+    let n = family_dofs(matrices, family);
+    if count == 0 || count > n {
+        let what = match family {
+            Family::Bending => "2 n_fe",
+            Family::Axial => "n_fe",
+        };
+        return Err(InputError::new(
+            "modes",
+            format!(
+                "must be a whole number in [1, {n}] (the free {} DOFs of the model, {what}) (got {count})",
+                family.name()
+            ),
+        ));
+    }
+    Ok(())
+}
+
 /// Checks a requested number of modes against the model's free DOFs.
 pub fn check_count(count: usize, free_dofs: usize) -> Result<(), InputError> {
     if count == 0 || count > free_dofs {
@@ -249,6 +281,35 @@ impl<'a> ModalSolver<'a> {
     /// exceeds [`RESIDUAL_LIMIT`] (a mesh too fine for double precision).
     pub fn modes(&self, coupling: Option<&Coupling>, count: usize) -> Result<Vec<Mode>> {
         check_count(count, self.free_dofs())?;
+        let bending = self.lowest(coupling, Family::Bending, count)?;
+        let axial = self.lowest(coupling, Family::Axial, count)?;
+        Ok(merge(bending, axial, count))
+    }
+
+    /// The lowest `count` natural modes of one family only (bending: transverse, axial:
+    /// longitudinal), in ascending frequency; mode k of the result is the k-th mode of that
+    /// family, whatever the other family's frequencies.
+    ///
+    /// # Errors
+    /// [`Error::Input`] naming `modes` if `count` is 0 or above [`family_dofs`]; otherwise as
+    /// [`ModalSolver::modes`].
+    pub fn family_modes(
+        &self,
+        coupling: Option<&Coupling>,
+        family: Family,
+        count: usize,
+    ) -> Result<Vec<Mode>> {
+        check_family_count(count, family, self.matrices)?;
+        self.lowest(coupling, family, count)
+    }
+
+    /// The lowest `count` modes of `family` (fewer if it has fewer DOFs).
+    fn lowest(
+        &self,
+        coupling: Option<&Coupling>,
+        family: Family,
+        count: usize,
+    ) -> Result<Vec<Mode>> {
         let m = self.matrices;
         let (bb, ba) = match coupling {
             Some(c) => {
@@ -273,23 +334,18 @@ impl<'a> ModalSolver<'a> {
             }
             None => (None, None),
         };
-        let bending = Problem {
-            sys: &m.bending,
-            f: &self.bending,
-            added: bb,
-            family: Family::Bending,
+        let (sys, f, added) = match family {
+            Family::Bending => (&m.bending, &self.bending, bb),
+            Family::Axial => (&m.axial, &self.axial, ba),
+        };
+        Problem {
+            sys,
+            f,
+            added,
+            family,
             mesh: m.mesh,
         }
-        .lowest(count)?;
-        let axial = Problem {
-            sys: &m.axial,
-            f: &self.axial,
-            added: ba,
-            family: Family::Axial,
-            mesh: m.mesh,
-        }
-        .lowest(count)?;
-        Ok(merge(bending, axial, count))
+        .lowest(count)
     }
 }
 
@@ -416,10 +472,7 @@ pub fn frequency_sweep(
 ) -> Result<Vec<(f64, Vec<Mode>)>> {
     let matrices = BeamMatrices::assemble(model.beam(), model.load().gravity);
     check_count(count, free_dofs(&matrices))?;
-    for (i, &x) in positions.iter().enumerate() {
-        check_position("position", x, model.beam().length)
-            .map_err(|e| InputError::new(e.field, format!("{} (positions[{i}])", e.message)))?;
-    }
+    check_positions(model, positions)?;
     let solver = ModalSolver::new(&matrices)?;
     let results: Vec<Result<Vec<Mode>>> = positions
         .par_iter()
@@ -435,32 +488,63 @@ pub fn frequency_sweep(
         .collect()
 }
 
+/// [`frequency_sweep`] for one family only: at each of `positions`, the lowest `count` modes
+/// of `family` ([`ModalSolver::family_modes`]), so column k is always the k-th bending (or
+/// axial) mode. K is factorized once; positions run in parallel, results in input order.
+///
+/// # Errors
+/// As [`frequency_sweep`], with `count` checked against [`family_dofs`].
+pub fn family_sweep(
+    model: &Model,
+    positions: &[f64],
+    family: Family,
+    count: usize,
+) -> Result<Vec<(f64, Vec<Mode>)>> {
+    let matrices = BeamMatrices::assemble(model.beam(), model.load().gravity);
+    check_family_count(count, family, &matrices)?;
+    check_positions(model, positions)?;
+    let solver = ModalSolver::new(&matrices)?;
+    let results: Vec<Result<Vec<Mode>>> = positions
+        .par_iter()
+        .map(|&x| {
+            let c = mass_coupling(model, &matrices, x)?;
+            solver.family_modes(c.as_ref(), family, count)
+        })
+        .collect();
+    positions
+        .iter()
+        .zip(results)
+        .map(|(&x, r)| r.map(|m| (x, m)))
+        .collect()
+}
+
+/// Every position on the beam, or an error naming the first one that is not.
+fn check_positions(model: &Model, positions: &[f64]) -> Result<(), InputError> {
+    for (i, &x) in positions.iter().enumerate() {
+        check_position("position", x, model.beam().length)
+            .map_err(|e| InputError::new(e.field, format!("{} (positions[{i}])", e.message)))?;
+    }
+    Ok(())
+}
+
 /// Most positions of a [`FrequencyTable`] spread over the travel.
 pub const MAX_TRAVEL_POSITIONS: usize = 100_000;
 
-/// One position's lowest modes, as a row of the frequency table (`modal --json`).
+/// One position's frequencies, a row of `modal --json`: the bending modes, and the axial ones
+/// when asked for, so `bending_hz[k]` is always the (k+1)-th bending mode.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct PositionModes {
     /// Position of the mass, m from A.
     pub position_m: f64,
-    /// The frequencies, Hz, lowest first (bending and axial merged).
-    pub frequencies_hz: Vec<f64>,
-    /// Each mode's [`Family::name`].
-    pub families: Vec<&'static str>,
+    /// The lowest bending frequencies, Hz.
+    pub bending_hz: Vec<f64>,
+    /// The lowest axial frequencies, Hz (when asked for).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub axial_hz: Option<Vec<f64>>,
 }
 
-impl PositionModes {
-    fn of(position: f64, modes: &[Mode]) -> Self {
-        Self {
-            position_m: position,
-            frequencies_hz: modes.iter().map(|m| m.frequency_hz).collect(),
-            families: modes.iter().map(|m| m.family.name()).collect(),
-        }
-    }
-}
-
-/// Natural frequencies with the mass at rest at each of several positions and at the stop:
-/// the content of `modal --json`.
+/// Natural frequencies with the mass at rest at several positions and at the stop: the
+/// content of `modal --json`.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct FrequencyTable {
     /// The mass at the stop (L_AD).
@@ -486,28 +570,35 @@ pub fn travel_positions(model: &Model, n: usize) -> Result<Vec<f64>, InputError>
         .collect())
 }
 
-/// The [`FrequencyTable`] of `count` modes at `positions` (m from A) and at the stop, solved
-/// by one [`frequency_sweep`]; also the stop's modes (for shapes and f_1m).
+/// The [`FrequencyTable`] of `count` modes of each family asked for at `positions` (m from A)
+/// and at the stop, by [`family_sweep`].
 ///
 /// # Errors
-/// As [`frequency_sweep`].
+/// As [`family_sweep`].
 pub fn frequency_table(
     model: &Model,
     positions: &[f64],
     count: usize,
-) -> Result<(FrequencyTable, Vec<Mode>)> {
+    axial: bool,
+) -> Result<FrequencyTable> {
     let mut all = positions.to_vec();
     all.push(model.load().stop);
-    let mut results = frequency_sweep(model, &all, count)?;
-    let (stop_position, stop_modes) = results.pop().expect("the stop was added");
-    let table = FrequencyTable {
-        stop: PositionModes::of(stop_position, &stop_modes),
-        positions: results
-            .iter()
-            .map(|(x, m)| PositionModes::of(*x, m))
-            .collect(),
+    let bending = family_sweep(model, &all, Family::Bending, count)?;
+    let axial = if axial {
+        Some(family_sweep(model, &all, Family::Axial, count)?)
+    } else {
+        None
     };
-    Ok((table, stop_modes))
+    let hz = |m: &[Mode]| m.iter().map(|m| m.frequency_hz).collect::<Vec<f64>>();
+    let row = |i: usize| PositionModes {
+        position_m: bending[i].0,
+        bending_hz: hz(&bending[i].1),
+        axial_hz: axial.as_ref().map(|a| hz(&a[i].1)),
+    };
+    Ok(FrequencyTable {
+        stop: row(positions.len()),
+        positions: (0..positions.len()).map(row).collect(),
+    })
 }
 
 /// One subsystem's eigenproblem.
@@ -1118,5 +1209,43 @@ mod tests {
             }
         }
         assert_eq!(natural_modes(&m, None, 12).unwrap().len(), 12);
+    }
+
+    #[test]
+    fn one_family_at_a_time_keeps_columns_apart() {
+        // A 0.8 m Example-1 section: bending f_k = k² (π/2L²)√(EI/ρA) = 429, 1716, 3860 Hz;
+        // the bar is held axially at A only (pin and roller), so axial f_1 = (1/4L)√(E/ρ) =
+        // 1607 Hz and the merged list's second mode is axial.
+        let beam = Beam {
+            length: 0.8,
+            ..Beam::example1(40)
+        };
+        let m = BeamMatrices::assemble(&beam, 9.81);
+        let merged = natural_modes(&m, None, 3).unwrap();
+        assert_eq!(merged[1].family, Family::Axial);
+        let solver = ModalSolver::new(&m).unwrap();
+        let bending = solver.family_modes(None, Family::Bending, 3).unwrap();
+        for (k, mode) in bending.iter().enumerate() {
+            assert_eq!(mode.family, Family::Bending);
+            let exact = beam.bare_frequency(k + 1);
+            assert!(((mode.frequency_hz - exact) / exact).abs() < 1e-5, "{k}");
+        }
+        let axial = solver.family_modes(None, Family::Axial, 1).unwrap();
+        let exact = (beam.youngs_modulus / beam.density).sqrt() / (4.0 * beam.length);
+        assert_eq!(axial[0].family, Family::Axial);
+        assert!(((axial[0].frequency_hz - exact) / exact).abs() < 1e-3);
+        assert_eq!(axial[0].frequency_hz, merged[1].frequency_hz);
+        assert_eq!(family_dofs(&m, Family::Bending), 80);
+        assert_eq!(family_dofs(&m, Family::Axial), 40);
+        for (family, bad) in [
+            (Family::Bending, 81),
+            (Family::Axial, 41),
+            (Family::Axial, 0),
+        ] {
+            match solver.family_modes(None, family, bad) {
+                Err(Error::Input(e)) => assert_eq!(e.field, "modes"),
+                other => panic!("{other:?}"),
+            }
+        }
     }
 }

@@ -85,11 +85,13 @@ def modal(
     scenario: Scenario,
     positions: Union[int, Sequence[float], None] = None,
     modes: int = 3,
+    axial: bool = False,
 ) -> Dict[str, Any]:
     """Natural frequencies with the mass at rest: a dict with the structure of ``modal --json``.
 
     ``positions`` is a count evenly spread from the start to the stop (default 21) or a sequence
-    of positions in m from A; ``modes`` the number of modes, lowest first.
+    of positions in m from A; ``modes`` the number of modes of each family, lowest first;
+    ``axial`` adds the axial modes (``axial_hz``) to the bending ones (``bending_hz``).
     """
 
 def sweep(

@@ -4,6 +4,8 @@
 //! [`crate::Error::Numerical`]: a returned result is finite throughout, and `None` (`null` in
 //! JSON) only ever means "not applicable" (e.g. Region-2 rms when t_r = 0).
 
+pub mod reference;
+
 use serde::Serialize;
 
 use crate::error::Result;
