@@ -248,7 +248,28 @@ fn argument_error(e: &clap::Error, args: &[String]) -> String {
     format!("{line}; {see}")
 }
 
+/// A reader that stops early (`moving-mass simulate … | head -1`) closes the pipe; `println!`
+/// then panics on the broken pipe. Every file is already written whole (temporary file and
+/// rename), so the right end is a quiet stop, as other Unix tools do: exit 0, no panic message.
+/// Any other panic keeps the default report.
+fn quiet_on_broken_pipe() {
+    let default = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        let text = info
+            .payload()
+            .downcast_ref::<String>()
+            .map(String::as_str)
+            .or_else(|| info.payload().downcast_ref::<&str>().copied())
+            .unwrap_or("");
+        if text.contains("failed printing to stdout") && text.contains("Broken pipe") {
+            std::process::exit(0);
+        }
+        default(info);
+    }));
+}
+
 fn main() -> ExitCode {
+    quiet_on_broken_pipe();
     let cli = match Cli::try_parse() {
         Ok(c) => c,
         Err(e) if !e.use_stderr() => {

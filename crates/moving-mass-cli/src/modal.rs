@@ -2,33 +2,13 @@
 
 use std::path::Path;
 
-use moving_mass::modal::{self, Family, Mode};
-use serde::Serialize;
+use moving_mass::InputError;
+use moving_mass::modal::{self, Family, FrequencyTable, Mode};
 
 use crate::format::{FIGURES, PAPER_FIGURES, sig};
 use crate::output::{self, write_atomic};
 use crate::plot::{Figure, LineStyle, Marker, Panel, Series};
 use crate::{CliError, ScenarioArgs, input};
-
-/// One position's frequencies, as printed in JSON: the bending modes, and the axial ones only
-/// when asked for (`--axial`), so `bending_hz[k]` is always the (k+1)-th bending mode.
-#[derive(Serialize)]
-struct PositionModes {
-    position_m: f64,
-    bending_hz: Vec<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    axial_hz: Option<Vec<f64>>,
-}
-
-#[derive(Serialize)]
-struct ModalReport {
-    stop: PositionModes,
-    positions: Vec<PositionModes>,
-}
-
-fn frequencies(modes: &[Mode]) -> Vec<f64> {
-    modes.iter().map(|m| m.frequency_hz).collect()
-}
 
 /// What `modal` was asked for.
 pub struct ModalArgs<'a> {
@@ -48,51 +28,34 @@ pub struct ModalArgs<'a> {
     pub out: Option<&'a Path>,
 }
 
+/// A library input error on one of `modal`'s own arguments, under the flag's name.
+fn argument_error(e: moving_mass::Error) -> CliError {
+    match e {
+        moving_mass::Error::Input(InputError { field, message, .. })
+            if ["positions", "modes", "position"].contains(&field.as_str()) =>
+        {
+            let flag = if field == "position" { "at" } else { &field };
+            CliError::Input(format!("--{flag}: {message}"))
+        }
+        other => other.into(),
+    }
+}
+
 /// The positions asked for: `--at X`, or `--positions N` (default 21) from the start to the stop.
-fn positions(a: &ModalArgs, start: f64, stop: f64, length: f64) -> Result<Vec<f64>, CliError> {
+fn positions(a: &ModalArgs, model: &moving_mass::model::Model) -> Result<Vec<f64>, CliError> {
     match (a.at, a.positions) {
         (Some(_), Some(_)) => Err(CliError::Input(
             "give either --at or --positions, not both".into(),
         )),
-        (Some(x), None) => {
-            if !(x.is_finite() && (0.0..=length).contains(&x)) {
-                return Err(CliError::Input(format!(
-                    "--at: must be a position in [0, {length}] m on the beam (got {x})"
-                )));
-            }
-            Ok(vec![x])
-        }
+        (Some(x), None) => Ok(vec![x]),
         (None, n) => {
-            let n = n.unwrap_or(21);
-            if !(2..=100_000).contains(&n) {
-                return Err(CliError::Input(format!(
-                    "--positions: must be a whole number in [2, 100000] (got {n})"
-                )));
-            }
-            Ok((0..n)
-                .map(|i| start + (stop - start) * i as f64 / (n - 1) as f64)
-                .collect())
+            modal::travel_positions(model, n.unwrap_or(21)).map_err(|e| argument_error(e.into()))
         }
     }
 }
 
-/// One family's modes at every position, a bad count reported against `--modes`.
-fn sweep(
-    model: &moving_mass::model::Model,
-    at: &[f64],
-    family: Family,
-    count: usize,
-) -> Result<Vec<(f64, Vec<Mode>)>, CliError> {
-    modal::family_sweep(model, at, family, count).map_err(|e| match e {
-        moving_mass::Error::Input(i) if i.field == "modes" => {
-            CliError::Input(format!("--modes: {}", i.message))
-        }
-        other => other.into(),
-    })
-}
-
 /// modal.csv: `position_m`, `bending_f1_hz` …, then `axial_f1_hz` … with `--axial`.
-fn modal_csv(report: &ModalReport, modes: usize, axial: bool) -> anyhow::Result<Vec<u8>> {
+fn modal_csv(report: &FrequencyTable, modes: usize, axial: bool) -> anyhow::Result<Vec<u8>> {
     let mut w = csv::Writer::from_writer(Vec::new());
     let mut header = vec!["position_m".to_string()];
     header.extend((1..=modes).map(|k| format!("bending_f{k}_hz")));
@@ -110,7 +73,7 @@ fn modal_csv(report: &ModalReport, modes: usize, axial: bool) -> anyhow::Result<
 }
 
 /// The table on stdout: bending columns f1 … fK, then axial a1 … aK with `--axial`.
-fn print_table(report: &ModalReport, modes: usize, axial: bool) {
+fn print_table(report: &FrequencyTable, modes: usize, axial: bool) {
     print!("{:>12}", "position_m");
     for k in 1..=modes {
         print!(" {:>10}", format!("f{k}"));
@@ -134,30 +97,14 @@ fn print_table(report: &ModalReport, modes: usize, axial: bool) {
 pub fn run(a: &ModalArgs) -> Result<(), CliError> {
     let source = a.scenario.source()?;
     let (_, model) = input::load(&source)?;
-    let (start, stop, length) = (model.load().start, model.load().stop, model.beam().length);
+    let (stop, length) = (model.load().stop, model.beam().length);
     for w in model.warnings() {
         eprintln!("warning: {w}");
     }
-    let positions = positions(a, start, stop, length)?;
-    let mut all = positions.clone();
-    all.push(stop);
-    let bending = sweep(&model, &all, Family::Bending, a.modes)?;
-    let axial = if a.axial {
-        Some(sweep(&model, &all, Family::Axial, a.modes)?)
-    } else {
-        None
-    };
-    let row = |i: usize| PositionModes {
-        position_m: bending[i].0,
-        bending_hz: frequencies(&bending[i].1),
-        axial_hz: axial.as_ref().map(|ax| frequencies(&ax[i].1)),
-    };
-    let report = ModalReport {
-        stop: row(positions.len()),
-        positions: (0..positions.len()).map(row).collect(),
-    };
-    let stop_modes = &bending[positions.len()].1;
-    let f1m = stop_modes.first().map(|m| m.frequency_hz);
+    let positions = positions(a, &model)?;
+    let report =
+        modal::frequency_table(&model, &positions, a.modes, a.axial).map_err(argument_error)?;
+    let f1m = report.stop.bending_hz.first().copied();
 
     if let Some(dir) = a.out {
         output::ensure_dir(dir)?;
@@ -166,7 +113,12 @@ pub fn run(a: &ModalArgs) -> Result<(), CliError> {
             &modal_csv(&report, a.modes, a.axial)?,
         )?;
         write_atomic(&dir.join("modal.json"), &output::json_bytes(&report)?)?;
-        plots(&source.name, &report, stop_modes, f1m, length, dir)?;
+        // The mode shapes at the stop for the plot (one more position, only with --out).
+        let stop_modes = modal::family_sweep(&model, &[stop], Family::Bending, a.modes)?
+            .pop()
+            .map(|(_, m)| m)
+            .unwrap_or_default();
+        plots(&source.name, &report, &stop_modes, f1m, length, dir)?;
     }
     if a.json {
         print!("{}", String::from_utf8_lossy(&output::json_bytes(&report)?));
@@ -203,7 +155,7 @@ pub fn run(a: &ModalArgs) -> Result<(), CliError> {
 
 fn plots(
     name: &str,
-    r: &ModalReport,
+    r: &FrequencyTable,
     stop_modes: &[Mode],
     f1m: Option<f64>,
     length: f64,

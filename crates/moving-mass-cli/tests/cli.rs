@@ -809,3 +809,21 @@ fn table_profiles_take_real_logs() {
         "{err}"
     );
 }
+
+/// `moving-mass simulate … | head -1` closed the pipe and the process panicked (exit 101) in
+/// `println!`. A reader that goes away must end the command quietly.
+#[test]
+fn a_closed_stdout_pipe_ends_quietly() {
+    use std::process::Stdio;
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_moving-mass"))
+        .args(["modal", "--example", "example1", "--positions", "50"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take()); // the reader is gone before anything is printed
+    let out = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert_eq!(out.status.code(), Some(0), "{stderr}");
+}

@@ -503,6 +503,7 @@ pub fn family_sweep(
     let matrices = BeamMatrices::assemble(model.beam(), model.load().gravity);
     check_family_count(count, family, &matrices)?;
     check_positions(model, positions)?;
+    check_work(positions.len(), model.beam().elements, count)?;
     let solver = ModalSolver::new(&matrices)?;
     let results: Vec<Result<Vec<Mode>>> = positions
         .par_iter()
@@ -516,6 +517,32 @@ pub fn family_sweep(
         .zip(results)
         .map(|(&x, r)| r.map(|m| (x, m)))
         .collect()
+}
+
+/// Largest modal sweep accepted, in positions × elements × max(modes, 3) / 3.
+///
+/// A Lanczos run costs O(n_fe) per iteration and about 2·modes + 20 iterations, so a sweep's
+/// time is close to proportional to this product: 101 positions × 2 000 elements × 3 modes
+/// (2·10⁵) take 0.15 s on 2 cores (`cargo bench --bench modal`), so the limit of 2·10⁸ is about
+/// 150 s there, a few minutes on a slower machine. Larger sweeps are refused before any work.
+pub const MAX_MODAL_WORK: f64 = 2e8;
+
+/// Refuses a sweep of `positions` positions on `elements` elements with `count` modes whose
+/// cost exceeds [`MAX_MODAL_WORK`], naming the limit (field `positions`).
+pub fn check_work(positions: usize, elements: usize, count: usize) -> Result<(), InputError> {
+    let work = positions as f64 * elements as f64 * (count.max(3) as f64 / 3.0);
+    if work > MAX_MODAL_WORK {
+        let most = (MAX_MODAL_WORK / (elements as f64 * count.max(3) as f64 / 3.0)).floor();
+        return Err(InputError::new(
+            "positions",
+            format!(
+                "{positions} positions × {elements} elements × {count} modes is more work than allowed \
+                 (a few minutes at most: positions × elements × max(modes, 3)/3 <= {MAX_MODAL_WORK:e}); \
+                 use at most {most} positions, or fewer elements"
+            ),
+        ));
+    }
+    Ok(())
 }
 
 /// Every position on the beam, or an error naming the first one that is not.
@@ -1043,6 +1070,19 @@ fn tql2(d: &mut [f64], e: &mut [f64], z: &mut [f64]) -> Result<(), ()> {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn a_modal_sweep_beyond_the_work_limit_is_refused_before_any_work() {
+        // 101 positions × 2 000 elements × 3 modes (the benchmark, 0.15 s) is allowed.
+        assert!(super::check_work(101, 2_000, 3).is_ok());
+        // 100 000 positions × 5 000 elements would take hours.
+        let e = super::check_work(100_000, 5_000, 3).unwrap_err();
+        assert_eq!(e.field, "positions");
+        assert!(e.message.contains("use at most 40000 positions"), "{e}");
+        // More modes cost more: 100 modes count as 100/3 times the work.
+        assert!(super::check_work(1_000, 5_000, 3).is_ok());
+        assert!(super::check_work(1_000, 5_000, 300).is_err());
+    }
+
     use super::*;
     use crate::assembly::Placement;
     use crate::model::Beam;
