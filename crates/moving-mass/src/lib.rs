@@ -36,6 +36,7 @@ pub mod error;
 pub mod integrate;
 pub mod modal;
 pub mod model;
+mod parallel;
 pub mod profile;
 pub mod scenario;
 pub mod study;

@@ -59,7 +59,7 @@
 //! The mass with [`LoadModel::Force`] adds no inertia, so its modes are those of the bare
 //! beam.
 
-use rayon::prelude::*;
+use crate::parallel::*;
 use serde::Serialize;
 
 use crate::assembly::{BeamMatrices, BlockTerms, Coupling, Mesh, Subsystem};

@@ -68,7 +68,7 @@ pub mod search;
 
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
-use rayon::prelude::*;
+use crate::parallel::*;
 use serde::{Deserialize, Serialize};
 
 use crate::analysis::{self, Levels, Summary};

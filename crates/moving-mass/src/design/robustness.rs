@@ -5,7 +5,7 @@
 //! against the unshaped move of the same case at the row's move time; the band is the smallest
 //! reduction over all cases, the nominal one included.
 
-use rayon::prelude::*;
+use crate::parallel::*;
 use serde::Serialize;
 
 use super::search::UNSHAPED;

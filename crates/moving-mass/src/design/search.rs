@@ -3,7 +3,7 @@
 //! [`crate::design`]), the 2-D s-curve search, and the move-time scan and bisection under a
 //! residual bound.
 
-use rayon::prelude::*;
+use crate::parallel::*;
 
 use super::{Design, Options, Runner, SCURVE_RATIOS, StopMode};
 use crate::analysis::Summary;

@@ -21,7 +21,7 @@ pub mod expr;
 
 use std::sync::atomic::{AtomicBool, Ordering};
 
-use rayon::prelude::*;
+use crate::parallel::*;
 
 pub use axis::{Axis, MAX_POINTS};
 pub use expr::Expr;
@@ -571,7 +571,7 @@ pub fn non_finite(s: &Summary) -> Option<&'static str> {
 /// worker at a time; `cancel` is checked before each point, and once it is set no further
 /// point is started or handed over. Returns the number of points handed to `sink`.
 pub fn run(plan: &Plan, todo: &[usize], cancel: &AtomicBool, mut sink: impl FnMut(Point)) -> usize {
-    let chunk = (4 * rayon::current_num_threads()).max(1);
+    let chunk = (4 * crate::parallel::threads()).max(1);
     let mut done = 0;
     for part in todo.chunks(chunk) {
         if cancel.load(Ordering::Relaxed) {
