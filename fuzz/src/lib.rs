@@ -60,30 +60,14 @@ const BASE: &str = "[beam]\nlength = 10.0\nelements = 20\nyoungs_modulus = 2.1e1
 density = 7850.0\narea = 1e-3\nsecond_moment = 1e-6\n[load]\nmass = 70.0\nstart = 0.0\n\
 stop = 10.0\n";
 
-/// A table profile's CSV (`time_s, position_m` lines) → a validated table scenario.
-///
-/// The CSV reader lives in the command line tool until it moves into the library
-/// (`profile::table::read_csv`); this target reads the same two-column layout and feeds the
-/// samples to the library's table profile through validation.
+/// A table profile's CSV → the library's reader (`profile::table::read_csv`: header by name,
+/// positions or velocities) → a validated table scenario.
 pub fn table_csv(data: &[u8]) {
-    let Some(text) = text(data) else { return };
-    let mut times = Vec::new();
-    let mut positions = Vec::new();
-    for line in text.lines() {
-        let line = line.trim();
-        if line.is_empty() || line.starts_with('#') || line.starts_with("time") {
-            continue;
-        }
-        let mut parts = line.split(',').map(str::trim);
-        let (Some(t), Some(x)) = (parts.next(), parts.next()) else {
-            return;
-        };
-        let (Ok(t), Ok(x)) = (t.parse::<f64>(), x.parse::<f64>()) else {
-            return;
-        };
-        times.push(t);
-        positions.push(x);
-    }
+    let Ok(samples) = moving_mass::profile::table::read_csv(data) else {
+        return;
+    };
+    let times = samples.times.clone();
+    let positions = samples.positions(0.0);
     let (Some(&start), Some(&stop)) = (positions.first(), positions.last()) else {
         return;
     };
