@@ -349,8 +349,14 @@ impl Options {
         if self.move_time_scan < 2 {
             return bad("move_time_scan", "must be at least 2".into());
         }
-        if !(self.grid_periods.is_finite() && self.grid_periods > 0.0) {
-            return bad("grid_periods", "must be > 0".into());
+        if !(self.grid_periods.is_finite() && (1e-3..=1.0).contains(&self.grid_periods)) {
+            return bad(
+                "grid_periods",
+                format!(
+                    "must be in [0.001, 1] periods of T_1m (got {})",
+                    self.grid_periods
+                ),
+            );
         }
         if self.min_grid < 3 || self.brackets == 0 {
             return bad(

@@ -152,6 +152,22 @@ fn refine(
 
 /// A 1-D search of x ∈ [lo, hi] for `make(x)`: a uniform grid, then [`refine`] on
 /// [x_{i−1}, x_{i+1}] around each of the best `brackets` local minima of the grid.
+/// Most cells of one search grid: with `Options::check`'s spacing of at least T_1m/1000, a
+/// grid reaches this only for a move of 100 000 periods; it keeps the count finite whatever the
+/// inputs.
+const MAX_GRID_CELLS: f64 = 100_000.0;
+
+/// ⌈span / spacing⌉ cells, computed and bounded in floating point before the cast (a span or
+/// spacing at the ends of the number range must not overflow the count).
+fn grid_cells(span: f64, spacing: f64) -> usize {
+    let cells = (span / spacing).ceil();
+    if cells.is_nan() {
+        0
+    } else {
+        cells.clamp(0.0, MAX_GRID_CELLS) as usize
+    }
+}
+
 fn search_1d(
     runner: &Runner,
     opts: &Options,
@@ -160,7 +176,7 @@ fn search_1d(
     (lo, hi): (f64, f64),
     make: &(dyn Fn(f64) -> Design + Sync),
 ) -> Result<Found> {
-    let n = (((hi - lo) / (opts.grid_periods * period)).ceil() as usize + 1).max(opts.min_grid);
+    let n = (grid_cells(hi - lo, opts.grid_periods * period) + 1).max(opts.min_grid);
     // Clamped: the last point is hi exactly (a shaped base with 2x = t_b must not round over).
     let xs: Vec<f64> = (0..n)
         .map(|i| (lo + (hi - lo) * i as f64 / (n - 1) as f64).min(hi))
@@ -200,7 +216,7 @@ fn search_1d(
 /// (between the neighbouring r levels), then in x again (half a cell either side).
 fn search_scurve(runner: &Runner, opts: &Options, period: f64, tm: f64) -> Result<Found> {
     let hi = 0.5 * tm;
-    let n = ((hi / (opts.grid_periods * period)).ceil() as usize).max(opts.min_grid);
+    let n = grid_cells(hi, opts.grid_periods * period).max(opts.min_grid);
     let xs: Vec<f64> = (1..=n)
         .map(|i| (hi * i as f64 / n as f64).min(hi))
         .collect();
@@ -445,6 +461,14 @@ pub(super) fn shortest(
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn grid_counts_are_bounded_before_the_cast() {
+        assert_eq!(super::grid_cells(1.5, 0.05), 30);
+        assert_eq!(super::grid_cells(1.0, 1e-300), 100_000);
+        assert_eq!(super::grid_cells(f64::INFINITY, 1.0), 100_000);
+        assert_eq!(super::grid_cells(0.0, 0.0), 0);
+    }
+
     use super::*;
 
     #[test]

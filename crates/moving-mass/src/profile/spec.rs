@@ -451,6 +451,8 @@ fn profile_error(e: ProfileError) -> InputError {
         ProfileError::OutOfRange { name, .. } => match *name {
             "f_hz" => "profile.shaper_frequency".to_string(),
             "zeta" => "profile.shaper_damping".to_string(),
+            // t_a + t_d > t_m: reported on t_d, as the trapezoid's own check does.
+            "accel_time + decel_time" => "profile.decel_time".to_string(),
             n => format!("profile.{n}"),
         },
         ProfileError::ShaperTooLong { .. } => "profile.move_time".into(),
@@ -910,6 +912,11 @@ mod tests {
             "kind = \"shaped\"\n{TRAP}\nshaper = \"zvd\"\nshaper_frequency = 0.1\nshaper_damping = 0.0"
         );
         assert_eq!(invalid(&too_long), "profile.move_time");
+        // A base whose t_a + t_d exceeds the time it runs (t_m minus the shaper's length) is
+        // reported on a real key, profile.decel_time (it was "profile.accel_time + decel_time").
+        let base_too_long = "kind = \"shaped\"\nmove_time = 3.0\naccel_time = 1.4\n\
+            decel_time = 1.4\nshaper = \"zvd\"\nshaper_frequency = 1.58\nshaper_damping = 0.0";
+        assert_eq!(invalid(base_too_long), "profile.decel_time");
         assert_eq!(
             invalid(&format!("{shaped}\nshaper = \"zv\"\njerk_time = 0.05")),
             "profile.jerk_time"
