@@ -472,20 +472,9 @@ pub fn frequency_sweep(
 ) -> Result<Vec<(f64, Vec<Mode>)>> {
     let matrices = BeamMatrices::assemble(model.beam(), model.load().gravity);
     check_count(count, free_dofs(&matrices))?;
-    check_positions(model, positions)?;
-    let solver = ModalSolver::new(&matrices)?;
-    let results: Vec<Result<Vec<Mode>>> = positions
-        .par_iter()
-        .map(|&x| {
-            let c = mass_coupling(model, &matrices, x)?;
-            solver.modes(c.as_ref(), count)
-        })
-        .collect();
-    positions
-        .iter()
-        .zip(results)
-        .map(|(&x, r)| r.map(|m| (x, m)))
-        .collect()
+    sweep_positions(model, &matrices, positions, count, |solver, c| {
+        solver.modes(c, count)
+    })
 }
 
 /// [`frequency_sweep`] for one family only: at each of `positions`, the lowest `count` modes
@@ -502,14 +491,29 @@ pub fn family_sweep(
 ) -> Result<Vec<(f64, Vec<Mode>)>> {
     let matrices = BeamMatrices::assemble(model.beam(), model.load().gravity);
     check_family_count(count, family, &matrices)?;
+    sweep_positions(model, &matrices, positions, count, |solver, c| {
+        solver.family_modes(c, family, count)
+    })
+}
+
+/// The body both sweeps share: positions on the beam and the work limit checked, K factorized
+/// once, `solve` run at each position in parallel with the mass placed there, results in input
+/// order as `(position, modes)`.
+fn sweep_positions(
+    model: &Model,
+    matrices: &BeamMatrices,
+    positions: &[f64],
+    count: usize,
+    solve: impl Fn(&ModalSolver, Option<&Coupling>) -> Result<Vec<Mode>> + Sync,
+) -> Result<Vec<(f64, Vec<Mode>)>> {
     check_positions(model, positions)?;
     check_work(positions.len(), model.beam().elements, count)?;
-    let solver = ModalSolver::new(&matrices)?;
+    let solver = ModalSolver::new(matrices)?;
     let results: Vec<Result<Vec<Mode>>> = positions
         .par_iter()
         .map(|&x| {
-            let c = mass_coupling(model, &matrices, x)?;
-            solver.family_modes(c.as_ref(), family, count)
+            let c = mass_coupling(model, matrices, x)?;
+            solve(&solver, c.as_ref())
         })
         .collect();
     positions
