@@ -84,14 +84,14 @@ impl TimeGrid {
                     residual_step,
                 )
             }
-            Scheme::Continuous { time_step, .. } => (
+            Scheme::Continuous { time_step, .. } | Scheme::Modal { time_step, .. } => (
                 step_count((tm / time_step).round(), "solver.time_step")?,
                 time_step,
             ),
         };
         let residual_field = match model.scheme() {
             Scheme::Nodal { .. } => "profile.residual_step",
-            Scheme::Continuous { .. } => "solver.time_step",
+            Scheme::Continuous { .. } | Scheme::Modal { .. } => "solver.time_step",
         };
         let nr = step_count(
             (model.residual_time() / residual_step).round(),
@@ -105,7 +105,7 @@ impl TimeGrid {
             Scheme::Nodal { .. } => times.extend(
                 (0..region1).map(|k| model.motion().time_at_fraction(k as f64 / region1 as f64)),
             ),
-            Scheme::Continuous { time_step, .. } => {
+            Scheme::Continuous { time_step, .. } | Scheme::Modal { time_step, .. } => {
                 times.extend((0..region1).map(|k| k as f64 * time_step))
             }
         }
@@ -188,7 +188,7 @@ or span on a very flexible section, or profile corners far shorter than the time
 the response overflows double precision";
 
 /// The error for a sample holding a non-finite value.
-fn non_finite_sample(sample: &Sample, column: &str) -> Error {
+pub(crate) fn non_finite_sample(sample: &Sample, column: &str) -> Error {
     Error::numerical(
         format_args!(
             "{column} is not finite at t = {} s (step {})",
@@ -353,7 +353,7 @@ impl Stepper<'_> {
 /// The kinematics just before t (s): the position at t, the velocity and acceleration of the
 /// profile piece that ends at t (taken 1e-12 t_m earlier, where the position and velocity
 /// differ from their limits by less than 1e-12 of their range).
-fn left_limit(motion: &crate::profile::Motion, t: f64) -> Kinematics {
+pub(crate) fn left_limit(motion: &crate::profile::Motion, t: f64) -> Kinematics {
     let before = motion.at(t - 1e-12 * motion.move_time());
     Kinematics {
         position: motion.at(t).position,
@@ -413,6 +413,8 @@ pub struct RunInfo {
     pub stop_index: usize,
     /// t_m + t_r as reached by the grid, s.
     pub end_time: f64,
+    /// The number of bending modes the modal scheme kept (None for the other schemes).
+    pub modes_used: Option<usize>,
 }
 
 /// Simulates a model, handing each instant's response at the sensor to `observer`.
@@ -432,6 +434,9 @@ pub fn run_on(
     grid: &TimeGrid,
     observer: &mut dyn Observer,
 ) -> Result<RunInfo> {
+    if let Scheme::Modal { modes, .. } = model.scheme() {
+        return crate::modal_scheme::run_on(model, matrices, grid, modes, observer);
+    }
     let placement = model.scheme().placement();
     let load = model.load();
     let coupling = |t: f64| {
@@ -519,7 +524,7 @@ pub fn run_on(
             .into_iter()
             .filter(|&b| b > 0.0)
             .collect(),
-        Scheme::Nodal { .. } => Vec::new(),
+        Scheme::Nodal { .. } | Scheme::Modal { .. } => Vec::new(),
     };
     let mut next_breakpoint = 0;
     let mut dt_prev = f64::NAN;
@@ -566,6 +571,7 @@ pub fn run_on(
         steps: grid.steps(),
         stop_index: grid.stop_index,
         end_time: *grid.times.last().expect("grid is never empty"),
+        modes_used: None,
     })
 }
 

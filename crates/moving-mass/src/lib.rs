@@ -35,6 +35,7 @@ pub mod element;
 pub mod error;
 pub mod integrate;
 pub mod modal;
+pub mod modal_scheme;
 pub mod model;
 mod parallel;
 pub mod profile;

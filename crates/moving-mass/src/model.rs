@@ -133,6 +133,19 @@ pub enum Scheme {
         /// How the step was chosen, for the summary.
         basis: TimeStepBasis,
     },
+    /// Modal superposition (`crate::modal_scheme`): the bending response in the lowest modes
+    /// of the bare structure, the mass coupled through the mode shapes at its exact position,
+    /// with a static correction for the modes left out; the same fixed step as
+    /// [`Scheme::Continuous`].
+    Modal {
+        /// Δt, s: the step actually used (it divides t_m exactly).
+        time_step: f64,
+        /// How the step was chosen, for the summary.
+        basis: TimeStepBasis,
+        /// `solver.modes`: the number of bending modes kept (None: every mode below the
+        /// automatic cut-off, see `crate::modal_scheme::default_cutoff_hz`).
+        modes: Option<usize>,
+    },
 }
 
 impl Scheme {
@@ -141,7 +154,30 @@ impl Scheme {
     pub fn placement(&self) -> crate::assembly::Placement {
         match self {
             Scheme::Nodal { .. } => crate::assembly::Placement::Nodal,
-            Scheme::Continuous { .. } => crate::assembly::Placement::Continuous,
+            Scheme::Continuous { .. } | Scheme::Modal { .. } => {
+                crate::assembly::Placement::Continuous
+            }
+        }
+    }
+
+    /// The fixed step Δt (s) of the continuous and modal schemes and how it was chosen; None
+    /// for the nodal scheme.
+    pub fn fixed_step(&self) -> Option<(f64, TimeStepBasis)> {
+        match *self {
+            Scheme::Nodal { .. } => None,
+            Scheme::Continuous { time_step, basis }
+            | Scheme::Modal {
+                time_step, basis, ..
+            } => Some((time_step, basis)),
+        }
+    }
+
+    /// `"nodal"`, `"continuous"` or `"modal"`, as in `solver.scheme`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Scheme::Nodal { .. } => "nodal",
+            Scheme::Continuous { .. } => "continuous",
+            Scheme::Modal { .. } => "modal",
         }
     }
 }

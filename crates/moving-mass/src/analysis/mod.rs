@@ -10,7 +10,7 @@ use serde::Serialize;
 
 use crate::error::Result;
 use crate::integrate::{self, Observer, RunInfo, Sample};
-use crate::model::{Model, Scheme, TimeStepBasis};
+use crate::model::{Model, TimeStepBasis};
 
 /// Time-weighted rms over one region, √(∫x² dt / T), accumulated by the trapezoidal rule.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -66,7 +66,7 @@ pub struct Summary {
     pub sensor_position_m: f64,
     /// Number of time steps.
     pub steps: usize,
-    /// `"nodal"` or `"continuous"`.
+    /// `"nodal"`, `"continuous"` or `"modal"`.
     pub scheme: &'static str,
     /// `"mass"`, `"mass-no-convective"` or `"force"`.
     pub load_model: &'static str,
@@ -92,6 +92,9 @@ pub struct Summary {
     pub f1_stop_hz: Option<f64>,
     /// T_1m = 1/f_1m, s.
     pub t1_stop_s: Option<f64>,
+    /// The number of bending modes the modal scheme kept (absent for the other schemes).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub modes_used: Option<usize>,
     /// Units-sanity warnings about the inputs, one line each (see
     /// [`crate::model::Model::warnings`]); they never change the numbers.
     pub warnings: Vec<String>,
@@ -185,9 +188,9 @@ impl SummaryObserver {
 
     /// The summary of what was observed.
     pub fn finish(&self, model: &Model, info: &RunInfo) -> Summary {
-        let (time_step_s, time_step_basis) = match model.scheme() {
-            Scheme::Nodal { .. } => (None, None),
-            Scheme::Continuous { time_step, basis } => (
+        let (time_step_s, time_step_basis) = match model.scheme().fixed_step() {
+            None => (None, None),
+            Some((time_step, basis)) => (
                 Some(time_step),
                 Some(match basis {
                     TimeStepBasis::User => "solver.time_step, rounded to divide t_m".to_string(),
@@ -201,10 +204,7 @@ impl SummaryObserver {
         Summary {
             sensor_position_m: model.sensor(),
             steps: info.steps,
-            scheme: match model.scheme() {
-                Scheme::Nodal { .. } => "nodal",
-                Scheme::Continuous { .. } => "continuous",
-            },
+            scheme: model.scheme().name(),
             load_model: model.load().model.name(),
             time_step_s,
             time_step_basis,
@@ -230,6 +230,7 @@ impl SummaryObserver {
             },
             f1_stop_hz: None,
             t1_stop_s: None,
+            modes_used: info.modes_used,
             warnings: model.warnings(),
         }
     }

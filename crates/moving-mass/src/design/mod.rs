@@ -681,7 +681,7 @@ fn run(
         stop: base_model.load().stop,
         nodal_h: match base_model.scheme() {
             Scheme::Nodal { .. } => Some(base_model.beam().element_length()),
-            Scheme::Continuous { .. } => None,
+            Scheme::Continuous { .. } | Scheme::Modal { .. } => None,
         },
         count: AtomicUsize::new(0),
         observer,

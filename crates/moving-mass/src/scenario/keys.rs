@@ -235,7 +235,14 @@ pub const KEYS: &[Key] = &[
         "solver.scheme",
         Text,
         "",
-        "\"continuous\" (default) or \"nodal\"",
+        "\"continuous\" (default), \"nodal\" or \"modal\"",
+        None,
+    ),
+    key(
+        "solver.modes",
+        Integer,
+        "",
+        "whole number in [1, 10000] and at most 2 beam.elements, modal scheme only (default: the modes below 1/solver.time_step Hz, at least 4)",
         None,
     ),
     key(
@@ -249,7 +256,7 @@ pub const KEYS: &[Key] = &[
         "solver.time_step",
         Number,
         "s",
-        "> 0, continuous scheme only (default automatic)",
+        "> 0, continuous and modal schemes only (default automatic)",
         None,
     ),
     key(

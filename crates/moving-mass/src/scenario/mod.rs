@@ -147,9 +147,14 @@ pub struct DampingSection {
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SolverSection {
-    /// `"continuous"` (default) or `"nodal"` (the paper's node-synchronous scheme).
+    /// `"continuous"` (default), `"nodal"` (the paper's node-synchronous scheme) or `"modal"`
+    /// (modal superposition, [`crate::modal_scheme`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub scheme: Option<String>,
+    /// K, the number of bending modes of the modal scheme (default: every mode below the
+    /// automatic cut-off, [`crate::modal_scheme::default_cutoff_hz`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub modes: Option<u64>,
     /// γ, the Newmark amplitude decay factor (default 0.005, as in the paper).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub gamma: Option<f64>,

@@ -74,6 +74,7 @@ pub fn constant_speed_crossing(
             gamma: Some(0.0),
             time_step: Some(time_step),
             initial: Some("static".into()),
+            ..Default::default()
         },
         output: OutputSection::default(),
     }

@@ -191,7 +191,16 @@ mod tests {
             s.damping.stiffness_coefficient = f64::NAN
         });
         rejects("solver.gamma", |s| s.solver.gamma = Some(-0.1));
-        rejects("solver.scheme", |s| s.solver.scheme = Some("modal".into()));
+        rejects("solver.scheme", |s| s.solver.scheme = Some("modes".into()));
+        rejects("solver.modes", |s| s.solver.modes = Some(4));
+        rejects("solver.modes", |s| {
+            s.solver.scheme = Some("modal".into());
+            s.solver.modes = Some(0)
+        });
+        rejects("solver.modes", |s| {
+            s.solver.scheme = Some("modal".into());
+            s.solver.modes = Some(41) // 2 n_fe = 40
+        });
         rejects("solver.time_step", |s| s.solver.time_step = Some(0.0));
         rejects("solver.time_step", |s| s.solver.time_step = Some(1e-12));
         rejects("solver.initial", |s| {

@@ -124,6 +124,9 @@ pub const DAMPING_STIFFNESS_COEFFICIENT: Range = Range::new(0.0, 100.0, "s");
 pub const SOLVER_GAMMA: Range = Range::new(0.0, 0.5, "");
 /// `solver.time_step`, Δt of the continuous scheme (also within the step limit).
 pub const SOLVER_TIME_STEP: Range = Range::new(1e-12, 1e4, "s");
+/// `solver.modes`, K of the modal scheme (a whole number, also at most the free bending DOFs,
+/// 2 n_fe for the simply supported beam).
+pub const SOLVER_MODES: Range = Range::new(1.0, 10_000.0, "");
 
 /// E of structural materials, Pa: outside it the summary warns about units.
 pub const PLAUSIBLE_YOUNGS_MODULUS: Range = Range::new(1e8, 1e13, "Pa");
@@ -156,6 +159,7 @@ pub const RANGES: &[(&str, Range)] = &[
     ),
     ("solver.gamma", SOLVER_GAMMA),
     ("solver.time_step", SOLVER_TIME_STEP),
+    ("solver.modes", SOLVER_MODES),
 ];
 
 /// The fixed range of a scenario key, if it has one (keys whose range depends on other inputs,

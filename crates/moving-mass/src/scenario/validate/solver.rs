@@ -1,7 +1,7 @@
 //! The `[solver]` section: the Newmark parameter, the initial state and the time-integration
 //! scheme with its time grid (which also takes `profile.residual_step` for the nodal scheme).
 
-use super::ranges::{PROFILE_RESIDUAL_STEP, SOLVER_GAMMA, SOLVER_TIME_STEP};
+use super::ranges::{PROFILE_RESIDUAL_STEP, SOLVER_GAMMA, SOLVER_MODES, SOLVER_TIME_STEP};
 use super::{DEFAULT_GAMMA, DEFAULT_RESIDUAL_STEP, not_allowed};
 use crate::assembly::Placement;
 use crate::error::{InputError, quote};
@@ -60,14 +60,55 @@ pub(super) fn scheme(
     p: &ProfileSection,
     g: &GridInputs,
 ) -> Result<Scheme, InputError> {
-    match scheme_name(s) {
+    let name = scheme_name(s);
+    if s.modes.is_some() && name != "modal" {
+        return Err(not_allowed(
+            "solver.modes",
+            "by the nodal and continuous schemes (only by solver.scheme = \"modal\")",
+        ));
+    }
+    match name {
         "nodal" => nodal(s, p, g),
         "continuous" => continuous(s, p, g),
+        "modal" => modal(s, p, g),
         other => Err(InputError::new(
             "solver.scheme",
-            format!("must be \"continuous\" or \"nodal\" (got {})", quote(other)),
+            format!(
+                "must be \"continuous\", \"nodal\" or \"modal\" (got {})",
+                quote(other)
+            ),
         )),
     }
+}
+
+/// The modal scheme: the continuous scheme's step, and K modes (whole, in [`SOLVER_MODES`] and
+/// at most the 2 n_fe bending DOFs of the simply supported beam; supports that fix more DOFs
+/// are checked against the assembled structure when the run starts).
+fn modal(s: &SolverSection, p: &ProfileSection, g: &GridInputs) -> Result<Scheme, InputError> {
+    let Scheme::Continuous { time_step, basis } = continuous(s, p, g)? else {
+        unreachable!("continuous() builds the continuous scheme")
+    };
+    let modes = match s.modes {
+        None => None,
+        Some(k) => {
+            let k = SOLVER_MODES.check("solver.modes", k as f64)? as usize;
+            let most = 2 * g.beam.elements;
+            if k > most {
+                return Err(InputError::new(
+                    "solver.modes",
+                    format!(
+                        "must be in [1, {most}] (2 beam.elements, the bending DOFs of the mesh) (got {k})"
+                    ),
+                ));
+            }
+            Some(k)
+        }
+    };
+    Ok(Scheme::Modal {
+        time_step,
+        basis,
+        modes,
+    })
 }
 
 /// The paper's node-synchronous scheme: start and stop on nodes, Δt_r in the residual region.
