@@ -9,6 +9,11 @@
 //! is beyond `MAX_ELEMENTS` (5 000): that case times the cost per step only; its numbers are not
 //! accurate in double precision.
 //! OpenSees takes 2-3 s for the 3 000-step run; the goal is ≥ 100× faster.
+//!
+//! The modal scheme (issue 14) runs the same Example-1 cases at 200 and 2 000 elements, and
+//! `midspan-stop` at 100 elements in both the continuous and the modal scheme gives the
+//! speed-up of the modal scheme (goal ≥ 20×). `cargo bench --bench simulate -- modal` (or
+//! `continuous`) times midspan-stop alone, for a profiler.
 
 use std::hint::black_box;
 use std::time::{Duration, Instant};
@@ -29,8 +34,11 @@ fn median(mut v: Vec<Duration>) -> Duration {
     v[v.len() / 2]
 }
 
-fn bench(label: &str, name: &str, elements: u64) {
+fn bench(label: &str, name: &str, elements: u64) -> f64 {
     let mut s = scenario(name);
+    if label == "modal" {
+        s.solver.scheme = Some("modal".into());
+    }
     s.beam.elements = elements.min(moving_mass::model::MAX_ELEMENTS as u64);
     let model = s.validate().expect("valid scenario");
     // Past MAX_ELEMENTS the scenario is refused (double precision no longer holds the static
@@ -69,6 +77,7 @@ fn bench(label: &str, name: &str, elements: u64) {
         m.as_secs_f64() * 1e6 / steps as f64,
         m.as_secs_f64() * 1e9 / (steps as f64 * elements as f64)
     );
+    m.as_secs_f64()
 }
 
 fn main() {
@@ -76,11 +85,30 @@ fn main() {
     if std::env::args().any(|a| a == "--test") {
         return;
     }
-    println!("median of 3-{REPEATS} runs (analysis::summarize, matrices and grid included)");
+    if let Some(case) = std::env::args().skip(1).find(|a| !a.starts_with('-')) {
+        // one case only, e.g. `-- modal` (for profiling)
+        bench(&case, "midspan-stop", 100);
+        return;
+    }
+    println!(
+        "median of 3-{REPEATS} runs (analysis::summarize, matrices and grid included); load {}",
+        std::fs::read_to_string("/proc/loadavg")
+            .unwrap_or_default()
+            .trim()
+    );
     for n in [200, 2_000] {
         bench("continuous", "example1-continuous", n);
+        bench("modal", "example1-continuous", n);
     }
     for n in [200, 2_000, 20_000] {
         bench("nodal", "example1", n);
     }
+    // issue 14's goal: the modal scheme at least 20x faster than the continuous one on
+    // midspan-stop at 100 elements (library time: summarize, f_1m included)
+    let c = bench("continuous", "midspan-stop", 100);
+    let m = bench("modal", "midspan-stop", 100);
+    println!(
+        "midspan-stop, 100 elements: modal {:.1}x faster than continuous",
+        c / m
+    );
 }

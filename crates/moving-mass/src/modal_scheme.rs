@@ -197,18 +197,6 @@ impl ModalBasis {
         }
         out
     }
-
-    /// Φᵀ N_block for the four DOFs from `start`, weights `n`, into `out`.
-    fn combine(&self, start: usize, n: &[f64; 4], out: &mut [f64]) {
-        let k = self.len();
-        out.fill(0.0);
-        for (i, ni) in n.iter().enumerate() {
-            let row = &self.phi[(start + i) * k..(start + i + 1) * k];
-            for (o, p) in out.iter_mut().zip(row) {
-                *o += ni * p;
-            }
-        }
-    }
 }
 
 /// The mode shapes at the mass at one instant.
@@ -247,9 +235,20 @@ impl AtMass {
         self.kin = kin;
         self.start = 2 * e;
         self.n = h.n;
-        basis.combine(2 * e, &h.n, &mut self.phi);
-        basis.combine(2 * e, &h.dn, &mut self.d1);
-        basis.combine(2 * e, &h.ddn, &mut self.d2);
+        let k = basis.len();
+        let p = 2 * e * k;
+        let rows = &basis.phi[p..p + 4 * k];
+        let (r0, rest) = rows.split_at(k);
+        let (r1, rest) = rest.split_at(k);
+        let (r2, r3) = rest.split_at(k);
+        let (phi, d1, d2) = (&mut self.phi[..k], &mut self.d1[..k], &mut self.d2[..k]);
+        let (n, dn, ddn) = (h.n, h.dn, h.ddn);
+        for j in 0..k {
+            let r = [r0[j], r1[j], r2[j], r3[j]];
+            phi[j] = n[0] * r[0] + n[1] * r[1] + n[2] * r[2] + n[3] * r[3];
+            d1[j] = dn[0] * r[0] + dn[1] * r[1] + dn[2] * r[2] + dn[3] * r[3];
+            d2[j] = ddn[0] * r[0] + ddn[1] * r[1] + ddn[2] * r[2] + ddn[3] * r[3];
+        }
     }
 }
 
@@ -399,37 +398,54 @@ impl<'a> ModalRun<'a> {
         self.restart_acceleration(at)
     }
 
-    /// One Newmark step to the instant where the mass is at `at` (module docs).
+    /// One Newmark step to the instant where the mass is at `at` (module docs). The loops
+    /// are fused so that their dot products run as independent chains.
     fn step(&mut self, c: &NewmarkCoefficients, at: &AtMass) -> Result<()> {
         let a = &c.a;
         let k = self.q.len();
-        for j in 0..k {
-            let y2 = a[1] * self.q[j] + a[4] * self.qd[j] + a[5] * self.qdd[j];
-            self.y1[j] = a[0] * self.q[j] + a[2] * self.qd[j] + a[3] * self.qdd[j] + self.eta * y2;
-            self.y2[j] = y2;
-        }
-        let m = self.inertia();
-        let (v, acc) = self.convection(at);
-        let s = m * dot(&at.phi, &self.y1) + 2.0 * m * v * dot(&at.d1, &self.y2);
+        let (q, qd, qdd) = (&mut self.q[..k], &mut self.qd[..k], &mut self.qdd[..k]);
+        let (y1, y2, r) = (&mut self.y1[..k], &mut self.y2[..k], &mut self.r[..k]);
+        let (phi, d1, d2) = (&at.phi[..k], &at.d1[..k], &at.d2[..k]);
+        let (omega, dinv, wq) = (&self.basis.omega[..k], &self.dinv[..k], &self.weight_q[..k]);
+        let (phi_y1, d1_y2) = {
+            let (mut s1, mut s2) = (0.0, 0.0);
+            for j in 0..k {
+                let v2 = a[1] * q[j] + a[4] * qd[j] + a[5] * qdd[j];
+                let v1 = a[0] * q[j] + a[2] * qd[j] + a[3] * qdd[j] + self.eta * v2;
+                y1[j] = v1;
+                y2[j] = v2;
+                s1 += phi[j] * v1;
+                s2 += d1[j] * v2;
+            }
+            (s1, s2)
+        };
+        let m = if self.inertial { self.mass } else { 0.0 };
+        let (v, acc) = if self.convective {
+            (at.kin.velocity, at.kin.acceleration)
+        } else {
+            (0.0, 0.0)
+        };
+        let s = m * phi_y1 + 2.0 * m * v * d1_y2;
         let mg = self.mass * self.gravity;
-        // x = D⁻¹ rhs (kept in r), w = D⁻¹ φ (kept in y2 once it is used)
-        for j in 0..k {
-            let w2 = self.basis.omega[j] * self.basis.omega[j];
-            let rhs = self.weight_q[j] - mg * at.phi[j]
-                + self.y1[j]
-                + self.beta * w2 * self.y2[j]
-                + at.phi[j] * s;
-            self.r[j] = self.dinv[j] * rhs;
-            self.y2[j] = self.dinv[j] * at.phi[j];
-        }
         let (cu0, cu1, cu2) = (
             m * (a[0] + a[1] * self.eta),
             m * (2.0 * a[1] * v + acc),
             m * v * v,
         );
-        let u_dot = |x: &[f64]| cu0 * dot(&at.phi, x) + cu1 * dot(&at.d1, x) + cu2 * dot(&at.d2, x);
-        let ux = u_dot(&self.r);
-        let denom = 1.0 + u_dot(&self.y2);
+        // x = D⁻¹ rhs (kept in r), w = D⁻¹ φ (kept in y2 once it is used), uᵀx and uᵀw
+        let (mut ux, mut uw) = (0.0, 0.0);
+        for j in 0..k {
+            let w2 = omega[j] * omega[j];
+            let rhs = wq[j] - mg * phi[j] + y1[j] + self.beta * w2 * y2[j] + phi[j] * s;
+            let x = dinv[j] * rhs;
+            let w = dinv[j] * phi[j];
+            r[j] = x;
+            y2[j] = w;
+            let u = cu0 * phi[j] + cu1 * d1[j] + cu2 * d2[j];
+            ux += u * x;
+            uw += u * w;
+        }
+        let denom = 1.0 + uw;
         if !(denom.abs() > 1e-12) || !ux.is_finite() {
             return Err(Error::numerical(
                 "modal scheme: the effective matrix of a step is singular",
@@ -438,11 +454,11 @@ impl<'a> ModalRun<'a> {
         }
         let f = ux / denom;
         for j in 0..k {
-            let qn = self.r[j] - self.y2[j] * f;
-            let an = a[0] * (qn - self.q[j]) - a[2] * self.qd[j] - a[3] * self.qdd[j];
-            self.qd[j] += a[6] * self.qdd[j] + a[7] * an;
-            self.qdd[j] = an;
-            self.q[j] = qn;
+            let qn = r[j] - y2[j] * f;
+            let an = a[0] * (qn - q[j]) - a[2] * qd[j] - a[3] * qdd[j];
+            qd[j] += a[6] * qdd[j] + a[7] * an;
+            qdd[j] = an;
+            q[j] = qn;
         }
         Ok(())
     }
@@ -474,21 +490,29 @@ impl<'a> ModalRun<'a> {
         let (zn, weight) = self.static_weight(at);
         let m = self.inertia();
         let (v, acc) = self.convection(at);
-        let contact_acceleration = dot(&at.phi, &self.qdd)
-            + 2.0 * v * dot(&at.d1, &self.qd)
-            + v * v * dot(&at.d2, &self.q)
-            + acc * dot(&at.d1, &self.q);
-        let contact = -self.mass * self.gravity - m * contact_acceleration;
-        let correction =
-            self.self_weight_correction + contact * (zn - dot(&self.sensor_flex, &at.phi));
+        let k = self.q.len();
+        let (q, qd, qdd) = (&self.q[..k], &self.qd[..k], &self.qdd[..k]);
+        let (phi, d1, d2) = (&at.phi[..k], &at.d1[..k], &at.d2[..k]);
+        let (g, flex) = (&self.sensor_q[..k], &self.sensor_flex[..k]);
+        // one pass, independent sums: ẅ_c, Σ g_j φ_j/ω_j², and g·q, g·q̇, g·q̈
+        let mut s = [0.0; 5];
+        for j in 0..k {
+            s[0] += phi[j] * qdd[j] + d1[j] * (2.0 * v * qd[j] + acc * q[j]) + v * v * d2[j] * q[j];
+            s[1] += flex[j] * phi[j];
+            s[2] += g[j] * q[j];
+            s[3] += g[j] * qd[j];
+            s[4] += g[j] * qdd[j];
+        }
+        let contact = -self.mass * self.gravity - m * s[0];
+        let correction = self.self_weight_correction + contact * (zn - s[1]);
         Sample {
             index,
             time,
             kinematics: at.kin,
-            deflection: dot(&self.sensor_q, &self.q) + correction,
+            deflection: s[2] + correction,
             static_deflection: self.static_self_weight + weight,
-            velocity: dot(&self.sensor_q, &self.qd),
-            acceleration: dot(&self.sensor_q, &self.qdd),
+            velocity: s[3],
+            acceleration: s[4],
         }
     }
 }
@@ -577,6 +601,83 @@ fn remember(matrices: &BeamMatrices, request: Request, basis: Arc<ModalBasis>) {
         request,
         basis,
     });
+}
+
+/// f_1m of the modal model: the first bending frequency (Hz) with the mass at rest at the
+/// stop, from the kept modes and the mass at rest, K_q = Ω², M_q = I + m φφᵀ, with the
+/// modes left out represented by their static flexibility at the mass,
+/// ρ = Nᵀ K₀⁻¹ N − Σ_j φ_j² / ω_j². Its ω² is the root in (0, ω₁²] of the secular equation
+///
+/// ```text
+/// 1 = λ m (Σ_j φ_j² / (ω_j² − λ) + ρ)
+/// ```
+///
+/// (decreasing in λ there; ω₁² itself when the mass sits on a node of mode 1), found by
+/// bisection to the last bit. The truncation error is of order λ/ω_{K+1}² times the share of
+/// ρ, far below the FE's own discretization error; `tests/modal_scheme.rs` compares it with
+/// the FE eigensolution of [`crate::modal::first_bending`].
+///
+/// # Errors
+/// As [`basis_for`].
+pub fn stop_frequency(model: &Model, matrices: &BeamMatrices, modes: Option<usize>) -> Result<f64> {
+    let (time_step, _) = model
+        .scheme()
+        .fixed_step()
+        .expect("the modal scheme has a fixed step");
+    let basis = basis_for(matrices, modes, time_step)?;
+    let w1 = basis.omega[0];
+    let load = model.load();
+    if load.model == LoadModel::Force || load.mass == 0.0 {
+        return Ok(w1 / std::f64::consts::TAU);
+    }
+    let mut at = AtMass::new(basis.len());
+    at.set(
+        &basis,
+        Kinematics {
+            position: load.stop,
+            velocity: 0.0,
+            acceleration: 0.0,
+        },
+    );
+    let sys = &matrices.bending;
+    let mut n = vec![0.0; sys.n()];
+    for i in 0..4 {
+        if !sys.is_fixed(at.start + i) {
+            n[at.start + i] = at.n[i];
+        }
+    }
+    let mut flex = n.clone();
+    TwistedFactor::new(&sys.stiffness)?.solve_in_place(&mut flex);
+    let kept: f64 = at
+        .phi
+        .iter()
+        .zip(&basis.omega)
+        .map(|(p, w)| p * p / (w * w))
+        .sum();
+    let rho = (dot(&n, &flex) - kept).max(0.0);
+    let m = load.mass;
+    let f = |lambda: f64| {
+        let sum: f64 = at
+            .phi
+            .iter()
+            .zip(&basis.omega)
+            .map(|(p, w)| p * p / (w * w - lambda))
+            .sum();
+        1.0 - lambda * m * (sum + rho)
+    };
+    let (mut lo, mut hi) = (0.0, w1 * w1);
+    loop {
+        let mid = 0.5 * (lo + hi);
+        if mid <= lo || mid >= hi {
+            break;
+        }
+        if f(mid) > 0.0 {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    Ok(hi.sqrt() / std::f64::consts::TAU)
 }
 
 /// Runs a model in the modal scheme on its matrices and grid (called by

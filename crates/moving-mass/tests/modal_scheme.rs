@@ -58,6 +58,18 @@ fn modal_matches_continuous_400_within_half_percent_on_every_example() {
         // at rest the static correction makes the deflection the exact FE static one
         let d0 = (modal.initial_deflection_m / reference.initial_deflection_m - 1.0).abs();
         assert!(d0 < 1e-9, "{}: initial deflection off by {d0:e}", e.name);
+        // f_1m of the modal model (kept modes + static flexibility of the rest) against the
+        // FE eigensolution: the truncation error is O(λ/ω_K²) of the flexibility share
+        // (measured 4e-12 on midspan-stop); 1e-9 is the FE eigensolver's own accuracy on
+        // 400 elements (module docs of `modal`: 2e-10 at 200)
+        let df = modal.f1_stop_hz.unwrap() / reference.f1_stop_hz.unwrap() - 1.0;
+        println!(
+            "{}: f_1m modal {} Hz, FE {} Hz, rel. diff {df:+.2e}",
+            e.name,
+            modal.f1_stop_hz.unwrap(),
+            reference.f1_stop_hz.unwrap()
+        );
+        assert!(df.abs() < 1e-9, "{}: f_1m off by {df:e}", e.name);
         for ((name, m), c) in QUANTITIES
             .iter()
             .zip(quantities(&modal))

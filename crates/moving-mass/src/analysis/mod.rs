@@ -10,7 +10,7 @@ use serde::Serialize;
 
 use crate::error::Result;
 use crate::integrate::{self, Observer, RunInfo, Sample};
-use crate::model::{Model, TimeStepBasis};
+use crate::model::{Model, Scheme, TimeStepBasis};
 
 /// Time-weighted rms over one region, √(∫x² dt / T), accumulated by the trapezoidal rule.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -330,8 +330,16 @@ fn run_summarized(model: &Model, each: &mut dyn FnMut(&Sample)) -> Result<(Summa
         each(s);
     })?;
     let mut summary = summary.finish(model, &info);
-    let coupling = crate::modal::mass_coupling(model, &matrices, model.load().stop)?;
-    let f = crate::modal::first_bending(&matrices, coupling.as_ref())?.frequency_hz;
+    let f = match model.scheme() {
+        // the modal model's own f_1m, from the basis the run used (no second eigensolve)
+        Scheme::Modal { modes, .. } => {
+            crate::modal_scheme::stop_frequency(model, &matrices, modes)?
+        }
+        _ => {
+            let coupling = crate::modal::mass_coupling(model, &matrices, model.load().stop)?;
+            crate::modal::first_bending(&matrices, coupling.as_ref())?.frequency_hz
+        }
+    };
     summary.f1_stop_hz = Some(f);
     summary.t1_stop_s = Some(1.0 / f);
     Ok((summary.finite()?, info))
