@@ -5,9 +5,10 @@
 use std::path::{Path, PathBuf};
 
 use clap::Args;
-use moving_mass::analysis::{self, Simulation};
+use moving_mass::analysis::{self, Simulation, Summary};
 use moving_mass::design::{self as tune, Event, Objective, Options, Report, Role, Row};
 use moving_mass::profile::ProfileKind;
+use moving_mass::scenario::Scenario;
 use rayon::prelude::*;
 
 use crate::format::{FIGURES, PAPER_FIGURES, sig, sig_or_dash};
@@ -38,6 +39,41 @@ pub struct TuneArgs {
     /// Print the report as JSON on stdout (the tune.json content).
     #[arg(long)]
     pub json: bool,
+    /// Search with this scheme (continuous, nodal or modal; default: the scenario's), then
+    /// verify the recommendation with the scenario's own scheme; recommended.toml keeps it.
+    #[arg(long, value_name = "SCHEME")]
+    pub scheme: Option<String>,
+}
+
+/// The scenario the search runs on: `scheme` in place of the scenario's, with the keys only
+/// the other schemes use dropped.
+fn with_scheme(s: &Scenario, scheme: &str) -> Result<Scenario, CliError> {
+    if !["continuous", "nodal", "modal"].contains(&scheme) {
+        return Err(CliError::Input(format!(
+            "--scheme: must be continuous, nodal or modal (got \"{scheme}\")"
+        )));
+    }
+    let mut t = s.clone();
+    t.solver.scheme = Some(scheme.into());
+    if scheme != "modal" {
+        t.solver.modes = None;
+    }
+    if scheme == "nodal" {
+        t.solver.time_step = None;
+    } else {
+        t.profile.residual_step = None;
+    }
+    Ok(t)
+}
+
+/// The recommended row's scenario with the original scenario's scheme, and its summary.
+fn verify(original: &Scenario, row: &Row) -> Result<(Scenario, Summary), CliError> {
+    let mut v = row.scenario.clone();
+    v.solver = original.solver.clone();
+    v.profile.residual_step = original.profile.residual_step;
+    let model = v.validate().map_err(moving_mass::Error::from)?;
+    let summary = analysis::summarize(&model)?;
+    Ok((v, summary))
 }
 
 fn number(flag: &str, text: &str, what: &str) -> Result<f64, CliError> {
@@ -109,6 +145,10 @@ pub fn run(args: &TuneArgs) -> Result<(), CliError> {
     let opts = options(args)?;
     let source = args.scenario.source()?;
     let (scenario, _) = crate::input::load(&source)?;
+    let search = match &args.scheme {
+        Some(name) => with_scheme(&scenario, name)?,
+        None => scenario.clone(),
+    };
 
     let bar = indicatif::ProgressBar::new_spinner();
     bar.set_draw_target(indicatif::ProgressDrawTarget::stderr());
@@ -119,11 +159,22 @@ pub fn run(args: &TuneArgs) -> Result<(), CliError> {
     if let Ok(style) = indicatif::ProgressStyle::with_template("{spinner} {msg}: {pos} runs") {
         bar.set_style(style);
     }
-    let report = tune::tune(&scenario, &opts, &observer).map_err(|e| match e {
+    let mut report = tune::tune(&search, &opts, &observer).map_err(|e| match e {
         moving_mass::Error::Input(i) => CliError::Input(flag_error(&i)),
         other => CliError::Other(other.into()),
     })?;
     bar.finish_and_clear();
+    // --scheme: the recommendation again with the scenario's own scheme; recommended.toml
+    // gets that scheme
+    let verified = match (&args.scheme, report.recommended) {
+        (Some(_), Some(i)) => {
+            let (v, summary) = verify(&scenario, &report.rows[i])?;
+            let searched = report.rows[i].rms.residual.dynamic_deflection_m;
+            report.rows[i].scenario = v;
+            Some((searched, summary))
+        }
+        _ => None,
+    };
 
     if let Some(dir) = &args.out {
         write_outputs(&source.name, &report, dir)?;
@@ -132,6 +183,15 @@ pub fn run(args: &TuneArgs) -> Result<(), CliError> {
         print!("{}", String::from_utf8_lossy(&output::json_bytes(&report)?));
     } else {
         print_report(&source.name, &report);
+        if let (Some((searched, summary)), Some(name)) = (&verified, &args.scheme) {
+            let own = summary.rms.residual.dynamic_deflection_m;
+            println!(
+                "  verified with the scenario's {} scheme: Region-2 rms {} mm (searched with {name}: {} mm)",
+                summary.scheme,
+                mm(own),
+                mm(*searched)
+            );
+        }
         if let Some(dir) = &args.out {
             if report.recommended.is_some() {
                 println!(
