@@ -4,7 +4,8 @@
 #   cargo build --release && scripts/bench-sweep.sh [REPEATS]
 #
 # Two sweeps: the 31-point t_d sweep of table2-unshaped (n_fe = 200, t_d = 0:1.5:0.05, t_a = t_d)
-# and a 1000-point grid, 40 t_d values x 25 masses on table2-unshaped with n_fe = 50. Each is run
+# and a 1000-point grid, 40 t_d values x 25 masses on table2-unshaped with n_fe = 50 (nodal, then
+# the modal scheme at a 5 ms step). Each is run
 # REPEATS times (default 3) into a fresh directory; the best time is kept (other load on the
 # machine only ever slows a run down). Times are the sweep's own (`--json` "seconds": the points,
 # the journal, results.csv and the plots).
@@ -56,5 +57,12 @@ echo "moving-mass sweep benchmark on $CORES cores ($(uname -m)), best of $REPEAT
 report "table2-unshaped t_d sweep (n_fe=200)" 31 --example table2-unshaped \
   --vary profile.decel_time=0:1.5:0.05 --tie profile.accel_time=profile.decel_time
 report "40x25 t_d x mass grid (n_fe=50)" 1000 "$work/small.toml" \
+  --vary profile.decel_time=0:1.4625:0.0375 --vary load.mass=20:140:5 \
+  --tie profile.accel_time=profile.decel_time
+# the same grid with the modal scheme (issue 14) at the nodal run's residual step, 5 ms
+# (modes below 200 Hz: 8)
+sed 's/^residual_step .*//; s/^scheme = "nodal" .*/scheme = "modal"\ntime_step = 0.005/' "$work/small.toml" > "$work/modal.toml"
+grep -q '^scheme = "modal"' "$work/modal.toml"
+report "40x25 t_d x mass grid (n_fe=50), modal scheme, dt = 5 ms" 1000 "$work/modal.toml" \
   --vary profile.decel_time=0:1.4625:0.0375 --vary load.mass=20:140:5 \
   --tie profile.accel_time=profile.decel_time

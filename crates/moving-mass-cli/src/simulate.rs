@@ -61,6 +61,9 @@ pub fn print_summary(name: &str, sim: &Simulation) {
     if let (Some(dt), Some(b)) = (s.time_step_s, &s.time_step_basis) {
         println!("  time step            {} s ({b})", sig(dt, FIGURES));
     }
+    if let Some(k) = s.modes_used {
+        println!("  modes used           {k} bending modes (modal scheme)");
+    }
     println!(
         "  sensor at            {} m from A",
         sig(s.sensor_position_m, FIGURES)

@@ -18,6 +18,17 @@ const REPEATS: usize = 3;
 fn main() {
     let text = include_str!("../../../scenarios/midspan-stop.toml");
     let scenario: Scenario = toml::from_str(text).expect("midspan-stop.toml");
+    if std::env::args().any(|a| a == "--test") {
+        return;
+    }
+    bench(scenario.clone(), "continuous");
+    // issue 14: the same search in the modal scheme (`tune --scheme modal`), goal < 1 s
+    let mut modal = scenario;
+    modal.solver.scheme = Some("modal".into());
+    bench(modal, "modal");
+}
+
+fn bench(scenario: Scenario, scheme: &str) {
     let model = scenario.validate().expect("valid scenario");
     let t = Instant::now();
     let n = 20;
@@ -26,9 +37,12 @@ fn main() {
     }
     let one = t.elapsed().as_secs_f64() / n as f64;
     println!(
-        "tune bench: paper's case (midspan-stop), {} rayon threads; one simulation {:.1} ms",
+        "tune bench: paper's case (midspan-stop), {scheme} scheme, {} rayon threads; one simulation {:.2} ms; load {}",
         rayon::current_num_threads(),
-        one * 1e3
+        one * 1e3,
+        std::fs::read_to_string("/proc/loadavg")
+            .unwrap_or_default()
+            .trim()
     );
     let opts = tune::Options::default();
     let mut times = Vec::new();
