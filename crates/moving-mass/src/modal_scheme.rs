@@ -446,7 +446,7 @@ impl<'a> ModalRun<'a> {
             uw += u * w;
         }
         let denom = 1.0 + uw;
-        if !(denom.abs() > 1e-12) || !ux.is_finite() {
+        if !denom.is_finite() || denom.abs() <= 1e-12 || !ux.is_finite() {
             return Err(Error::numerical(
                 "modal scheme: the effective matrix of a step is singular",
                 "a mass so large against the beam that the coupled step matrix loses rank",
@@ -697,7 +697,8 @@ pub(crate) fn run_on(
     run_with_basis(model, matrices, grid, &basis, observer)
 }
 
-/// As [`run_on`] with a basis already computed (for callers that reuse it).
+/// Runs a model in the modal scheme with a basis already computed (for callers that reuse
+/// it; [`crate::integrate::run_on`] computes it through [`basis_for`]).
 ///
 /// # Errors
 /// [`Error::Numerical`] at the first non-finite sample or a singular step (marked with the
@@ -821,6 +822,9 @@ mod tests {
         s.validate().unwrap()
     }
 
+    /// One column of the samples.
+    type Column = fn(&Sample) -> f64;
+
     fn samples(m: &Model) -> Vec<Sample> {
         let mut out = Vec::new();
         integrate::run(m, &mut |s: &Sample| out.push(*s)).unwrap();
@@ -839,7 +843,7 @@ mod tests {
             let md = samples(&model("modal", load_model, Some(20)));
             assert_eq!(fe.len(), md.len());
             let scale = |f: fn(&Sample) -> f64| fe.iter().map(|s| f(s).abs()).fold(0.0, f64::max);
-            let checks: [(&str, fn(&Sample) -> f64); 4] = [
+            let checks: [(&str, Column); 4] = [
                 ("deflection", |s| s.deflection),
                 ("static deflection", |s| s.static_deflection),
                 ("velocity", |s| s.velocity),
