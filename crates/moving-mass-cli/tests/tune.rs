@@ -140,6 +140,7 @@ fn bad_flags_exit_2_with_one_line_naming_the_flag() {
         (&["--max-residual", "abc"], "--max-residual"),
         (&["--move-time", "0"], "--move-time"),
         (&["--move-time", "-3"], "--move-time"),
+        (&["--scheme", "fast"], "--scheme"),
     ];
     for (args, flag) in cases {
         let o = cmd()
@@ -154,4 +155,46 @@ fn bad_flags_exit_2_with_one_line_naming_the_flag() {
         assert!(err.contains(flag), "{args:?}: {err}");
         assert!(!out.exists(), "{args:?} wrote output");
     }
+}
+
+/// Issue 14: `--scheme modal` searches with the modal scheme, then simulates the recommendation
+/// with the scenario's own (continuous) scheme: the printed verified rms is what `simulate` on
+/// `recommended.toml` gives, and that file keeps the continuous scheme.
+#[test]
+fn scheme_flag_searches_modal_and_verifies_with_the_scenarios_scheme() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = coarse_file(dir.path());
+    let out = dir.path().join("t");
+    let o = cmd()
+        .arg("tune")
+        .arg(&file)
+        .args(["--kinds", "trapezoidal", "--scheme", "modal", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    let text = String::from_utf8(o.stdout).unwrap();
+    assert!(o.status.success(), "{text}");
+    let line = text
+        .lines()
+        .find(|l| l.contains("verified with the scenario's continuous scheme"))
+        .unwrap_or_else(|| panic!("no verification line in {text}"));
+    assert!(line.contains("searched with modal"), "{line}");
+    let rec = std::fs::read_to_string(out.join("recommended.toml")).unwrap();
+    assert!(rec.contains("scheme = \"continuous\""), "{rec}");
+    let sim = cmd()
+        .arg("simulate")
+        .arg(out.join("recommended.toml"))
+        .arg("--json")
+        .output()
+        .unwrap();
+    let summary: Value = serde_json::from_slice(&sim.stdout).unwrap();
+    assert_eq!(summary["scheme"], "continuous");
+    let mm = summary["rms"]["residual"]["dynamic_deflection_m"]
+        .as_f64()
+        .unwrap()
+        * 1e3;
+    // the verification line prints that rms in mm with 4 significant figures
+    let printed = line.split("Region-2 rms ").nth(1).unwrap();
+    let printed: f64 = printed.split(' ').next().unwrap().parse().unwrap();
+    assert!((printed / mm - 1.0).abs() < 1e-3, "{printed} vs {mm}");
 }
