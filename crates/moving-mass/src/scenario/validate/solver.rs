@@ -85,6 +85,12 @@ pub(super) fn scheme(
 /// at most the 2 n_fe bending DOFs of the simply supported beam; supports that fix more DOFs
 /// are checked against the assembled structure when the run starts).
 fn modal(s: &SolverSection, p: &ProfileSection, g: &GridInputs) -> Result<Scheme, InputError> {
+    if p.residual_step.is_some() {
+        return Err(not_allowed(
+            "profile.residual_step",
+            "by the modal scheme (it uses solver.time_step throughout)",
+        ));
+    }
     let Scheme::Continuous { time_step, basis } = continuous(s, p, g)? else {
         unreachable!("continuous() builds the continuous scheme")
     };
