@@ -25,6 +25,7 @@ fn model() -> Model {
             density: 7820.0,
             area: 0.007646 * 0.11774,
             second_moment: 1.04e-6,
+            ..Default::default()
         },
         load: LoadSection {
             mass: 70.0,

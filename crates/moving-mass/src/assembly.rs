@@ -3,8 +3,16 @@
 //! The beam is straight, so its axial DOFs (u) and its bending DOFs (v, r) do not couple: the
 //! model is two independent band systems that are assembled, stepped and solved apart.
 //! - bending: DOFs (v_0, r_0, v_1, r_1, …, v_n, r_n), index 2i and 2i+1 for node i, half-bandwidth
-//!   3; the pin and the roller fix v_0 and v_n;
-//! - axial: DOFs (u_0, …, u_n), half-bandwidth 1; the pin fixes u_0.
+//!   3; a pin fixes v, a clamp v and r, a free end nothing ([`crate::model::Supports`]), an
+//!   intermediate support v at its node;
+//! - axial: DOFs (u_0, …, u_n), half-bandwidth 1; a clamp fixes u at its end, a pin at A fixes
+//!   u_0 (a pin at B is a roller), and a cantilever free at A fixes u_n at its clamp.
+//!
+//! Structure on the beam is diagonal, so the bandwidth and the per-step cost do not change:
+//! the added mass per length m̄_a joins ρA in the consistent mass and the self-weight
+//! q = −(ρA + m̄_a) g of every element; a point mass m at node j adds m to M₀ at v_j and u_j and
+//! −m g to the load at v_j; a spring k at node j adds k to K₀ at v_j, and at a supported end
+//! it replaces v = 0 there (the end rests on the spring).
 //!
 //! A fixed DOF keeps its place: its row and column are zeroed, with 0 on the diagonal of M (it
 //! carries no mass and no eigenvalue) and on the diagonal of K the largest diagonal entry of K, so
@@ -13,7 +21,7 @@
 
 use crate::banded::BandMatrix;
 use crate::element::{self, Hermite};
-use crate::model::{Beam, LoadModel};
+use crate::model::{Beam, End, LoadModel};
 use crate::profile::Kinematics;
 
 /// The largest diagonal entry of a band matrix.
@@ -111,7 +119,8 @@ pub struct BeamMatrices {
 }
 
 impl BeamMatrices {
-    /// Assembles M₀, K₀ and the self-weight load q = −ρ A g (N/m) of the bare beam.
+    /// Assembles M₀, K₀ and the self-weight load q = −(ρA + m̄_a) g (N/m) of the bare
+    /// structure: supports, point masses and springs included (see the module docs).
     pub fn assemble(beam: &Beam, gravity: f64) -> Self {
         let mesh = Mesh::of(beam);
         let (n, h) = (mesh.elements, mesh.h);
@@ -119,14 +128,15 @@ impl BeamMatrices {
         let mut mb = BandMatrix::zeros(nb, 3);
         let mut kb = BandMatrix::zeros(nb, 3);
         let mut fb = vec![0.0; nb];
+        let mass_per_length = beam.mass_per_length();
         let ke = element::bending_stiffness(beam.ei(), h);
-        let me = element::bending_mass(beam.rho_a(), h);
-        let fe = element::uniform_load(-beam.rho_a() * gravity, h);
+        let me = element::bending_mass(mass_per_length, h);
+        let fe = element::uniform_load(-mass_per_length * gravity, h);
         let na = n + 1;
         let mut ma = BandMatrix::zeros(na, 1);
         let mut ka = BandMatrix::zeros(na, 1);
         let kae = element::axial_stiffness(beam.ea(), h);
-        let mae = element::axial_mass(beam.rho_a(), h);
+        let mae = element::axial_mass(mass_per_length, h);
         for e in 0..n {
             let p = 2 * e;
             for i in 0..4 {
@@ -143,13 +153,62 @@ impl BeamMatrices {
                 }
             }
         }
-        let bending = Self::fix(mb, kb, fb, vec![0, 2 * n], 2);
-        let axial = Self::fix(ma, ka, vec![0.0; na], vec![0], 1);
+        for p in &beam.point_masses {
+            let j = mesh.nearest_node(p.x);
+            mb.add(2 * j, 2 * j, p.mass);
+            ma.add(j, j, p.mass);
+            fb[2 * j] -= p.mass * gravity;
+        }
+        for s in &beam.springs {
+            let j = mesh.nearest_node(s.x);
+            kb.add(2 * j, 2 * j, s.stiffness);
+        }
+        let (bending_fixed, axial_fixed) = Self::constraints(beam, &mesh);
+        let bending = Self::fix(mb, kb, fb, bending_fixed, 2);
+        let axial = Self::fix(ma, ka, vec![0.0; na], axial_fixed, 1);
         Self {
             mesh,
             bending,
             axial,
         }
+    }
+
+    /// The fixed bending and axial DOFs of the structure, ascending (module docs). The default
+    /// pin–roller span gives exactly (v_0, v_n) and (u_0).
+    pub fn constraints(beam: &Beam, mesh: &Mesh) -> (Vec<usize>, Vec<usize>) {
+        let n = mesh.elements;
+        let sprung: Vec<usize> = beam
+            .springs
+            .iter()
+            .map(|s| mesh.nearest_node(s.x))
+            .collect();
+        let (a, b) = beam.supports.ends();
+        let mut bending = Vec::new();
+        let end = |node: usize, support: End, bending: &mut Vec<usize>| {
+            if support != End::Free && !sprung.contains(&node) {
+                bending.push(2 * node);
+            }
+            if support == End::Clamped {
+                bending.push(2 * node + 1);
+            }
+        };
+        end(0, a, &mut bending);
+        bending.extend(
+            beam.intermediate_supports
+                .iter()
+                .map(|&x| 2 * mesh.nearest_node(x)),
+        );
+        end(n, b, &mut bending);
+        bending.sort_unstable();
+        bending.dedup();
+        let mut axial = Vec::new();
+        if a != End::Free {
+            axial.push(0);
+        }
+        if b == End::Clamped || a == End::Free {
+            axial.push(n);
+        }
+        (bending, axial)
     }
 
     fn fix(

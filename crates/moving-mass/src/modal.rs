@@ -394,6 +394,23 @@ pub fn first_bending(matrices: &BeamMatrices, coupling: Option<&Coupling>) -> Re
         })
 }
 
+/// The n-th bending frequency of the bare structure (no moving mass), Hz: the closed form
+/// [`crate::model::Beam::bare_frequency`] for the simply supported span (bit for bit today's
+/// value), else the FE modal analysis of the structure's [`BeamMatrices`]; when the mesh has
+/// fewer than n free bending DOFs, its highest bending frequency.
+///
+/// # Errors
+/// As [`ModalSolver::family_modes`].
+pub fn bare_bending_frequency(beam: &crate::model::Beam, n: usize) -> Result<f64> {
+    if beam.is_simple_span() {
+        return Ok(beam.bare_frequency(n));
+    }
+    let matrices = BeamMatrices::assemble(beam, 0.0);
+    let count = n.min(family_dofs(&matrices, Family::Bending)).max(1);
+    let modes = ModalSolver::new(&matrices)?.family_modes(None, Family::Bending, count)?;
+    Ok(modes[count - 1].frequency_hz)
+}
+
 /// [`first_bending`] with the model's mass at rest at `position` (m from A), placed as the
 /// model's scheme places it.
 ///

@@ -20,9 +20,130 @@ pub const MAX_ELEMENTS: usize = 5_000;
 /// Largest number of time steps accepted (the stored time series then needs about 1.3 GiB).
 pub const MAX_STEPS: usize = 20_000_000;
 
-/// A uniform simply supported Euler-Bernoulli beam: pin at A (x = 0: u = v = 0), roller at B
-/// (x = L: v = 0).
+/// How the ends A (x = 0) and B (x = L) are supported.
+///
+/// A pin fixes v; a clamp fixes v and the rotation r; a free end fixes nothing. Axially, a
+/// clamp fixes u at its end and a pin at A fixes u_0, while a pin at B is a roller (u free), so
+/// that the default pin–roller span is today's model; every choice fixes u at one end at least
+/// (a cantilever at its clamp).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Supports {
+    /// Pin at A, roller at B (the paper's span; the default).
+    #[default]
+    PinnedPinned,
+    /// Clamped at both ends.
+    ClampedClamped,
+    /// Clamped at A, pinned (roller) at B: a propped cantilever.
+    ClampedPinned,
+    /// Pinned at A, clamped at B.
+    PinnedClamped,
+    /// Clamped at A, free at B: a cantilever.
+    ClampedFree,
+    /// Free at A, clamped at B: a cantilever.
+    FreeClamped,
+}
+
+/// One end's support.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum End {
+    /// v = 0.
+    Pinned,
+    /// v = 0 and r = 0.
+    Clamped,
+    /// Nothing fixed.
+    Free,
+}
+
+impl Supports {
+    /// Every choice, in the order the README lists them.
+    pub const ALL: [Supports; 6] = [
+        Supports::PinnedPinned,
+        Supports::ClampedClamped,
+        Supports::ClampedPinned,
+        Supports::PinnedClamped,
+        Supports::ClampedFree,
+        Supports::FreeClamped,
+    ];
+
+    /// The scenario spelling, e.g. `"clamped-free"`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Supports::PinnedPinned => "pinned-pinned",
+            Supports::ClampedClamped => "clamped-clamped",
+            Supports::ClampedPinned => "clamped-pinned",
+            Supports::PinnedClamped => "pinned-clamped",
+            Supports::ClampedFree => "clamped-free",
+            Supports::FreeClamped => "free-clamped",
+        }
+    }
+
+    /// The choice spelt `name`, if any.
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|s| s.name() == name)
+    }
+
+    /// The supports at A and at B.
+    pub fn ends(self) -> (End, End) {
+        use End::*;
+        match self {
+            Supports::PinnedPinned => (Pinned, Pinned),
+            Supports::ClampedClamped => (Clamped, Clamped),
+            Supports::ClampedPinned => (Clamped, Pinned),
+            Supports::PinnedClamped => (Pinned, Clamped),
+            Supports::ClampedFree => (Clamped, Free),
+            Supports::FreeClamped => (Free, Clamped),
+        }
+    }
+}
+
+/// A lumped mass fixed on the beam at a node (a drive, a hoist): translational mass on u and v
+/// and its weight.
 #[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PointMass {
+    /// Position, m from A (on a node).
+    pub x: f64,
+    /// Mass, kg.
+    pub mass: f64,
+}
+
+/// A vertical elastic support at a node (a leg, an end carriage): k on the diagonal of K₀ at v.
+/// At a supported end it replaces the rigid v = 0 there (the end rests on the spring; a clamp
+/// still fixes the rotation).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Spring {
+    /// Position, m from A (on a node).
+    pub x: f64,
+    /// k, N/m.
+    pub stiffness: f64,
+}
+
+/// The shape the rolling surface is built to (its effect is in the integrator).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Camber {
+    /// Built straight: the mass follows the total deflection, self-weight sag included (today's
+    /// model).
+    #[default]
+    None,
+    /// Built so that the self-weight equilibrium shape is the reference: the mass's convective
+    /// terms act on the deflection measured from it.
+    SelfWeight,
+}
+
+impl Camber {
+    /// The scenario spelling.
+    pub fn name(self) -> &'static str {
+        match self {
+            Camber::None => "none",
+            Camber::SelfWeight => "self-weight",
+        }
+    }
+}
+
+/// A uniform Euler-Bernoulli beam on its supports (default: pin at A, x = 0: u = v = 0; roller
+/// at B, x = L: v = 0), with optional intermediate pinned supports, non-structural mass, lumped
+/// masses and vertical springs. [`crate::assembly::BeamMatrices::assemble`] builds all of it
+/// into the constant matrices.
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct Beam {
     /// L_AB, m.
     pub length: f64,
@@ -36,6 +157,18 @@ pub struct Beam {
     pub area: f64,
     /// I, m⁴.
     pub second_moment: f64,
+    /// The end supports.
+    pub supports: Supports,
+    /// x of extra pinned supports (v = 0), m from A, on nodes, ascending.
+    pub intermediate_supports: Vec<f64>,
+    /// Non-structural mass per length (rails, deck), kg/m: adds to the mass and the self-weight.
+    pub added_mass_per_length: f64,
+    /// Lumped masses on nodes.
+    pub point_masses: Vec<PointMass>,
+    /// Vertical springs on nodes.
+    pub springs: Vec<Spring>,
+    /// The reference shape of the rolling surface.
+    pub camber: Camber,
 }
 
 impl Beam {
@@ -47,18 +180,53 @@ impl Beam {
     pub fn ea(&self) -> f64 {
         self.youngs_modulus * self.area
     }
-    /// Mass per length ρA, kg/m.
+    /// Structural mass per length ρA, kg/m.
     pub fn rho_a(&self) -> f64 {
         self.density * self.area
+    }
+    /// Mass per length carried by the beam, ρA + the added mass, kg/m (exactly ρA without
+    /// added mass).
+    pub fn mass_per_length(&self) -> f64 {
+        self.rho_a() + self.added_mass_per_length
+    }
+    /// Total mass of the beam: (ρA + added) L plus the point masses, kg.
+    pub fn total_mass(&self) -> f64 {
+        self.mass_per_length() * self.length + self.point_masses.iter().map(|p| p.mass).sum::<f64>()
     }
     /// Element length h = L / n_fe, m.
     pub fn element_length(&self) -> f64 {
         self.length / self.elements as f64
     }
-    /// Bending frequency of the bare beam, f_n = (nπ/L)² √(EI/ρA) / 2π, Hz.
+    /// Whether this is the uniform pin–roller span with nothing on it but (possibly) added mass
+    /// per length, whose frequencies [`Beam::bare_frequency`] gives in closed form.
+    pub fn is_simple_span(&self) -> bool {
+        self.supports == Supports::PinnedPinned
+            && self.intermediate_supports.is_empty()
+            && self.point_masses.is_empty()
+            && self.springs.is_empty()
+    }
+    /// The free end's position, m (None unless a cantilever).
+    pub fn free_end(&self) -> Option<f64> {
+        match self.supports.ends() {
+            (End::Free, _) => Some(0.0),
+            (_, End::Free) => Some(self.length),
+            _ => None,
+        }
+    }
+    /// Span lengths between consecutive supports, m: the ends (free ones too, so a cantilever's
+    /// overhang is the last span) and the intermediate supports.
+    pub fn span_lengths(&self) -> Vec<f64> {
+        let mut at = vec![0.0];
+        at.extend(self.intermediate_supports.iter().copied());
+        at.push(self.length);
+        at.windows(2).map(|w| w[1] - w[0]).collect()
+    }
+    /// Bending frequency of the bare simply supported span, f_n = (nπ/L)² √(EI/m̄) / 2π, Hz,
+    /// with m̄ the mass per length. Only for [`Beam::is_simple_span`]; other structures take
+    /// theirs from the FE modal analysis ([`crate::modal::bare_bending_frequency`]).
     pub fn bare_frequency(&self, n: usize) -> f64 {
         let k = n as f64 * std::f64::consts::PI / self.length;
-        k * k * (self.ei() / self.rho_a()).sqrt() / (2.0 * std::f64::consts::PI)
+        k * k * (self.ei() / self.mass_per_length()).sqrt() / (2.0 * std::f64::consts::PI)
     }
 }
 
@@ -73,6 +241,7 @@ impl Beam {
             density: 7820.0,
             area: 0.007646 * 0.11774,
             second_moment: 1.04e-6,
+            ..Default::default()
         }
     }
 }
@@ -175,6 +344,31 @@ pub struct Damping {
     pub mass_coefficient: f64,
     /// β, s.
     pub stiffness_coefficient: f64,
+    /// Where η and β came from when they were chosen from a damping ratio (`damping.ratio`).
+    pub from_ratio: Option<RatioDamping>,
+}
+
+/// Rayleigh coefficients chosen to give the damping ratio ζ at two frequencies f₁, f₂:
+/// ζ = η/(2ωᵢ) + β ωᵢ/2 at both ωᵢ = 2π fᵢ gives η = 2ζ ω₁ω₂/(ω₁ + ω₂), β = 2ζ/(ω₁ + ω₂)
+/// (Chopra, *Dynamics of Structures*, §11.4).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RatioDamping {
+    /// ζ asked for.
+    pub ratio: f64,
+    /// f₁, f₂, Hz, at which ζ holds exactly.
+    pub frequencies_hz: [f64; 2],
+}
+
+impl RatioDamping {
+    /// The Rayleigh damping with this ratio at these frequencies.
+    pub fn damping(self) -> Damping {
+        let [w1, w2] = self.frequencies_hz.map(|f| 2.0 * std::f64::consts::PI * f);
+        Damping {
+            mass_coefficient: 2.0 * self.ratio * w1 * w2 / (w1 + w2),
+            stiffness_coefficient: 2.0 * self.ratio / (w1 + w2),
+            from_ratio: Some(self),
+        }
+    }
 }
 
 impl Damping {
@@ -278,13 +472,38 @@ impl Model {
         self.parts.motion.move_time()
     }
 
-    /// An upper bound of the static deflection, m: the simply supported beam's self-weight sag
-    /// at mid-span 5 ρA g L⁴ / (384 EI) plus the mass held at mid-span, m g L³ / (48 EI).
+    /// An upper bound of the static deflection, m. A simply supported span (the default): the
+    /// self-weight sag at mid-span 5 m̄ g L⁴ / (384 EI) plus the mass held at mid-span,
+    /// m g L³ / (48 EI). A cantilever: the tip's q L⁴ / (8 EI) + m g L³ / (3 EI). Any other
+    /// structure is stiffer than the pin–roller span over L, so that bound holds with the
+    /// point masses added as central loads; springs add the whole weight over the softest one.
     pub fn static_deflection_bound(&self) -> f64 {
         let (b, l) = (&self.parts.beam, &self.parts.load);
         let g = l.gravity;
         let span = b.length;
-        (5.0 * b.rho_a() * g * span.powi(4) / 384.0 + l.mass * g * span.powi(3) / 48.0) / b.ei()
+        if b.is_simple_span() {
+            return (5.0 * b.mass_per_length() * g * span.powi(4) / 384.0
+                + l.mass * g * span.powi(3) / 48.0)
+                / b.ei();
+        }
+        let lumped = l.mass + b.point_masses.iter().map(|p| p.mass).sum::<f64>();
+        let q = b.mass_per_length() * g;
+        let bending = if b.free_end().is_some() {
+            (q * span.powi(4) / 8.0 + lumped * g * span.powi(3) / 3.0) / b.ei()
+        } else {
+            (5.0 * q * span.powi(4) / 384.0 + lumped * g * span.powi(3) / 48.0) / b.ei()
+        };
+        let softest = b
+            .springs
+            .iter()
+            .map(|s| s.stiffness)
+            .fold(f64::INFINITY, f64::min);
+        let springs = if softest.is_finite() {
+            (q * span + lumped * g) / softest
+        } else {
+            0.0
+        };
+        bending + springs
     }
 
     /// Units-sanity warnings, one line each: E outside 1e8–1e13 Pa, ρ outside

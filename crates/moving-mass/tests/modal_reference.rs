@@ -25,6 +25,7 @@ fn beam(length: f64, elements: usize) -> Beam {
         density: RHO,
         area: AREA,
         second_moment: I,
+        ..Default::default()
     }
 }
 
@@ -39,6 +40,7 @@ fn model(length: f64, elements: u64, mass: f64, scheme: &str, load_model: Option
             density: RHO,
             area: AREA,
             second_moment: I,
+            ..Default::default()
         },
         load: LoadSection {
             mass,

@@ -165,6 +165,7 @@ fn a_singular_solve_carries_the_band_row() {
             density: 0.1,
             area: 1e-14,
             second_moment: 1e-30,
+            ..Default::default()
         },
         load: LoadSection {
             mass: 1e7,

@@ -25,6 +25,9 @@ pub enum ValueType {
     NumberOrText,
     /// A list of numbers (`profile.times`, `profile.positions`): not a single value.
     NumberList,
+    /// A list of tables (`beam.point_masses`, `beam.springs`): not a single value. Lists are
+    /// not sweepable; edit them in the scenario file.
+    TableList,
 }
 
 /// One scenario key.
@@ -87,11 +90,11 @@ const fn key(
         unit,
         range,
         kinds,
-        sweepable: !matches!(value_type, ValueType::NumberList),
+        sweepable: !matches!(value_type, ValueType::NumberList | ValueType::TableList),
     }
 }
 
-use ValueType::{Integer, Number, NumberList, NumberOrText, Text};
+use ValueType::{Integer, Number, NumberList, NumberOrText, TableList, Text};
 
 /// Every key of the scenario schema, in the order of the README's reference.
 pub const KEYS: &[Key] = &[
@@ -101,6 +104,48 @@ pub const KEYS: &[Key] = &[
     key("beam.density", Number, "kg/m³", "> 0", None),
     key("beam.area", Number, "m²", "> 0", None),
     key("beam.second_moment", Number, "m⁴", "> 0", None),
+    key(
+        "beam.supports",
+        Text,
+        "",
+        "\"pinned-pinned\" (default), \"clamped-clamped\", \"clamped-pinned\", \"pinned-clamped\", \"clamped-free\" or \"free-clamped\"",
+        None,
+    ),
+    key(
+        "beam.intermediate_supports",
+        NumberList,
+        "m",
+        "distinct nodes inside (0, beam.length)",
+        None,
+    ),
+    key(
+        "beam.added_mass_per_length",
+        Number,
+        "kg/m",
+        ">= 0 (default 0)",
+        None,
+    ),
+    key(
+        "beam.camber",
+        Text,
+        "",
+        "\"none\" (default) or \"self-weight\"",
+        None,
+    ),
+    key(
+        "beam.point_masses",
+        TableList,
+        "",
+        "[{ x = m on a node, mass = kg }, ...], each node once",
+        None,
+    ),
+    key(
+        "beam.springs",
+        TableList,
+        "",
+        "[{ x = m on a node, stiffness = N/m }, ...], each node once",
+        None,
+    ),
     key("load.mass", Number, "kg", ">= 0", None),
     key("load.start", Number, "m", "in [0, beam.length]", None),
     key(
@@ -232,6 +277,20 @@ pub const KEYS: &[Key] = &[
         None,
     ),
     key(
+        "damping.ratio",
+        Number,
+        "",
+        "in [0, 1], exclusive with nonzero coefficients",
+        None,
+    ),
+    key(
+        "damping.frequencies",
+        NumberList,
+        "Hz",
+        "[f1, f2], f1 < f2 (default: the bare structure's first two bending frequencies)",
+        None,
+    ),
+    key(
         "solver.scheme",
         Text,
         "",
@@ -263,7 +322,7 @@ pub const KEYS: &[Key] = &[
         "output.sensor",
         NumberOrText,
         "m",
-        "\"mid\" (default), \"stop\" or a position in [0, beam.length]",
+        "\"mid\" (default), \"stop\", \"tip\" (a cantilever's free end) or a position in [0, beam.length]",
         None,
     ),
 ];
@@ -375,6 +434,12 @@ fn typed(key: &Key, value: Value) -> Result<toml::Value, InputError> {
                 "is a list of numbers, not a single value",
             ));
         }
+        (TableList, _) => {
+            return Err(InputError::new(
+                key.path,
+                "is a list of tables, not a single value (edit it in the scenario file)",
+            ));
+        }
     })
 }
 
@@ -416,7 +481,10 @@ pub(crate) fn get_in(table: &toml::Table, key: &Key) -> Result<Option<Value>, In
         _ => {
             return Err(InputError::new(
                 key.path,
-                "is a list of numbers, not a single value",
+                match key.value_type {
+                    TableList => "is a list of tables, not a single value",
+                    _ => "is a list of numbers, not a single value",
+                },
             ));
         }
     }))
@@ -578,6 +646,7 @@ mod tests {
                 density: 7850.0,
                 area: 1e-3,
                 second_moment: 1e-6,
+                ..Default::default()
             },
             ..Scenario::default()
         };
@@ -644,7 +713,7 @@ mod tests {
                     Integer => Value::Int(7),
                     // The first value the range names, e.g. "trapezoidal".
                     Text => Value::Text(key.range.split('"').nth(1).unwrap_or("x").into()),
-                    NumberList => unreachable!(),
+                    NumberList | TableList => unreachable!(),
                 };
                 if key.path == "profile.kind" {
                     continue;

@@ -73,7 +73,8 @@ pub struct Scenario {
     pub output: OutputSection,
 }
 
-/// `[beam]`: a uniform simply supported Euler-Bernoulli beam, pin at A (x = 0), roller at B.
+/// `[beam]`: a uniform Euler-Bernoulli beam on its supports (default: pin at A, x = 0, roller at
+/// B), with optional intermediate supports, added and point masses and springs.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct BeamSection {
@@ -89,6 +90,45 @@ pub struct BeamSection {
     pub area: f64,
     /// I, m⁴.
     pub second_moment: f64,
+    /// `"pinned-pinned"` (default: pin at A, roller at B), `"clamped-clamped"`,
+    /// `"clamped-pinned"`, `"pinned-clamped"`, `"clamped-free"` or `"free-clamped"`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub supports: Option<String>,
+    /// x of extra pinned supports (v = 0), m from A, on nodes inside the beam.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub intermediate_supports: Option<Vec<f64>>,
+    /// Non-structural mass per length (rails, deck), kg/m (default 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub added_mass_per_length: Option<f64>,
+    /// `"none"` (default) or `"self-weight"`: the reference shape of the rolling surface.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub camber: Option<String>,
+    /// Lumped masses fixed on nodes.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub point_masses: Option<Vec<PointMassEntry>>,
+    /// Vertical elastic supports on nodes.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub springs: Option<Vec<SpringEntry>>,
+}
+
+/// One entry of `beam.point_masses`: `{ x = 8.0, mass = 150.0 }`.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PointMassEntry {
+    /// Position, m from A (on a node).
+    pub x: f64,
+    /// Mass, kg.
+    pub mass: f64,
+}
+
+/// One entry of `beam.springs`: `{ x = 0.0, stiffness = 5e7 }`.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SpringEntry {
+    /// Position, m from A (on a node).
+    pub x: f64,
+    /// k, N/m.
+    pub stiffness: f64,
 }
 
 /// `[load]`: the moving mass.
@@ -141,6 +181,14 @@ pub struct DampingSection {
     /// β, s.
     #[serde(default)]
     pub stiffness_coefficient: f64,
+    /// ζ: η and β chosen so that both `frequencies` get this damping ratio (exclusive with
+    /// nonzero coefficients).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ratio: Option<f64>,
+    /// [f₁, f₂], Hz, where `ratio` holds (default: the first two bending frequencies of the
+    /// bare structure).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub frequencies: Option<Vec<f64>>,
 }
 
 /// `[solver]`: the time integration.

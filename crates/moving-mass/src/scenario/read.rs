@@ -491,8 +491,11 @@ mod tests {
         assert_eq!(e.field, "damping.x");
         assert_eq!(
             e.message,
-            "unknown key (allowed: mass_coefficient, stiffness_coefficient)"
+            "unknown key (allowed: mass_coefficient, stiffness_coefficient, ratio, frequencies)"
         );
+        let e = err(&BASE.replace("[load]", "point_masses = [{ x = 0.0, mas = 1.0 }]\n[load]"));
+        assert_eq!(e.field, "beam.point_masses[0].mas");
+        assert_eq!(e.message, "unknown key (allowed: x, mass)");
         let e = err(&BASE.replace("sensor = \"mid\"", "sensor = \"mid\"\nx = 1"));
         assert_eq!(e.message, "unknown key (allowed: sensor)");
         assert_eq!(

@@ -26,6 +26,7 @@ pub fn example1_beam(elements: u64) -> moving_mass::scenario::BeamSection {
         density: 7820.0,
         area: 9.0024e-4,
         second_moment: 1.04e-6,
+        ..Default::default()
     }
 }
 

@@ -72,8 +72,11 @@ impl Scenario {
     /// the scenario key and the allowed range.
     pub fn validate(&self) -> Result<Model, InputError> {
         let beam = beam::beam(&self.beam)?;
+        if solver::scheme_name(&self.solver) == "nodal" {
+            beam::nodal_refuses(&self.beam)?;
+        }
         let load = load::load(&self.load, &self.profile.spec, &beam)?;
-        let damping = damping::damping(&self.damping)?;
+        let damping = damping::damping(&self.damping, &beam)?;
         let gamma = solver::gamma(&self.solver)?;
         let initial = solver::initial(&self.solver)?;
         profile::check_ranges(&self.profile)?;
@@ -114,6 +117,7 @@ mod tests {
                 density: 7820.0,
                 area: 9.0024e-4,
                 second_moment: 1.04e-6,
+                ..Default::default()
             },
             load: LoadSection {
                 mass: 70.0,

@@ -8,7 +8,9 @@
 //! summary (see [`crate::analysis::Summary::warnings`]).
 //!
 //! Ranges that depend on other inputs are checked where those are known:
-//! `load.start`, `load.stop` and `output.sensor` lie in [0, L]; t_a, t_d and t_j are either 0
+//! `load.start`, `load.stop` and `output.sensor` lie in [0, L]; the positions `x` of
+//! `beam.point_masses` and `beam.springs` lie on nodes in [0, L], those of
+//! `beam.intermediate_supports` on nodes inside (0, L), each node at most once per list; t_a, t_d and t_j are either 0
 //! or at least [`MIN_TIME_FRACTION`] · t_m (a shorter corner, such as a denormal 5e-324 s,
 //! makes 1/t_a overflow); `solver.time_step` and `profile.residual_step` must also keep the
 //! number of steps within [`crate::model::MAX_STEPS`].
@@ -97,6 +99,12 @@ pub const BEAM_DENSITY: Range = Range::new(0.1, 1e5, "kg/m^3");
 pub const BEAM_AREA: Range = Range::new(1e-14, 1e2, "m^2");
 /// `beam.second_moment`, I: a nanometre-thin MEMS beam to 1 000 m⁴.
 pub const BEAM_SECOND_MOMENT: Range = Range::new(1e-30, 1e3, "m^4");
+/// `beam.added_mass_per_length`: none to 1 000 t/m (a heavy bridge deck is ~20 t/m).
+pub const BEAM_ADDED_MASS_PER_LENGTH: Range = Range::new(0.0, 1e6, "kg/m");
+/// `beam.point_masses[].mass`: none to 10 000 t.
+pub const BEAM_POINT_MASS: Range = Range::new(0.0, 1e7, "kg");
+/// `beam.springs[].stiffness`: a MEMS suspension (~1e-3 N/m) to far stiffer than any bearing.
+pub const BEAM_SPRING_STIFFNESS: Range = Range::new(1e-6, 1e15, "N/m");
 /// `load.mass`, m: none to 10 000 t.
 pub const LOAD_MASS: Range = Range::new(0.0, 1e7, "kg");
 /// `load.gravity`, g: none to about 10 g₀.
@@ -120,6 +128,10 @@ pub const PROFILE_TIMES: Range = Range::new(0.0, 1e6, "s");
 pub const DAMPING_MASS_COEFFICIENT: Range = Range::new(0.0, 1e7, "1/s");
 /// `damping.stiffness_coefficient`, β: ζ = βω/2 covers a 0.01 Hz mode's ζ = 1.
 pub const DAMPING_STIFFNESS_COEFFICIENT: Range = Range::new(0.0, 100.0, "s");
+/// `damping.ratio`, ζ: undamped to critically damped.
+pub const DAMPING_RATIO: Range = Range::new(0.0, 1.0, "");
+/// Each of `damping.frequencies`: the frequencies where ζ holds (as the shaper's range).
+pub const DAMPING_FREQUENCIES: Range = Range::new(1e-6, 1e9, "Hz");
 /// `solver.gamma`, γ: the Newmark amplitude decay factor.
 pub const SOLVER_GAMMA: Range = Range::new(0.0, 0.5, "");
 /// `solver.time_step`, Δt of the continuous scheme (also within the step limit).
@@ -138,6 +150,9 @@ pub const RANGES: &[(&str, Range)] = &[
     ("beam.density", BEAM_DENSITY),
     ("beam.area", BEAM_AREA),
     ("beam.second_moment", BEAM_SECOND_MOMENT),
+    ("beam.added_mass_per_length", BEAM_ADDED_MASS_PER_LENGTH),
+    ("beam.point_masses.mass", BEAM_POINT_MASS),
+    ("beam.springs.stiffness", BEAM_SPRING_STIFFNESS),
     ("load.mass", LOAD_MASS),
     ("load.gravity", LOAD_GRAVITY),
     ("profile.move_time", PROFILE_MOVE_TIME),
@@ -154,6 +169,8 @@ pub const RANGES: &[(&str, Range)] = &[
         "damping.stiffness_coefficient",
         DAMPING_STIFFNESS_COEFFICIENT,
     ),
+    ("damping.ratio", DAMPING_RATIO),
+    ("damping.frequencies", DAMPING_FREQUENCIES),
     ("solver.gamma", SOLVER_GAMMA),
     ("solver.time_step", SOLVER_TIME_STEP),
 ];

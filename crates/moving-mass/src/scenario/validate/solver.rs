@@ -114,7 +114,12 @@ fn continuous(s: &SolverSection, p: &ProfileSection, g: &GridInputs) -> Result<S
             TimeStepBasis::User,
         ),
         None => {
-            let f = g.beam.bare_frequency(4);
+            let f = crate::modal::bare_bending_frequency(g.beam, 4).map_err(|e| {
+                InputError::new(
+                    "solver.time_step",
+                    format!("cannot be chosen automatically: the bare structure's 4th bending frequency is not found ({e}); give solver.time_step"),
+                )
+            })?;
             (
                 (1.0 / (20.0 * f)).min(tm / 100.0),
                 TimeStepBasis::Automatic { frequency_hz: f },
