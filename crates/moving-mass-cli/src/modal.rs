@@ -135,6 +135,17 @@ pub fn run(a: &ModalArgs) -> Result<(), CliError> {
             String::new()
         }
     );
+    let b = model.beam();
+    if !b.is_simple_span() {
+        let spans: Vec<String> = b.span_lengths().iter().map(|l| sig(*l, FIGURES)).collect();
+        println!(
+            "structure: {}, spans {} m, {} point masses, {} springs",
+            b.supports.name(),
+            spans.join(" + "),
+            b.point_masses.len(),
+            b.springs.len()
+        );
+    }
     print_table(&report, a.modes, a.axial);
     if let Some(f) = f1m {
         println!(

@@ -65,6 +65,27 @@ pub fn print_summary(name: &str, sim: &Simulation) {
         "  sensor at            {} m from A",
         sig(s.sensor_position_m, FIGURES)
     );
+    if s.supports != "pinned-pinned" || s.span_lengths_m.len() > 1 {
+        let spans: Vec<String> = s.span_lengths_m.iter().map(|l| sig(*l, FIGURES)).collect();
+        println!(
+            "  structure            {}, spans {} m, beam mass {} kg",
+            s.supports,
+            spans.join(" + "),
+            sig(s.total_beam_mass_kg, FIGURES)
+        );
+    }
+    if let Some(d) = &s.damping {
+        println!(
+            "  damping              ζ = {} at {} and {} Hz: η = {} 1/s, β = {} s; ζ_1 = {}, ζ_2 = {}",
+            sig(d.ratio, FIGURES),
+            sig(d.frequencies_hz[0], PAPER_FIGURES),
+            sig(d.frequencies_hz[1], PAPER_FIGURES),
+            sig(d.mass_coefficient_1_s, FIGURES),
+            sig(d.stiffness_coefficient_s, FIGURES),
+            sig(d.mode_ratios[0], FIGURES),
+            sig(d.mode_ratios[1], FIGURES)
+        );
+    }
     println!(
         "  initial deflection   {}",
         format::length(s.initial_deflection_m)

@@ -95,6 +95,34 @@ pub struct Summary {
     /// Units-sanity warnings about the inputs, one line each (see
     /// [`crate::model::Model::warnings`]); they never change the numbers.
     pub warnings: Vec<String>,
+    /// `beam.supports` as used, e.g. `"pinned-pinned"`.
+    pub supports: &'static str,
+    /// Span lengths between consecutive supports (a cantilever's overhang last), m.
+    pub span_lengths_m: Vec<f64>,
+    /// Structural mass, added mass and point masses of the beam, kg.
+    pub total_beam_mass_kg: f64,
+    /// The Rayleigh damping chosen from `damping.ratio` (absent when the coefficients are
+    /// given).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub damping: Option<DampingReport>,
+}
+
+/// The Rayleigh damping of a `damping.ratio`: the η and β used and the modal damping ratio
+/// ζᵢ = η/(2ωᵢ) + β ωᵢ/2 they give at the bare structure's first two bending modes.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct DampingReport {
+    /// ζ asked for.
+    pub ratio: f64,
+    /// f₁, f₂ where ζ holds exactly, Hz.
+    pub frequencies_hz: [f64; 2],
+    /// η, 1/s.
+    pub mass_coefficient_1_s: f64,
+    /// β, s.
+    pub stiffness_coefficient_s: f64,
+    /// The bare structure's first two bending frequencies, Hz.
+    pub bending_frequencies_hz: [f64; 2],
+    /// ζ₁, ζ₂ at those frequencies.
+    pub mode_ratios: [f64; 2],
 }
 
 impl Summary {
@@ -137,6 +165,7 @@ impl Summary {
             ),
             ("f1_stop_hz", self.f1_stop_hz),
             ("t1_stop_s", self.t1_stop_s),
+            ("total_beam_mass_kg", Some(self.total_beam_mass_kg)),
         ]
         .into_iter()
         .find(|(_, v)| v.is_some_and(|v| !v.is_finite()))
@@ -231,6 +260,10 @@ impl SummaryObserver {
             f1_stop_hz: None,
             t1_stop_s: None,
             warnings: model.warnings(),
+            supports: model.beam().supports.name(),
+            span_lengths_m: model.beam().span_lengths(),
+            total_beam_mass_kg: model.beam().total_mass(),
+            damping: None,
         }
     }
 }
@@ -333,7 +366,32 @@ fn run_summarized(model: &Model, each: &mut dyn FnMut(&Sample)) -> Result<(Summa
     let f = crate::modal::first_bending(&matrices, coupling.as_ref())?.frequency_hz;
     summary.f1_stop_hz = Some(f);
     summary.t1_stop_s = Some(1.0 / f);
+    summary.damping = damping_report(model, &matrices)?;
     Ok((summary.finite()?, info))
+}
+
+/// The [`DampingReport`] of a model whose damping came from a ratio.
+fn damping_report(
+    model: &Model,
+    matrices: &crate::assembly::BeamMatrices,
+) -> Result<Option<DampingReport>> {
+    let d = model.damping();
+    let Some(r) = d.from_ratio else {
+        return Ok(None);
+    };
+    let modes = crate::modal::ModalSolver::new(matrices)?.family_modes(
+        None,
+        crate::modal::Family::Bending,
+        2,
+    )?;
+    Ok(Some(DampingReport {
+        ratio: r.ratio,
+        frequencies_hz: r.frequencies_hz,
+        mass_coefficient_1_s: d.mass_coefficient,
+        stiffness_coefficient_s: d.stiffness_coefficient,
+        bending_frequencies_hz: [modes[0].frequency_hz, modes[1].frequency_hz],
+        mode_ratios: [d.ratio_at(modes[0].angular), d.ratio_at(modes[1].angular)],
+    }))
 }
 
 /// Runs a model and keeps every sample.

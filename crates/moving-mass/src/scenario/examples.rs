@@ -38,6 +38,21 @@ pub const EXAMPLES: &[Example] = &[
         description: "L = 10 m, stop at mid-span, t_m = 3 s, t_a = t_d = 0.3 s: continuous moving-mass model",
         toml: include_str!("../../../../scenarios/midspan-stop.toml"),
     },
+    Example {
+        name: "crane-clamped",
+        description: "16 m steel box crane girder clamped at both ends, 50 kg/m rail, 5 t trolley, damping ratio 1 %",
+        toml: include_str!("../../../../scenarios/crane-clamped.toml"),
+    },
+    Example {
+        name: "gantry-cantilever",
+        description: "3 m aluminium cantilever gantry arm with a 5 kg tip mass, 20 kg carriage, sensor at the tip",
+        toml: include_str!("../../../../scenarios/gantry-cantilever.toml"),
+    },
+    Example {
+        name: "runway-two-span",
+        description: "crane runway continuous over two 6 m spans (HEB 300, 30 kg/m rail), 4 t wheel load, damping ratio 2 %",
+        toml: include_str!("../../../../scenarios/runway-two-span.toml"),
+    },
 ];
 
 /// The TOML text of the example `name`; an unknown name is an error on `example` listing the
@@ -84,7 +99,7 @@ mod tests {
         assert_eq!(e.field, "example");
         assert_eq!(
             e.message,
-            "unknown example \"nope\\n\" (one of: example1, table2-unshaped, table2-shaped, midspan-stop)"
+            "unknown example \"nope\\n\" (one of: example1, table2-unshaped, table2-shaped, midspan-stop, crane-clamped, gantry-cantilever, runway-two-span)"
         );
     }
 }
