@@ -475,8 +475,9 @@ impl Model {
     /// An upper bound of the static deflection, m. A simply supported span (the default): the
     /// self-weight sag at mid-span 5 m̄ g L⁴ / (384 EI) plus the mass held at mid-span,
     /// m g L³ / (48 EI). A cantilever: the tip's q L⁴ / (8 EI) + m g L³ / (3 EI). Any other
-    /// structure is stiffer than the pin–roller span over L, so that bound holds with the
-    /// point masses added as central loads; springs add the whole weight over the softest one.
+    /// structure is stiffer than a pin–roller span as long as its longest span (continuity and
+    /// clamps only reduce the sag under loads of one sign), so that bound holds with the point
+    /// masses added as central loads; springs add the whole weight over the softest one.
     pub fn static_deflection_bound(&self) -> f64 {
         let (b, l) = (&self.parts.beam, &self.parts.load);
         let g = l.gravity;
@@ -491,6 +492,7 @@ impl Model {
         let bending = if b.free_end().is_some() {
             (q * span.powi(4) / 8.0 + lumped * g * span.powi(3) / 3.0) / b.ei()
         } else {
+            let span = b.span_lengths().into_iter().fold(0.0, f64::max);
             (5.0 * q * span.powi(4) / 384.0 + lumped * g * span.powi(3) / 48.0) / b.ei()
         };
         let softest = b
@@ -507,8 +509,8 @@ impl Model {
     }
 
     /// Units-sanity warnings, one line each: E outside 1e8–1e13 Pa, ρ outside
-    /// 100–30 000 kg/m³, or a static deflection above L/50 (the small-deflection beam theory no
-    /// longer holds). Allowed values; a warning never changes the numbers.
+    /// 100–30 000 kg/m³, a sensor on an intermediate support (it reads 0), or a static
+    /// deflection above L/50 (the small-deflection beam theory no longer holds). Allowed values; a warning never changes the numbers.
     pub fn warnings(&self) -> Vec<String> {
         let b = &self.parts.beam;
         let mut out = Vec::new();
@@ -526,6 +528,16 @@ impl Model {
                 b.density,
                 PLAUSIBLE_DENSITY,
                 &[(1e3, "g/cm^3 or t/m^3")],
+            ));
+        }
+        let sensor = self.parts.sensor;
+        if b.intermediate_supports
+            .iter()
+            .any(|&x| (x - sensor).abs() <= 1e-9 * b.length)
+        {
+            out.push(format!(
+                "output.sensor = {} m sits on an intermediate support (v = 0 there): its deflection is 0; choose another position",
+                number(sensor)
             ));
         }
         let w = self.static_deflection_bound();
