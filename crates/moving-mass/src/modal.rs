@@ -14,8 +14,12 @@
 //! of [`Coupling::at`], kg): ω in rad/s, f in Hz. The modal problem is the mass at rest, so
 //! only ΔM enters; the Coriolis and convective terms of a moving mass do not. The fixed DOFs
 //! carry K = 1 and M = 0 on the diagonal and zero rows/columns: they hold no eigenvalue, and
-//! every shape returned is 0 there. The problem has exactly as many eigenvalues as free DOFs:
-//! 2 n_fe bending and n_fe axial ones ([`free_dofs`]).
+//! every shape returned is 0 there. The problem has exactly as many eigenvalues as free DOFs
+//! ([`free_dofs`]): 2 n_fe bending and n_fe axial ones on the pin–roller span; other supports
+//! ([`crate::model::Supports`]), intermediate supports and springs change the count (a clamp
+//! fixes a rotation and u, a free end nothing, a spring keeps its v free). Point masses and
+//! springs are already in M₀ and K₀, so every structure is the same problem; its two families
+//! stay apart because the straight beam's axial and bending systems never couple.
 //!
 //! # Method
 //!
@@ -166,8 +170,8 @@ impl Mode {
     }
 }
 
-/// Number of free DOFs of the whole model (bending and axial): 2 n_fe + n_fe = 3 n_fe, the
-/// largest number of modes there are.
+/// Number of free DOFs of the whole model (bending and axial; 2 n_fe + n_fe = 3 n_fe on the
+/// pin–roller span), the largest number of modes there are.
 pub fn free_dofs(matrices: &BeamMatrices) -> usize {
     free(&matrices.bending) + free(&matrices.axial)
 }
@@ -176,8 +180,8 @@ fn free(sys: &Subsystem) -> usize {
     sys.n() - sys.fixed.len()
 }
 
-/// Number of free DOFs of one family: 2 n_fe bending or n_fe axial, the largest number of
-/// modes of that family.
+/// Number of free DOFs of one family (2 n_fe bending or n_fe axial on the pin–roller span), the
+/// largest number of modes of that family.
 pub fn family_dofs(matrices: &BeamMatrices, family: Family) -> usize {
     match family {
         Family::Bending => free(&matrices.bending),
@@ -193,14 +197,10 @@ pub fn check_family_count(
 ) -> Result<(), InputError> {
     let n = family_dofs(matrices, family);
     if count == 0 || count > n {
-        let what = match family {
-            Family::Bending => "2 n_fe",
-            Family::Axial => "n_fe",
-        };
         return Err(InputError::new(
             "modes",
             format!(
-                "must be a whole number in [1, {n}] (the free {} DOFs of the model, {what}) (got {count})",
+                "must be a whole number in [1, {n}] (the free {} DOFs of the structure) (got {count})",
                 family.name()
             ),
         ));
@@ -214,7 +214,7 @@ pub fn check_count(count: usize, free_dofs: usize) -> Result<(), InputError> {
         return Err(InputError::new(
             "modes",
             format!(
-                "must be a whole number in [1, {free_dofs}] (the free DOFs of the model, 2 n_fe bending + n_fe axial) (got {count})"
+                "must be a whole number in [1, {free_dofs}] (the free bending and axial DOFs of the structure) (got {count})"
             ),
         ));
     }

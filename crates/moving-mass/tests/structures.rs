@@ -579,3 +579,49 @@ fn damping_ratio_at_given_frequencies() {
         assert!((z - 0.05).abs() < 1e-14, "{z}");
     }
 }
+
+/// The axial family follows the supports: held at one end (pin–roller, cantilevers, clamped–
+/// pinned) f_n = (2n − 1)/(4L) √(EA/m̄); held at both (clamped–clamped, pinned–clamped)
+/// f_n = n/(2L) √(EA/m̄). Linear elements with consistent mass overestimate a bar frequency of
+/// wavenumber k by about (kh)²/24 relative (measured: 2.57e-6 for mode 1 held at one end, where
+/// the estimate gives 2.57e-6), so each mode is checked to twice that estimate.
+#[test]
+fn axial_frequencies_follow_the_supports() {
+    let m = RHO_A + ADDED;
+    let c = (E * 9.0024e-4 / m).sqrt();
+    let l = 10.0;
+    for (supports, both) in [
+        ("pinned-pinned", false),
+        ("clamped-free", false),
+        ("free-clamped", false),
+        ("clamped-pinned", false),
+        ("clamped-clamped", true),
+        ("pinned-clamped", true),
+    ] {
+        let b = beam(
+            l,
+            200,
+            &format!("supports = \"{supports}\"\nadded_mass_per_length = {ADDED}"),
+        );
+        let mats = BeamMatrices::assemble(&b, 9.81);
+        let modes = ModalSolver::new(&mats)
+            .unwrap()
+            .family_modes(None, Family::Axial, 2)
+            .unwrap();
+        for (k, mode) in modes.iter().enumerate() {
+            let n = (k + 1) as f64;
+            let exact = if both {
+                n / (2.0 * l) * c
+            } else {
+                (2.0 * n - 1.0) / (4.0 * l) * c
+            };
+            let kh = 2.0 * PI * exact / c * b.element_length();
+            close(
+                &format!("{supports} axial {}", k + 1),
+                mode.frequency_hz,
+                exact,
+                2.0 * kh * kh / 24.0,
+            );
+        }
+    }
+}
