@@ -8,6 +8,10 @@
 //! (`scenarios/example1.toml`, one step per element) at 200, 2 000 and 20 000 elements. 20 000
 //! is beyond `MAX_ELEMENTS` (5 000): that case times the cost per step only; its numbers are not
 //! accurate in double precision.
+//! Structures (issue 11): `gantry-cantilever` (clamped-free, a tip point mass; 5 000 steps) and
+//! `runway-two-span` (an intermediate support, added mass; 5 000 steps) at 200 and 2 000
+//! elements: supports, point masses and springs are diagonal, so the per step per element cost
+//! must match the simple span's.
 //! OpenSees takes 2-3 s for the 3 000-step run; the goal is ≥ 100× faster.
 
 use std::hint::black_box;
@@ -82,5 +86,11 @@ fn main() {
     }
     for n in [200, 2_000, 20_000] {
         bench("nodal", "example1", n);
+    }
+    for n in [200, 2_000] {
+        bench("cantilever", "gantry-cantilever", n);
+    }
+    for n in [200, 2_000] {
+        bench("two-span", "runway-two-span", n);
     }
 }

@@ -54,13 +54,19 @@ const SCAN_STEPS: usize = 4000;
 
 /// The exact first bending frequency, Hz, of a simply supported beam carrying a point mass
 /// `mass` (kg) at rest at `position` (m from A), from the frequency equation in the module
-/// documentation. `None` if no root is bracketed (not for a mass ≥ 0 on the beam).
+/// documentation, with the beam's mass per length (ρA plus any added mass). `None` if no root
+/// is bracketed (not for a mass ≥ 0 on the beam) or if the beam is not the simple span
+/// ([`Beam::is_simple_span`]: other supports, intermediate supports, point masses or springs),
+/// for which this equation does not hold.
 pub fn point_mass_frequency(beam: &Beam, mass: f64, position: f64) -> Option<f64> {
+    if !beam.is_simple_span() {
+        return None;
+    }
     let lambda = lowest_root(
         |lam| frequency_determinant(beam, mass, position, lam),
         beam.length,
     )?;
-    Some(lambda * lambda * (beam.ei() / beam.rho_a()).sqrt() / (2.0 * std::f64::consts::PI))
+    Some(lambda * lambda * (beam.ei() / beam.mass_per_length()).sqrt() / (2.0 * std::f64::consts::PI))
 }
 
 /// The determinant of the frequency equation at λ (1/m).
@@ -70,7 +76,7 @@ fn frequency_determinant(beam: &Beam, mass: f64, a: f64, lam: f64) -> f64 {
     let (sh1, ch1) = ((lam * a).sinh(), (lam * a).cosh());
     let (s2, c2) = (lam * (l - a)).sin_cos();
     let (sh2, ch2) = ((lam * (l - a)).sinh(), (lam * (l - a)).cosh());
-    let mu = mass * lam / beam.rho_a();
+    let mu = mass * lam / beam.mass_per_length();
     det4([
         [s1, sh1, -s2, -sh2],
         [c1, ch1, c2, ch2],
