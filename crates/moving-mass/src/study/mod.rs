@@ -15,9 +15,13 @@
 //!   in the order of `todo`; a cancel flag is checked before each point. A point that fails
 //!   (invalid values, a numerical failure, any non-finite result) carries its error and does not
 //!   stop the others.
+//! - A [`Shard`] `I/N` is one part of a deterministic, work-balancing partition of the grid
+//!   ([`shard`]): independent processes run the shards, and a merge puts their rows back in
+//!   grid order.
 
 pub mod axis;
 pub mod expr;
+pub mod shard;
 
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -25,6 +29,7 @@ use crate::parallel::*;
 
 pub use axis::{Axis, MAX_POINTS};
 pub use expr::Expr;
+pub use shard::{MAX_SHARDS, Shard};
 
 use crate::analysis::{self, Summary};
 use crate::error::{Error, InputError};
