@@ -19,6 +19,13 @@ cargo test --release --workspace
 step "the command line tool the Python tests compare against"
 cargo build --release -p moving-mass-cli
 
+step "a sharded sweep on a real Slurm job array (scripts/test-slurm.sh)"
+if command -v slurmctld >/dev/null && timeout 20 sinfo -h >/dev/null 2>&1; then
+  scripts/test-slurm.sh
+else
+  echo "skipped: no Slurm cluster answers here (scripts/start-slurm.sh starts a one-node one, as root; .ci/run does)"
+fi
+
 command -v python3 >/dev/null || fail "python3 is not installed (Debian: apt-get install python3 python3-venv)"
 python3 -c 'import sys; sys.exit(0 if sys.version_info >= (3, 9) else 1)' \
   || fail "Python >= 3.9 is needed (found $(python3 --version 2>&1))"

@@ -11,6 +11,7 @@ use clap::{Args, CommandFactory, Parser, Subcommand};
 
 mod format;
 mod input;
+mod merge;
 mod modal;
 mod output;
 mod plot;
@@ -108,6 +109,23 @@ enum Command {
         /// No progress bar and no progress messages.
         #[arg(long)]
         quiet: bool,
+        /// Run only shard I of N (0 <= I < N; `slurm`: from SLURM_ARRAY_TASK_ID and
+        /// SLURM_ARRAY_TASK_COUNT); `moving-mass merge` joins the shards' DIRs.
+        #[arg(long, value_name = "I/N|slurm")]
+        shard: Option<String>,
+    },
+    /// Join the shards of one sweep (each `sweep --shard I/N` into its own DIR) into the whole
+    /// sweep's results.csv and plots, byte for byte as an unsharded run writes them.
+    Merge {
+        /// The shards' directories (every shard of the sweep, once each).
+        #[arg(value_name = "DIR", required = true)]
+        dirs: Vec<PathBuf>,
+        /// New (or empty) directory for results.csv, the plots, sweep.json and the journal.
+        #[arg(long, value_name = "DIR")]
+        out: PathBuf,
+        /// Print what the merge did as JSON on stdout.
+        #[arg(long)]
+        json: bool,
     },
     /// Rerun the paper's results (Example-1, Fig. 6, Table 2, Figs. 10-12) into DIR with a
     /// report.md setting our numbers beside the paper's.
@@ -167,6 +185,7 @@ fn run(cli: Cli) -> Result<(), CliError> {
             out,
             json,
             quiet,
+            shard,
         } => sweep::run(&sweep::SweepArgs {
             scenario: &scenario,
             vary: &vary,
@@ -174,6 +193,12 @@ fn run(cli: Cli) -> Result<(), CliError> {
             out: &out,
             json,
             quiet,
+            shard: shard.as_deref(),
+        }),
+        Command::Merge { dirs, out, json } => merge::run(&merge::MergeArgs {
+            dirs: &dirs,
+            out: &out,
+            json,
         }),
         Command::Reproduce { out, quiet } => reproduce::run(&out, quiet),
         Command::Modal {

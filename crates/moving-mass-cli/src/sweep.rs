@@ -27,6 +27,15 @@
 //!
 //! Nothing is written before the arguments are checked and the first grid point validates.
 //!
+//! # Shards
+//! `--shard I/N` (or `slurm`: from `SLURM_ARRAY_TASK_ID`/`SLURM_ARRAY_TASK_COUNT`) runs only
+//! the points of shard I of the library's partition ([`moving_mass::study::shard`]), with the
+//! same lock, journal and resume rules; the manifest records the shard (a DIR holding one
+//! shard refuses another), and `results.csv` holds the shard's rows in grid order (no plots:
+//! a shard is not a grid). `moving-mass merge` ([`crate::merge`]) checks the shards and writes
+//! the whole sweep's files through [`write_outputs`], the writer a whole sweep uses, so the
+//! bytes are the same.
+//!
 //! # Exit codes
 //! 0 all points ran; 3 some points failed (their `error` column says why, and they do not stop
 //! the others); 2 bad input (the command itself, or DIR in use); 1 anything else.
@@ -42,7 +51,7 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use moving_mass::model::Model;
 use moving_mass::scenario::Value;
 use moving_mass::scenario::keys::shortest;
-use moving_mass::study::{self, Axis, METRICS, Point, Tie};
+use moving_mass::study::{self, Axis, METRICS, Point, Shard, Tie};
 use moving_mass::{InputError, modal};
 use serde::{Deserialize, Serialize};
 
@@ -61,7 +70,7 @@ pub const RESULTS: &str = "results.csv";
 /// The lock file's name.
 pub const LOCK: &str = ".sweep.lock";
 /// The plots' stem.
-const PLOT: &str = "rms";
+pub const PLOT: &str = "rms";
 /// Version of the files' layout.
 const FORMAT: u32 = 2;
 
@@ -123,7 +132,7 @@ impl Row {
     }
 
     /// A row read back from its CSV fields (`n_inputs` input columns first).
-    fn parse(fields: &[&str], n_inputs: usize) -> Option<Row> {
+    pub fn parse(fields: &[&str], n_inputs: usize) -> Option<Row> {
         if fields.len() != n_inputs + METRICS.len() + 1 {
             return None;
         }
@@ -143,7 +152,8 @@ impl Row {
     }
 }
 
-fn inputs_text(inputs: &[Option<Value>]) -> Vec<String> {
+/// A point's inputs as printed in its row.
+pub fn inputs_text(inputs: &[Option<Value>]) -> Vec<String> {
     inputs
         .iter()
         .map(|v| v.as_ref().map_or(String::new(), |v| v.to_string()))
@@ -250,7 +260,8 @@ pub fn frequency_at(model: &Model, x: f64) -> Result<Option<f64>, String> {
         .map_err(|e| e.to_string())
 }
 
-fn one_line(s: &str) -> String {
+/// `s` on one line.
+pub fn one_line(s: &str) -> String {
     s.replace(['\r', '\n', '\u{2028}', '\u{2029}'], " ")
 }
 
@@ -282,27 +293,114 @@ pub fn failures(rows: &[Row]) -> usize {
 
 /// What makes two sweeps the same: if any of it differs, the results differ.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-struct Identity {
+pub struct Identity {
     tool: String,
     version: String,
     format: u32,
     /// FNV-1a 64 of the scenario text (for a quick look; the text itself is compared).
     scenario_hash: String,
-    scenario_text: String,
+    /// The scenario's TOML text.
+    pub scenario_text: String,
     /// FNV-1a 64 of the table profile's CSV file, if the scenario names one.
     profile_file_hash: Option<String>,
-    vary: Vec<String>,
-    tie: Vec<String>,
+    /// The `--vary` arguments.
+    pub vary: Vec<String>,
+    /// The `--tie` arguments.
+    pub tie: Vec<String>,
 }
 
+/// `sweep.json`.
 #[derive(Clone, Debug, Serialize, Deserialize)]
-struct Manifest {
-    identity: Identity,
-    /// Informational, not compared.
-    scenario_name: String,
+pub struct Manifest {
+    /// What makes two sweeps the same.
+    pub identity: Identity,
+    /// Informational, not compared (the plots' title).
+    pub scenario_name: String,
     grid_order: String,
-    points: usize,
+    /// Points in the whole grid.
+    pub points: usize,
     columns: Vec<String>,
+    /// The shard this DIR holds (absent for a whole sweep, so its manifest is unchanged).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shard: Option<ShardRecord>,
+}
+
+/// The shard a DIR holds, in its manifest.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ShardRecord {
+    /// I.
+    pub index: usize,
+    /// N.
+    pub count: usize,
+    /// Points of this shard.
+    pub points: usize,
+    /// How the grid is partitioned (informational).
+    pub partition: String,
+    /// The directory the scenario's relative paths (a table profile's CSV file) are resolved
+    /// against, absolute, so a merge can rebuild the plan from this manifest.
+    pub scenario_dir: PathBuf,
+}
+
+impl ShardRecord {
+    /// The shard.
+    pub fn shard(&self) -> Shard {
+        Shard {
+            index: self.index,
+            count: self.count,
+        }
+    }
+}
+
+/// The manifest of a sweep (or of shard `shard` of it) of `plan`.
+pub fn manifest(plan: &Plan, shard: Option<Shard>) -> Manifest {
+    Manifest {
+        identity: identity(plan),
+        scenario_name: plan.source.name.clone(),
+        grid_order: "row-major with the first --vary varying fastest".into(),
+        points: plan.len(),
+        columns: plan.columns(),
+        shard: shard.map(|s| ShardRecord {
+            index: s.index,
+            count: s.count,
+            points: s.points(plan.len()).len(),
+            partition: "shuffled round-robin (moving_mass::study::shard)".into(),
+            scenario_dir: absolute_dir(&plan.source.dir),
+        }),
+    }
+}
+
+/// `dir` as an absolute path (`""`, a file in the working directory's parent, is `.`).
+fn absolute_dir(dir: &Path) -> PathBuf {
+    let dir = if dir.as_os_str().is_empty() {
+        Path::new(".")
+    } else {
+        dir
+    };
+    std::fs::canonicalize(dir)
+        .or_else(|_| std::path::absolute(dir))
+        .unwrap_or_else(|_| dir.to_path_buf())
+}
+
+/// Reads DIR's manifest.
+///
+/// # Errors
+/// No readable `sweep.json`, or not a sweep manifest: a one-line input error.
+pub fn read_manifest(dir: &Path) -> Result<Manifest, CliError> {
+    let path = dir.join(MANIFEST);
+    let text = std::fs::read_to_string(&path).map_err(|e| {
+        CliError::Input(format!(
+            "{}: cannot read {MANIFEST} ({}); is it a sweep's --out directory?",
+            dir.display(),
+            one_line(&e.to_string())
+        ))
+    })?;
+    serde_json::from_str(&text).map_err(|e| {
+        CliError::Input(format!(
+            "{}: {MANIFEST} is not a sweep manifest ({})",
+            dir.display(),
+            one_line(&e.to_string())
+        ))
+    })
 }
 
 fn fnv1a64(bytes: &[u8]) -> String {
@@ -314,7 +412,8 @@ fn fnv1a64(bytes: &[u8]) -> String {
     format!("fnv1a64:{h:016x}")
 }
 
-fn identity(plan: &Plan) -> Identity {
+/// The identity of the sweep `plan` describes.
+pub fn identity(plan: &Plan) -> Identity {
     let profile_file_hash = plan
         .source
         .text
@@ -342,7 +441,8 @@ fn identity(plan: &Plan) -> Identity {
     }
 }
 
-fn differences(a: &Identity, b: &Identity) -> Vec<&'static str> {
+/// What differs between two sweeps' identities (empty: the same sweep).
+pub fn differences(a: &Identity, b: &Identity) -> Vec<&'static str> {
     let mut d = Vec::new();
     if (a.tool.as_str(), a.version.as_str(), a.format)
         != (b.tool.as_str(), b.version.as_str(), b.format)
@@ -439,8 +539,9 @@ fn create_new(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
 
 /// Checks DIR against the plan: a new DIR gets a manifest; an existing one must hold the same
 /// sweep.
-fn claim_dir(plan: &Plan, dir: &Path) -> Result<(), CliError> {
-    let ident = identity(plan);
+fn claim_dir(plan: &Plan, dir: &Path, shard: Option<Shard>) -> Result<(), CliError> {
+    let new = manifest(plan, shard);
+    let ident = new.identity.clone();
     let manifest_path = dir.join(MANIFEST);
     if !manifest_path.exists() {
         for f in [JOURNAL, RESULTS] {
@@ -451,14 +552,7 @@ fn claim_dir(plan: &Plan, dir: &Path) -> Result<(), CliError> {
                 )));
             }
         }
-        let manifest = Manifest {
-            identity: ident.clone(),
-            scenario_name: plan.source.name.clone(),
-            grid_order: "row-major with the first --vary varying fastest".into(),
-            points: plan.len(),
-            columns: plan.columns(),
-        };
-        match create_new(&manifest_path, &output::json_bytes(&manifest)?) {
+        match create_new(&manifest_path, &output::json_bytes(&new)?) {
             Ok(()) => return Ok(()),
             Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => {}
             Err(e) => {
@@ -486,13 +580,24 @@ fn claim_dir(plan: &Plan, dir: &Path) -> Result<(), CliError> {
             if diff.len() == 1 { "s" } else { "" }
         )));
     }
+    let held = old.shard.as_ref().map(ShardRecord::shard);
+    if held != shard {
+        let name =
+            |s: Option<Shard>| s.map_or("the whole sweep".to_string(), |s| format!("shard {s}"));
+        return Err(CliError::Input(format!(
+            "--out {}: holds {} of this sweep, not {}; give each shard its own --out",
+            dir.display(),
+            name(held),
+            name(shard)
+        )));
+    }
     Ok(())
 }
 
 /// Reads the journal's complete, well-formed lines whose key columns match their grid point
 /// (a line cut short by a kill, or not matching, is dropped), and rewrites it with exactly
 /// those.
-fn load_journal(plan: &Plan, dir: &Path) -> anyhow::Result<Vec<Option<Row>>> {
+fn load_journal(plan: &Plan, dir: &Path, mine: &[bool]) -> anyhow::Result<Vec<Option<Row>>> {
     let n = plan.len();
     let n_inputs = plan.study.input_keys().len();
     let mut rows: Vec<Option<Row>> = vec![None; n];
@@ -517,7 +622,7 @@ fn load_journal(plan: &Plan, dir: &Path) -> anyhow::Result<Vec<Option<Row>>> {
             let Ok(i) = i.parse::<usize>() else {
                 continue;
             };
-            if i >= n || rows[i].is_some() {
+            if i >= n || !mine[i] || rows[i].is_some() {
                 continue;
             }
             let Some(row) = Row::parse(rest, n_inputs) else {
@@ -543,6 +648,9 @@ fn load_journal(plan: &Plan, dir: &Path) -> anyhow::Result<Vec<Option<Row>>> {
 /// What a sweep did.
 #[derive(Clone, Debug, Serialize)]
 pub struct Report {
+    /// The shard run (absent for a whole sweep).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub shard: Option<String>,
     pub points: usize,
     pub computed: usize,
     pub reused: usize,
@@ -570,20 +678,35 @@ pub fn progress_bar(len: usize, quiet: bool) -> ProgressBar {
     pb
 }
 
-/// Runs a sweep into DIR (lock, manifest, journal, results, plots) and reports what it did.
-pub fn execute(plan: &Plan, dir: &Path, quiet: bool) -> Result<Report, CliError> {
+/// Runs a sweep, or shard `shard` of it, into DIR (lock, manifest, journal, results, and for a
+/// whole sweep the plots) and reports what it did.
+pub fn execute(
+    plan: &Plan,
+    dir: &Path,
+    quiet: bool,
+    shard: Option<Shard>,
+) -> Result<Report, CliError> {
     let _lock = lock_dir(dir)?;
     remove_stale_temporaries(dir);
-    claim_dir(plan, dir)?;
+    claim_dir(plan, dir, shard)?;
     if !quiet {
         for w in plan.study.warnings() {
             eprintln!("warning: --{w}");
         }
     }
     let start = Instant::now();
-    let mut rows = load_journal(plan, dir)?;
-    let todo: Vec<usize> = (0..rows.len()).filter(|&i| rows[i].is_none()).collect();
-    let reused = rows.len() - todo.len();
+    let points = shard.map_or_else(|| (0..plan.len()).collect(), |s| s.points(plan.len()));
+    let mut mine = vec![false; plan.len()];
+    for &i in &points {
+        mine[i] = true;
+    }
+    let mut rows = load_journal(plan, dir, &mine)?;
+    let todo: Vec<usize> = points
+        .iter()
+        .copied()
+        .filter(|&i| rows[i].is_none())
+        .collect();
+    let reused = points.len() - todo.len();
     let journal_path = dir.join(JOURNAL);
     let mut journal = OpenOptions::new()
         .append(true)
@@ -613,13 +736,20 @@ pub fn execute(plan: &Plan, dir: &Path, quiet: bool) -> Result<Report, CliError>
         return Err(e.into());
     }
     let _ = journal.sync_all();
-    let rows: Vec<Row> = rows.into_iter().map(Option::unwrap_or_default).collect();
-    let columns = plan.columns();
-    let results = dir.join(RESULTS);
-    write_atomic(&results, &results_csv(&columns, &rows)?)?;
-    let mut files = vec![results];
-    files.extend(rms_plot(plan, &rows, &dir.join(PLOT))?);
+    let rows: Vec<Row> = points
+        .iter()
+        .map(|&i| rows[i].take().unwrap_or_default())
+        .collect();
+    let files = match shard {
+        None => write_outputs(plan, &rows, dir)?,
+        Some(_) => {
+            let results = dir.join(RESULTS);
+            write_atomic(&results, &results_csv(&plan.columns(), &rows)?)?;
+            vec![results]
+        }
+    };
     Ok(Report {
+        shard: shard.map(|s| s.to_string()),
         points: rows.len(),
         computed: todo.len(),
         reused,
@@ -627,6 +757,29 @@ pub fn execute(plan: &Plan, dir: &Path, quiet: bool) -> Result<Report, CliError>
         seconds: start.elapsed().as_secs_f64(),
         files,
     })
+}
+
+/// The files of a whole sweep from its rows in grid order: `results.csv` and the plots. A
+/// whole sweep and a merge of its shards both write through this, so their bytes are equal.
+pub fn write_outputs(plan: &Plan, rows: &[Row], dir: &Path) -> anyhow::Result<Vec<PathBuf>> {
+    let results = dir.join(RESULTS);
+    write_atomic(&results, &results_csv(&plan.columns(), rows)?)?;
+    let mut files = vec![results];
+    files.extend(rms_plot(plan, rows, &dir.join(PLOT))?);
+    Ok(files)
+}
+
+/// The journal of a finished sweep: the header and one line per point, in grid order.
+pub fn journal_text(plan: &Plan, rows: &[Row]) -> anyhow::Result<Vec<u8>> {
+    let mut header = vec!["index".to_string()];
+    header.extend(plan.columns());
+    let mut text = csv_record(&header)?;
+    for (i, r) in rows.iter().enumerate() {
+        let mut rec = vec![i.to_string()];
+        rec.extend(r.fields());
+        text.extend(csv_record(&rec)?);
+    }
+    Ok(text)
 }
 
 // Plots.
@@ -826,19 +979,36 @@ pub struct SweepArgs<'a> {
     pub out: &'a Path,
     pub json: bool,
     pub quiet: bool,
+    /// `--shard I/N` or `slurm`.
+    pub shard: Option<&'a str>,
+}
+
+/// The shard of `--shard I/N`, or of `--shard slurm` from the Slurm array's variables.
+pub fn shard_arg(spec: &str) -> Result<Shard, CliError> {
+    let shard = if spec.trim() == "slurm" {
+        Shard::from_slurm(|k| std::env::var(k).ok())
+    } else {
+        Shard::parse(spec)
+    };
+    shard.map_err(|e| CliError::Input(format!("--shard: {}", e.message)))
 }
 
 /// Runs `sweep`.
 pub fn run(args: &SweepArgs) -> Result<(), CliError> {
+    let shard = args.shard.map(shard_arg).transpose()?;
     let source = args.scenario.source()?;
     let plan = Plan::new(source, args.vary, args.tie)?;
-    let report = execute(&plan, args.out, args.quiet)?;
+    let report = execute(&plan, args.out, args.quiet, shard)?;
     if args.json {
         print!("{}", String::from_utf8_lossy(&output::json_bytes(&report)?));
     } else {
         println!(
-            "{}: {} points ({} computed, {} from the journal), {} failed, {} s",
+            "{}: {}{} points ({} computed, {} from the journal), {} failed, {} s",
             plan.source.name,
+            shard.map_or(String::new(), |s| format!(
+                "shard {s} of a {}-point grid: ",
+                plan.len()
+            )),
             report.points,
             report.computed,
             report.reused,

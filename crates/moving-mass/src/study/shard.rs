@@ -283,7 +283,13 @@ mod tests {
             ("SLURM_ARRAY_TASK_MIN", "1"),
             ("SLURM_ARRAY_TASK_MAX", "16"),
         ]));
-        assert_eq!(s.unwrap(), Shard { index: 0, count: 16 });
+        assert_eq!(
+            s.unwrap(),
+            Shard {
+                index: 0,
+                count: 16
+            }
+        );
         for (vars, needle) in [
             (&[][..], "SLURM_ARRAY_TASK_ID, which is not set"),
             (
