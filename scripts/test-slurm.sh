@@ -22,8 +22,8 @@ work=$(mktemp -d /tmp/moving-mass-slurm.XXXXXX)
 chmod 755 "$work"
 trap 'rm -rf "$work"' EXIT
 # table2-unshaped with 20 elements: 12 points, a second or two in all.
-"$mm" example table2-unshaped | sed 's/^elements = 200/elements = 20/' >"$work/small.toml"
-grep -q '^elements = 20$' "$work/small.toml" || fail "the example no longer has elements = 200"
+"$mm" example table2-unshaped | sed 's/^elements = 200 /elements = 20 /' >"$work/small.toml"
+grep -q '^elements = 20 ' "$work/small.toml" || fail "the example no longer has elements = 200"
 args=(--vary profile.decel_time=0:0.5:0.1 --vary load.mass=60,70 --tie profile.accel_time=profile.decel_time)
 
 jid=$(sbatch --parsable --array=0-3 --chdir="$work" --output="$work/sweep-%A_%a.out" \
