@@ -326,3 +326,70 @@ fn bad_shard_arguments_exit_2_with_one_line_and_write_nothing() {
     let r = run(&args, &env[..2]);
     refused(&r, "SLURM_ARRAY_TASK_COUNT, which is not set");
 }
+
+/// A real kill: shard 0/2 of a 102-point grid on one thread is killed (SIGKILL) once its
+/// journal holds at least 3 points; the same command resumes it, computing only the points
+/// the journal lacks, and the merge equals the whole sweep byte for byte.
+#[test]
+fn a_shard_killed_mid_run_resumes_from_its_journal() {
+    let dir = tempfile::tempdir().unwrap();
+    let scenario = small_scenario(dir.path());
+    let grid = [
+        "--vary",
+        "profile.decel_time=0:0.5:0.01",
+        "--vary",
+        "load.mass=60,70",
+        "--tie",
+        GRID[5],
+    ];
+    let victim = dir.path().join("shard-0");
+    let mut args = vec!["sweep", s(&scenario), "--out", s(&victim), "--quiet"];
+    args.extend(grid);
+    args.extend(["--shard", "0/2"]);
+    let mut child = std::process::Command::new(assert_cmd::cargo::cargo_bin("moving-mass"))
+        .args(&args)
+        .env("RAYON_NUM_THREADS", "1")
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let journal = victim.join(".sweep-journal.csv");
+    let lines = || {
+        std::fs::read_to_string(&journal)
+            .map(|t| t.matches('\n').count())
+            .unwrap_or(0)
+    };
+    let start = std::time::Instant::now();
+    while lines() < 4 && start.elapsed().as_secs() < 60 {
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
+    assert!(
+        !victim.join("results.csv").exists(),
+        "the shard finished before it was killed; the test needs a longer shard"
+    );
+    let kept = lines() - 1;
+    assert!((3..51).contains(&kept), "{kept} points in the journal");
+
+    let mut again = args.clone();
+    again.push("--json");
+    let r = run(&again, &[]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let report: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
+    assert_eq!(report["points"], 51);
+    assert_eq!(report["reused"].as_u64(), Some(kept as u64), "{report}");
+    assert_eq!(
+        report["computed"].as_u64(),
+        Some(51 - kept as u64),
+        "{report}"
+    );
+    let other = dir.path().join("shard-1");
+    assert_eq!(sweep(&scenario, &other, &grid, &["--shard", "1/2"]).code, 0);
+    let whole = dir.path().join("whole");
+    assert_eq!(sweep(&scenario, &whole, &grid, &[]).code, 0);
+    let merged = dir.path().join("merged");
+    let r = merge(&[victim, other], &merged);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert_same_files(&whole, &merged);
+}
