@@ -594,13 +594,13 @@ fn claim_dir(plan: &Plan, dir: &Path, shard: Option<Shard>) -> Result<(), CliErr
     Ok(())
 }
 
-/// Reads the journal's complete, well-formed lines whose key columns match their grid point
-/// (a line cut short by a kill, or not matching, is dropped), and rewrites it with exactly
-/// those.
-fn load_journal(plan: &Plan, dir: &Path, mine: &[bool]) -> anyhow::Result<Vec<Option<Row>>> {
-    let n = plan.len();
+/// Reads the journal's complete, well-formed lines of the run's `points` (ascending) whose key
+/// columns match their grid point (a line cut short by a kill, of another shard, or not
+/// matching, is dropped), and rewrites it with exactly those. Element `k` is the row of
+/// `points[k]`, so a shard holds only its own rows in memory.
+fn load_journal(plan: &Plan, dir: &Path, points: &[usize]) -> anyhow::Result<Vec<Option<Row>>> {
     let n_inputs = plan.study.input_keys().len();
-    let mut rows: Vec<Option<Row>> = vec![None; n];
+    let mut rows: Vec<Option<Row>> = vec![None; points.len()];
     let path = dir.join(JOURNAL);
     let mut header = vec!["index".to_string()];
     header.extend(plan.columns());
@@ -622,19 +622,22 @@ fn load_journal(plan: &Plan, dir: &Path, mine: &[bool]) -> anyhow::Result<Vec<Op
             let Ok(i) = i.parse::<usize>() else {
                 continue;
             };
-            if i >= n || !mine[i] || rows[i].is_some() {
+            let Ok(k) = points.binary_search(&i) else {
+                continue;
+            };
+            if rows[k].is_some() {
                 continue;
             }
             let Some(row) = Row::parse(rest, n_inputs) else {
                 continue;
             };
             if row.inputs == inputs_text(&plan.study.point(i).0) {
-                rows[i] = Some(row);
+                rows[k] = Some(row);
             }
         }
     }
     let mut text = csv_record(&header)?;
-    for (i, r) in rows.iter().enumerate() {
+    for (i, r) in points.iter().zip(&rows) {
         if let Some(r) = r {
             let mut rec = vec![i.to_string()];
             rec.extend(r.fields());
@@ -695,16 +698,14 @@ pub fn execute(
         }
     }
     let start = Instant::now();
-    let points = shard.map_or_else(|| (0..plan.len()).collect(), |s| s.points(plan.len()));
-    let mut mine = vec![false; plan.len()];
-    for &i in &points {
-        mine[i] = true;
-    }
-    let mut rows = load_journal(plan, dir, &mine)?;
+    let points: Vec<usize> =
+        shard.map_or_else(|| (0..plan.len()).collect(), |s| s.points(plan.len()));
+    let mut rows = load_journal(plan, dir, &points)?;
     let todo: Vec<usize> = points
         .iter()
-        .copied()
-        .filter(|&i| rows[i].is_none())
+        .zip(&rows)
+        .filter(|(_, r)| r.is_none())
+        .map(|(&i, _)| i)
         .collect();
     let reused = points.len() - todo.len();
     let journal_path = dir.join(JOURNAL);
@@ -729,17 +730,16 @@ pub fn execute(
                 error = Some(e.context(format!("cannot append to {}", journal_path.display())));
             }
         }
-        rows[i] = Some(row);
+        if let Ok(k) = points.binary_search(&i) {
+            rows[k] = Some(row);
+        }
     });
     progress.finish_and_clear();
     if let Some(e) = error {
         return Err(e.into());
     }
     let _ = journal.sync_all();
-    let rows: Vec<Row> = points
-        .iter()
-        .map(|&i| rows[i].take().unwrap_or_default())
-        .collect();
+    let rows: Vec<Row> = rows.into_iter().map(Option::unwrap_or_default).collect();
     let files = match shard {
         None => write_outputs(plan, &rows, dir)?,
         Some(_) => {
