@@ -43,3 +43,18 @@ done
 shards=$(ls -d "$work"/study/shard-* | wc -l)
 [ "$shards" -eq 4 ] || fail "expected 4 shard directories, found $shards"
 echo "test-slurm: 4 shards on Slurm merged byte-identical to the local sweep ($(wc -l <"$work/local/results.csv") lines of results.csv, rms.svg, rms.png, sweep.json)"
+
+# Shard 2 as a kill leaves it (one point in its journal, no results.csv), resubmitted alone.
+s2=$work/study/shard-2
+head -n 2 "$s2/.sweep-journal.csv" >"$s2/cut" && mv "$s2/cut" "$s2/.sweep-journal.csv"
+rm "$s2/results.csv"
+MM_SHARDS=4 timeout 600 sbatch --wait --array=2 --chdir="$work" --output="$work/resume.out" \
+  examples/slurm/sweep-array.sbatch "$work/study" "$work/small.toml" "${args[@]}" >/dev/null \
+  || fail "the resubmitted shard 2 failed: $(cat "$work/resume.out")"
+grep -q 'shard 2/4 of a 12-point grid: 3 points (2 computed, 1 from the journal)' "$work/resume.out" \
+  || fail "shard 2 did not resume from its journal: $(cat "$work/resume.out")"
+"$mm" merge "$work"/study/shard-* --out "$work/merged2" >/dev/null
+for f in results.csv rms.svg rms.png sweep.json; do
+  cmp "$work/local/$f" "$work/merged2/$f" || fail "$f after resuming shard 2 differs from the local run's"
+done
+echo "test-slurm: shard 2, cut to one point and resubmitted alone, resumed (2 computed, 1 from the journal); merged again byte-identical"

@@ -10,9 +10,11 @@
 # The arguments after STUDY_DIR are the sweep's own (scenario or --example, --vary, --tie);
 # task I of an array of N writes STUDY_DIR/shard-I (`--shard slurm` reads the task id and the
 # array size). The array must be a contiguous range (--array=0-15 or 1-16; a %4 limit on the
-# running tasks is fine). A task that is killed or times out resumes from its journal when
-# resubmitted (`sbatch --array=5 ...` with the same arguments). Paths must be on a file
-# system every node sees. MOVING_MASS names the binary (default: moving-mass on PATH).
+# running tasks is fine). A task that was killed or timed out resumes from its journal when
+# run again with the same arguments: `scontrol requeue JOBID_5`, or a new submission of just
+# that task, which must then be told N: `MM_SHARDS=16 sbatch --array=5 ...` (the shard is then
+# SLURM_ARRAY_TASK_ID/MM_SHARDS, so such arrays count from 0). Paths must be on a file system
+# every node sees. MOVING_MASS names the binary (default: moving-mass on PATH).
 #SBATCH --job-name=mm-sweep
 #SBATCH --cpus-per-task=1
 #SBATCH --output=mm-sweep-%A_%a.out
@@ -24,5 +26,10 @@ shift
 mm=${MOVING_MASS:-moving-mass}
 # Points run in parallel on the CPUs Slurm gave this task, no more.
 export RAYON_NUM_THREADS=${SLURM_CPUS_PER_TASK:-1}
+task=${SLURM_ARRAY_TASK_ID:?not inside a job array}
+shard=slurm
+if [ -n "${MM_SHARDS:-}" ]; then
+  shard=$task/$MM_SHARDS
+fi
 mkdir -p "$study"
-exec "$mm" sweep "$@" --shard slurm --out "$study/shard-${SLURM_ARRAY_TASK_ID:?not inside a job array}" --quiet
+exec "$mm" sweep "$@" --shard "$shard" --out "$study/shard-$task" --quiet
