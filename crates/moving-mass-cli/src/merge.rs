@@ -55,9 +55,19 @@ fn input(message: String) -> CliError {
     CliError::Input(message)
 }
 
-/// The shard a manifest records (a whole sweep's DIR is shard 0/1).
-fn shard_of(m: &Manifest) -> Shard {
-    m.shard.as_ref().map_or(Shard::WHOLE, |s| s.shard())
+/// The shard a manifest records (a whole sweep's DIR is shard 0/1), checked to be in range.
+fn shard_of(dir: &Path, m: &Manifest) -> Result<Shard, CliError> {
+    match &m.shard {
+        None => Ok(Shard::WHOLE),
+        Some(s) => Shard::new(s.index, s.count).map_err(|e| {
+            input(format!(
+                "{}: {} records an impossible shard: {}",
+                dir.display(),
+                sweep::MANIFEST,
+                e.message
+            ))
+        }),
+    }
 }
 
 /// Reads the manifests and checks that they are the shards of one sweep, each exactly once.
@@ -67,7 +77,8 @@ fn check_shards(dirs: &[PathBuf]) -> Result<Vec<Manifest>, CliError> {
         .map(|d| sweep::read_manifest(d))
         .collect::<Result<Vec<_>, _>>()?;
     let (first_dir, first) = (&dirs[0], &manifests[0]);
-    let count = shard_of(first).count;
+    let first_shard = shard_of(first_dir, first)?;
+    let count = first_shard.count;
     let mut holder: Vec<Option<&PathBuf>> = vec![None; count];
     for (dir, m) in dirs.iter().zip(&manifests) {
         let diff = sweep::differences(&first.identity, &m.identity);
@@ -80,13 +91,13 @@ fn check_shards(dirs: &[PathBuf]) -> Result<Vec<Manifest>, CliError> {
                 if diff.len() == 1 { "s" } else { "" }
             )));
         }
-        let s = shard_of(m);
+        let s = shard_of(dir, m)?;
         if s.count != count {
             return Err(input(format!(
                 "{}: shard {s}, but {} is shard {} (of {count}); a sweep's shards share one N",
                 dir.display(),
                 first_dir.display(),
-                shard_of(first)
+                first_shard
             )));
         }
         if let Some(other) = holder[s.index] {
@@ -300,11 +311,11 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Report, CliError> {
     check_out(out)?;
     let manifests = check_shards(dirs)?;
     let plan = plan_of(&dirs[0], &manifests[0])?;
-    let count = shard_of(&manifests[0]).count;
+    let count = shard_of(&dirs[0], &manifests[0])?.count;
     let parts = shard::partition(plan.len(), count);
     let mut rows: Vec<Option<Row>> = vec![None; plan.len()];
     for (dir, m) in dirs.iter().zip(&manifests) {
-        let s = shard_of(m);
+        let s = shard_of(dir, m)?;
         let points = &parts[s.index];
         for (i, row) in points.iter().zip(shard_rows(&plan, dir, s, points)?) {
             rows[*i] = Some(row);

@@ -270,6 +270,17 @@ fn shards_of_different_sweeps_missing_or_twice_are_refused_by_name() {
         refused(&r, &needle);
         assert!(!out.exists(), "wrote {}", out.display());
     }
+    // A hand-edited manifest naming a shard that cannot exist.
+    let forged = dir.path().join("forged");
+    std::fs::create_dir(&forged).unwrap();
+    let text = std::fs::read_to_string(a[1].join("sweep.json")).unwrap();
+    let mut m: serde_json::Value = serde_json::from_str(&text).unwrap();
+    m["shard"]["index"] = 5.into();
+    std::fs::write(forged.join("sweep.json"), m.to_string()).unwrap();
+    refused(
+        &merge(&[a[0].clone(), forged], &out),
+        "records an impossible shard: the shard index I must be in 0 ..= N-1 = 1",
+    );
     // The same arguments on a changed scenario file are a different sweep too.
     let changed = dir.path().join("changed.toml");
     let text = std::fs::read_to_string(&scenario).unwrap();
