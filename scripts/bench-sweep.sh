@@ -60,7 +60,7 @@ report "40x25 t_d x mass grid (n_fe=50)" 1000 "$work/small.toml" \
   --vary profile.decel_time=0:1.4625:0.0375 --vary load.mass=20:140:5 \
   --tie profile.accel_time=profile.decel_time
 # the same grid with the modal scheme (issue 14) at the nodal run's residual step, 5 ms
-# (modes below 200 Hz: 8)
+# (20 modes, the default's minimum)
 sed 's/^residual_step .*//; s/^scheme = "nodal" .*/scheme = "modal"\ntime_step = 0.005/' "$work/small.toml" > "$work/modal.toml"
 grep -q '^scheme = "modal"' "$work/modal.toml"
 report "40x25 t_d x mass grid (n_fe=50), modal scheme, dt = 5 ms" 1000 "$work/modal.toml" \

@@ -73,8 +73,12 @@ use crate::modal::{Family, ModalSolver, family_dofs};
 use crate::model::{Initial, LoadModel, Model};
 use crate::profile::Kinematics;
 
-/// The fewest modes the automatic choice keeps.
-pub const MIN_DEFAULT_MODES: usize = 4;
+/// The fewest modes the automatic choice keeps (fewer only if the structure has fewer free
+/// bending DOFs). The mass's inertia couples every mode at its position, so the acceleration
+/// under a moving mass converges slowly in K whatever the cut-off: on the stiff clamped crane
+/// girder (`crane-clamped`, 10 modes below 1/Δt at Δt = 1 ms) 10 modes leave 0.6 % in the
+/// Region-1 acceleration rms, 20 leave 0.08 % (`tests/modal_scheme.rs`).
+pub const MIN_DEFAULT_MODES: usize = 20;
 
 /// The automatic cut-off of the modal scheme for step Δt (s): every mode up to 1/Δt Hz (at
 /// least one step per period). The continuous scheme at step Δt still carries the response of
@@ -605,16 +609,17 @@ fn remember(matrices: &BeamMatrices, request: Request, basis: Arc<ModalBasis>) {
 
 /// f_1m of the modal model: the first bending frequency (Hz) with the mass at rest at the
 /// stop, from the kept modes and the mass at rest, K_q = Ω², M_q = I + m φφᵀ, with the
-/// modes left out represented by their static flexibility at the mass,
-/// ρ = Nᵀ K₀⁻¹ N − Σ_j φ_j² / ω_j². Its ω² is the root in (0, ω₁²] of the secular equation
+/// modes left out represented by the first two terms of 1/(ω_j² − λ) = 1/ω_j² + λ/ω_j⁴ + …:
+/// ρ = Nᵀ K₀⁻¹ N − Σ_j φ_j² / ω_j² and ρ₂ = Nᵀ K₀⁻¹ M₀ K₀⁻¹ N − Σ_j φ_j² / ω_j⁴ (sums over
+/// the kept modes). Its ω² is the root in (0, ω₁²] of the secular equation
 ///
 /// ```text
-/// 1 = λ m (Σ_j φ_j² / (ω_j² − λ) + ρ)
+/// 1 = λ m (Σ_j φ_j² / (ω_j² − λ) + ρ + λ ρ₂)
 /// ```
 ///
 /// (decreasing in λ there; ω₁² itself when the mass sits on a node of mode 1), found by
-/// bisection to the last bit. The truncation error is of order λ/ω_{K+1}² times the share of
-/// ρ, far below the FE's own discretization error; `tests/modal_scheme.rs` compares it with
+/// bisection to the last bit. The truncation error is of order (λ/ω_{K+1}²)² times the share
+/// of ρ, far below the FE's own discretization error; `tests/modal_scheme.rs` compares it with
 /// the FE eigensolution of [`crate::modal::first_bending`].
 ///
 /// # Errors
@@ -655,6 +660,16 @@ pub fn stop_frequency(model: &Model, matrices: &BeamMatrices, modes: Option<usiz
         .map(|(p, w)| p * p / (w * w))
         .sum();
     let rho = (dot(&n, &flex) - kept).max(0.0);
+    // second order: Σ_left-out φ_j²/ω_j⁴ = (K₀⁻¹N)ᵀ M₀ (K₀⁻¹N) − Σ_kept φ_j²/ω_j⁴
+    let mut m_flex = vec![0.0; sys.n()];
+    sys.mass.mul_vec(&flex, &mut m_flex);
+    let kept2: f64 = at
+        .phi
+        .iter()
+        .zip(&basis.omega)
+        .map(|(p, w)| p * p / (w * w * w * w))
+        .sum();
+    let rho2 = (dot(&flex, &m_flex) - kept2).max(0.0);
     let m = load.mass;
     let f = |lambda: f64| {
         let sum: f64 = at
@@ -663,7 +678,7 @@ pub fn stop_frequency(model: &Model, matrices: &BeamMatrices, modes: Option<usiz
             .zip(&basis.omega)
             .map(|(p, w)| p * p / (w * w - lambda))
             .sum();
-        1.0 - lambda * m * (sum + rho)
+        1.0 - lambda * m * (sum + rho + lambda * rho2)
     };
     let (mut lo, mut hi) = (0.0, w1 * w1);
     loop {

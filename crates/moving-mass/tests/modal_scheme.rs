@@ -59,9 +59,9 @@ fn modal_matches_continuous_400_within_half_percent_on_every_example() {
         let d0 = (modal.initial_deflection_m / reference.initial_deflection_m - 1.0).abs();
         assert!(d0 < 1e-9, "{}: initial deflection off by {d0:e}", e.name);
         // f_1m of the modal model (kept modes + static flexibility of the rest) against the
-        // FE eigensolution: the truncation error is O(λ/ω_K²) of the flexibility share
-        // (measured 4e-12 on midspan-stop); 1e-9 is the FE eigensolver's own accuracy on
-        // 400 elements (module docs of `modal`: 2e-10 at 200)
+        // FE eigensolution: the truncation error is O((λ/ω_K²)²) of the flexibility share;
+        // 1e-9 is the FE eigensolver's own accuracy on 400 elements (module docs of `modal`:
+        // 2e-10 at 200)
         let df = modal.f1_stop_hz.unwrap() / reference.f1_stop_hz.unwrap() - 1.0;
         println!(
             "{}: f_1m modal {} Hz, FE {} Hz, rel. diff {df:+.2e}",
@@ -105,49 +105,4 @@ fn fewer_modes_are_worse_and_reported() {
     let rel = few.rms.residual.dynamic_deflection_m.unwrap() / c - 1.0;
     println!("midspan-stop, 8 modes: Region-2 rms dynamic deflection off by {rel:+.2e}");
     assert!(rel.abs() > 5e-3, "{rel}");
-}
-
-#[test]
-#[ignore]
-fn explore() {
-    for e in examples::EXAMPLES {
-        let c = run(&scenario(e.name, "continuous", 400));
-        let rc = quantities(&c);
-        println!("{} continuous {:?}", e.name, rc);
-        for k in [8u64, 12, 16, 19, 20, 24, 30, 40] {
-            let mut s = scenario(e.name, "modal", 400);
-            s.solver.modes = Some(k);
-            let rm = quantities(&run(&s));
-            let d: Vec<String> = rm
-                .iter()
-                .zip(&rc)
-                .map(|(a, b)| match (a, b) {
-                    (Some(a), Some(b)) => format!("{:+.2e}", a / b - 1.0),
-                    _ => "-".into(),
-                })
-                .collect();
-            println!("  K={k:3} {}", d.join(" "));
-        }
-    }
-    for scheme in ["continuous", "modal", "continuous", "modal"] {
-        let mut s: Scenario = examples::example("midspan-stop").unwrap();
-        s.solver.scheme = Some(scheme.into());
-        let m = s.validate().unwrap();
-        let t = std::time::Instant::now();
-        for _ in 0..20 {
-            summarize(&m).unwrap();
-        }
-        println!(
-            "{scheme}: {:.3} ms per run",
-            t.elapsed().as_secs_f64() * 1e3 / 20.0
-        );
-        let t = std::time::Instant::now();
-        for _ in 0..20 {
-            moving_mass::integrate::run(&m, &mut |_: &moving_mass::integrate::Sample| {}).unwrap();
-        }
-        println!(
-            "{scheme}: {:.3} ms per run without f1",
-            t.elapsed().as_secs_f64() * 1e3 / 20.0
-        );
-    }
 }

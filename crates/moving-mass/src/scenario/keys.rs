@@ -301,7 +301,7 @@ pub const KEYS: &[Key] = &[
         "solver.modes",
         Integer,
         "",
-        "whole number in [1, 1e4] and at most 2 beam.elements, modal scheme only (default: the modes below 1/solver.time_step Hz, at least 4)",
+        "whole number in [1, 1e4] and at most 2 beam.elements, modal scheme only (default: the modes below 1/solver.time_step Hz, at least 20)",
         None,
     ),
     key(
