@@ -152,7 +152,14 @@ impl Scenario {
             "Scenario(profile.kind={:?}, beam.length={} m, load.mass={} kg)",
             self.inner.profile.spec.kind().name(),
             self.inner.beam.length,
-            self.inner.load.mass
+            self.inner.load.mass.unwrap_or_else(|| self
+                .inner
+                .load
+                .axles
+                .iter()
+                .flatten()
+                .map(|a| a.mass)
+                .sum())
         )
     }
 }

@@ -25,13 +25,15 @@ fn model() -> Model {
             density: 7820.0,
             area: 0.007646 * 0.11774,
             second_moment: 1.04e-6,
+            ..Default::default()
         },
         load: LoadSection {
-            mass: 70.0,
+            mass: Some(70.0),
             start: Some(0.0),
             stop: Some(10.0),
             gravity: None,
             model: None,
+            axles: None,
         },
         profile: ProfileSection {
             spec: ProfileSpec::Trapezoidal {

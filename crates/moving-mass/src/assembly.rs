@@ -316,6 +316,41 @@ impl Coupling {
     }
 }
 
+/// Where an axle at x (m) is on a beam of length `length`: inside [0, L] up to 1e-9 of an
+/// element (rounding of s(t) + offset), so that a load that starts or stops on a support
+/// stays coupled there as today.
+pub fn on_beam(x: f64, mesh: &Mesh) -> bool {
+    let tol = 1e-9 * mesh.h;
+    x >= -tol && x <= mesh.length + tol
+}
+
+impl Coupling {
+    /// The couplings of every axle of `load` that is on the beam when the reference point has
+    /// kinematics `kin`: axle k at s + offset_k with the same velocity and acceleration, of its
+    /// own mass, in axle order. Axles off the beam add nothing (entering and leaving at a
+    /// support, where every shape function of a pinned end vanishes, the terms switch on and
+    /// off continuously).
+    pub fn contacts(
+        matrices: &BeamMatrices,
+        load: &crate::model::Load,
+        placement: Placement,
+        kin: Kinematics,
+    ) -> Vec<Coupling> {
+        load.axles
+            .iter()
+            .filter_map(|axle| {
+                let at = Kinematics {
+                    position: kin.position + axle.offset,
+                    ..kin
+                };
+                on_beam(at.position, &matrices.mesh).then(|| {
+                    Coupling::at(matrices, load.model, placement, axle.mass, load.gravity, at)
+                })
+            })
+            .collect()
+    }
+}
+
 impl BlockTerms {
     /// Zeroes the rows and columns of fixed DOFs.
     fn clear_fixed(&mut self, sys: &Subsystem) {

@@ -474,6 +474,106 @@ impl TwistedFactor {
         Ok(())
     }
 
+    /// Solves `(A0 + Σ_k E_k) x = b` in place for several dense `m×m` blocks `E_k` at
+    /// rows/columns `p_k..p_k+m` (`blocks[k] = (p_k, e_k)`, row-major as in
+    /// [`solve_with_block_in_place`](Self::solve_with_block_in_place)): several loads on the
+    /// beam at once.
+    ///
+    /// No block: `A0 x = b`. One block: exactly
+    /// [`solve_with_block_in_place`](Self::solve_with_block_in_place). More: with
+    /// `A1 = A0 + E_1` (solved by the twisted factorization) and the other blocks gathered on
+    /// the union D of their rows/columns as `P E_D Pᵀ` (r = |D| ≤ 7·m), the
+    /// Sherman–Morrison–Woodbury identity
+    ///
+    /// ```text
+    /// Z = A1⁻¹ P,  u = A1⁻¹ b,  (I + E_D Z_D) y = E_D u_D,  x = u − Z y
+    /// ```
+    ///
+    /// (Golub & Van Loan, *Matrix Computations*, §2.1.4): r + 1 solves with `A1` and one dense
+    /// r×r solve, so the cost stays `O(n·bw·r)`, linear in n. Blocks at the same position
+    /// should be summed by the caller (they would only enlarge nothing, but cost a solve).
+    /// `work` is scratch space reused between calls.
+    ///
+    /// # Errors
+    /// As [`solve_with_block_in_place`](Self::solve_with_block_in_place); [`BandError::Singular`]
+    /// (at the row of D) if the capacitance matrix `I + E_D Z_D` is numerically singular.
+    ///
+    /// # Panics
+    /// If a block does not hold m² entries, `b.len() != n`, or more than 8 blocks are given.
+    pub fn solve_with_blocks_in_place(
+        &self,
+        blocks: &[(usize, &[f64])],
+        b: &mut [f64],
+        work: &mut BlocksWork,
+    ) -> Result<(), BandError> {
+        let (n, m) = (self.n, self.bw + 1);
+        let (&(p1, e1), rest) = match blocks {
+            [] => {
+                self.solve_in_place(b);
+                return Ok(());
+            }
+            [(p, e)] => return self.solve_with_block_in_place(*p, e, b),
+            [first, rest @ ..] => (first, rest),
+        };
+        assert!(blocks.len() <= MAX_BLOCK, "at most {MAX_BLOCK} blocks");
+        let w = work;
+        w.dofs.clear();
+        for &(p, e) in rest {
+            assert_eq!(e.len(), m * m, "e must hold m² = {} entries", m * m);
+            if p + m > n {
+                return Err(BandError::BlockOutOfRange { p, block: m, n });
+            }
+            w.dofs.extend(p..p + m);
+        }
+        w.dofs.sort_unstable();
+        w.dofs.dedup();
+        let r = w.dofs.len();
+        let at = |dofs: &[usize], i: usize| dofs.binary_search(&i).expect("in D");
+        w.e.clear();
+        w.e.resize(r * r, 0.0);
+        for &(p, e) in rest {
+            for i in 0..m {
+                let ri = at(&w.dofs, p + i);
+                for j in 0..m {
+                    w.e[ri * r + at(&w.dofs, p + j)] += e[i * m + j];
+                }
+            }
+        }
+        w.z.clear();
+        w.z.resize(n * r, 0.0);
+        for (j, col) in w.z.chunks_exact_mut(n).enumerate() {
+            col[w.dofs[j]] = 1.0;
+            self.solve_with_block_in_place(p1, e1, col)?;
+        }
+        self.solve_with_block_in_place(p1, e1, b)?;
+        w.cap.clear();
+        w.cap.resize(r * r, 0.0);
+        w.y.clear();
+        w.y.resize(r, 0.0);
+        for i in 0..r {
+            for k in 0..r {
+                let eik = w.e[i * r + k];
+                if eik != 0.0 {
+                    let dk = w.dofs[k];
+                    for j in 0..r {
+                        w.cap[i * r + j] += eik * w.z[j * n + dk];
+                    }
+                    w.y[i] += eik * b[dk];
+                }
+            }
+            w.cap[i * r + i] += 1.0;
+        }
+        dense_solve_general(r, &mut w.cap, &mut w.y)
+            .map_err(|k| BandError::Singular { row: w.dofs[k] })?;
+        for (j, col) in w.z.chunks_exact(n).enumerate() {
+            let yj = w.y[j];
+            for (bi, zi) in b.iter_mut().zip(col) {
+                *bi -= zi * yj;
+            }
+        }
+        Ok(())
+    }
+
     /// Forward substitution with `L` over columns `0..q`: rows `0..q` become
     /// `y = L_{[0,q)}⁻¹ b`, and rows `q..q+bw` get `b_i −= Σ_{k<q} l_ik y_k`.
     #[inline]
@@ -596,6 +696,64 @@ fn band_lu_in_place(
 /// side `x` (overwritten with the solution), by Gaussian elimination with partial pivoting.
 /// Returns the elimination step of the first bad pivot (judged against `scale[k]`, the magnitude
 /// of the terms that were summed into the pivot's row of `s`; rows and scales swap together).
+/// Scratch space of [`TwistedFactor::solve_with_blocks_in_place`], reused between solves so
+/// that a step allocates nothing once it has grown.
+#[derive(Clone, Debug, Default)]
+pub struct BlocksWork {
+    dofs: Vec<usize>,
+    e: Vec<f64>,
+    z: Vec<f64>,
+    cap: Vec<f64>,
+    y: Vec<f64>,
+}
+
+/// Solves the dense row-major r×r system `a x = b` in place by Gaussian elimination with
+/// partial pivoting; `Err(k)` if pivot k is non-finite or below [`PIVOT_RTOL`] times the
+/// largest entry of its row.
+fn dense_solve_general(r: usize, a: &mut [f64], b: &mut [f64]) -> Result<(), usize> {
+    let scale: Vec<f64> = (0..r)
+        .map(|i| {
+            a[i * r..(i + 1) * r]
+                .iter()
+                .fold(0.0_f64, |s, v| s.max(v.abs()))
+        })
+        .collect();
+    let mut perm: Vec<usize> = (0..r).collect();
+    for k in 0..r {
+        let piv = (k..r)
+            .max_by(|&i, &j| a[i * r + k].abs().total_cmp(&a[j * r + k].abs()))
+            .expect("k < r");
+        if piv != k {
+            for c in 0..r {
+                a.swap(k * r + c, piv * r + c);
+            }
+            b.swap(k, piv);
+            perm.swap(k, piv);
+        }
+        let d = a[k * r + k];
+        if !d.is_finite() || d.abs() <= PIVOT_RTOL * scale[perm[k]] {
+            return Err(perm[k]);
+        }
+        for i in k + 1..r {
+            let f = a[i * r + k] / d;
+            if f != 0.0 {
+                for c in k..r {
+                    a[i * r + c] -= f * a[k * r + c];
+                }
+                b[i] -= f * b[k];
+            }
+        }
+    }
+    for k in (0..r).rev() {
+        let mut acc = b[k];
+        for c in k + 1..r {
+            acc -= a[k * r + c] * b[c];
+        }
+        b[k] = acc / a[k * r + k];
+    }
+    Ok(())
+}
+
 fn dense_solve(
     m: usize,
     s: &mut [f64; MAX_BLOCK * MAX_BLOCK],
@@ -845,6 +1003,49 @@ mod tests {
                 let a = random_bbt(n, bw, &mut rng);
                 check_all(&a, 1.0, &mut rng, 1e-10);
             }
+        }
+    }
+
+    /// Several blocks (apart, overlapping in part, at one position twice, on the first and
+    /// last rows) against faer's dense LU of the assembled matrix: agreement to 1e-10
+    /// relative (the matrices are well conditioned; the tolerance is the single block's).
+    #[test]
+    fn several_blocks_match_dense_lu() {
+        let mut rng = Rng::new(7);
+        let mut work = BlocksWork::default();
+        for (n, positions) in [
+            (40, vec![3, 20]),
+            (40, vec![10, 12, 30]),
+            (40, vec![0, 36]),
+            (40, vec![5, 5]),
+            (200, vec![100, 2, 150, 196]),
+        ] {
+            let a = random_bbt(n, 3, &mut rng);
+            let f = TwistedFactor::new(&a).unwrap();
+            let blocks: Vec<Vec<f64>> = positions
+                .iter()
+                .map(|_| random_block(4, 1.0, &mut rng))
+                .collect();
+            let mut dense = a.to_dense();
+            for (&p, e) in positions.iter().zip(&blocks) {
+                for r in 0..4 {
+                    for c in 0..4 {
+                        dense[(p + r) * n + p + c] += e[r * 4 + c];
+                    }
+                }
+            }
+            let b = rng.vec(n);
+            let mut x = b.clone();
+            let list: Vec<(usize, &[f64])> = positions
+                .iter()
+                .zip(&blocks)
+                .map(|(&p, e)| (p, e.as_slice()))
+                .collect();
+            f.solve_with_blocks_in_place(&list, &mut x, &mut work)
+                .unwrap();
+            let xr = dense_solve_faer(n, &dense, &b);
+            let err = rel_err(&x, &xr);
+            assert!(err < 1e-10, "n={n} blocks at {positions:?}: err {err:e}");
         }
     }
 

@@ -24,7 +24,7 @@
 //! [`crate::banded::TwistedFactor`]) plus one element block: a step costs O(n_fe).
 
 use crate::assembly::{BeamMatrices, BlockTerms, Coupling, Subsystem, max_diagonal};
-use crate::banded::{BandMatrix, TwistedFactor};
+use crate::banded::{BandMatrix, BlocksWork, TwistedFactor};
 use crate::error::{Error, InputError, Result};
 use crate::model::{Initial, MAX_STEPS, Model, Scheme};
 use crate::profile::Kinematics;
@@ -219,6 +219,63 @@ struct State {
     a: Vec<f64>,
 }
 
+/// The element blocks of the contacts' terms, one per distinct block start (contacts in one
+/// element summed), each entry `f(terms, k)`: the dense blocks the solve adds to the band.
+fn gather_blocks(
+    terms: &[BlockTerms],
+    f: impl Fn(&BlockTerms, usize) -> f64,
+) -> Vec<(usize, [f64; 16])> {
+    let mut out: Vec<(usize, [f64; 16])> = Vec::with_capacity(terms.len());
+    for t in terms {
+        let m = t.size;
+        let mut e = [0.0; 16];
+        for (k, v) in e.iter_mut().enumerate().take(m * m) {
+            *v = f(t, k);
+        }
+        match out.iter_mut().find(|(p, _)| *p == t.start) {
+            Some((_, acc)) => acc.iter_mut().zip(&e).for_each(|(a, v)| *a += v),
+            None => out.push((t.start, e)),
+        }
+    }
+    out
+}
+
+/// Solves (A₀ + Σ blocks) x = r in place with the factorization of A₀ (one block: the twisted
+/// solve; several: with the Woodbury correction of [`TwistedFactor::solve_with_blocks_in_place`]).
+fn solve_blocks(
+    f: &TwistedFactor,
+    blocks: &[(usize, [f64; 16])],
+    size: usize,
+    r: &mut [f64],
+    work: &mut BlocksWork,
+) -> Result<()> {
+    let list: Vec<(usize, &[f64])> = blocks
+        .iter()
+        .map(|(p, e)| (*p, &e[..size * size]))
+        .collect();
+    f.solve_with_blocks_in_place(&list, r, work)?;
+    Ok(())
+}
+
+/// r += Σ (weight + inertia) of every contact.
+fn add_loads(terms: &[BlockTerms], r: &mut [f64]) {
+    for t in terms {
+        for i in 0..t.size {
+            r[t.start + i] += t.weight[i] + t.inertia[i];
+        }
+    }
+}
+
+/// r += Σ ΔK d_ref: the convective terms measured from a reference shape (camber), zero when
+/// there is none.
+fn add_camber(terms: &[BlockTerms], reference: Option<&[f64]>, r: &mut [f64]) {
+    if let Some(d) = reference {
+        for t in terms {
+            BlockTerms::apply(&t.stiffness, t.size, t.start, d, r);
+        }
+    }
+}
+
 /// Steps one subsystem, keeping its effective-matrix factorization while Δt is unchanged.
 struct Stepper<'a> {
     sys: &'a Subsystem,
@@ -227,10 +284,14 @@ struct Stepper<'a> {
     factor: Option<(u64, TwistedFactor)>,
     /// M₀ with 1 on the fixed DOFs' diagonal, for re-evaluating d̈ at kinematic jumps.
     mass_factor: Option<TwistedFactor>,
+    /// d_sw of a beam built cambered to its self-weight shape (the contacts' convective terms
+    /// act on d − d_sw), or none.
+    camber: Option<Vec<f64>>,
     state: State,
     y1: Vec<f64>,
     y2: Vec<f64>,
     rhs: Vec<f64>,
+    work: BlocksWork,
 }
 
 impl<'a> Stepper<'a> {
@@ -242,10 +303,12 @@ impl<'a> Stepper<'a> {
             beta,
             factor: None,
             mass_factor: None,
+            camber: None,
             state,
             y1: vec![0.0; n],
             y2: vec![0.0; n],
             rhs: vec![0.0; n],
+            work: BlocksWork::default(),
         }
     }
 
@@ -261,8 +324,9 @@ impl<'a> Stepper<'a> {
         Ok(())
     }
 
-    /// One Newmark step to a state where the mass terms are `t`.
-    fn step(&mut self, dt: f64, c: &NewmarkCoefficients, t: &BlockTerms) -> Result<()> {
+    /// One Newmark step to a state where the contacts' terms are `terms` (none: the empty
+    /// beam).
+    fn step(&mut self, dt: f64, c: &NewmarkCoefficients, terms: &[BlockTerms]) -> Result<()> {
         self.factor_for(dt, c)?;
         let a = &c.a;
         let s = &mut self.state;
@@ -273,7 +337,7 @@ impl<'a> Stepper<'a> {
             self.y1[i] = y1 + eta * y2;
             self.y2[i] = y2;
         }
-        // rhs = f + M₀(y1 + η y2) + β K₀ y2 + ΔM(y1 + η y2) + ΔC y2
+        // rhs = f + M₀(y1 + η y2) + β K₀ y2 + Σ [ΔM(y1 + η y2) + ΔC y2 + f_k (+ ΔK d_sw)]
         self.rhs.copy_from_slice(&self.sys.load);
         self.sys.mass.mul_vec_add(1.0, &self.y1, &mut self.rhs);
         if beta != 0.0 {
@@ -281,22 +345,25 @@ impl<'a> Stepper<'a> {
                 .stiffness
                 .mul_vec_add(beta, &self.y2, &mut self.rhs);
         }
-        let (p, m) = (t.start, t.size);
-        BlockTerms::apply(&t.mass, m, p, &self.y1, &mut self.rhs);
-        BlockTerms::apply(&t.damping, m, p, &self.y2, &mut self.rhs);
-        for i in 0..m {
-            self.rhs[p + i] += t.weight[i] + t.inertia[i];
+        for t in terms {
+            let (p, m) = (t.start, t.size);
+            BlockTerms::apply(&t.mass, m, p, &self.y1, &mut self.rhs);
+            BlockTerms::apply(&t.damping, m, p, &self.y2, &mut self.rhs);
+            for i in 0..m {
+                self.rhs[p + i] += t.weight[i] + t.inertia[i];
+            }
         }
+        add_camber(terms, self.camber.as_deref(), &mut self.rhs);
         for &i in &self.sys.fixed {
             self.rhs[i] = 0.0;
         }
-        // effective block (a₀ + a₁η) ΔM + a₁ ΔC + ΔK
-        let mut e = [0.0; 16];
-        for k in 0..m * m {
-            e[k] = (a[0] + a[1] * eta) * t.mass[k] + a[1] * t.damping[k] + t.stiffness[k];
-        }
+        // effective blocks (a₀ + a₁η) ΔM + a₁ ΔC + ΔK
+        let blocks = gather_blocks(terms, |t, k| {
+            (a[0] + a[1] * eta) * t.mass[k] + a[1] * t.damping[k] + t.stiffness[k]
+        });
         let (_, f) = self.factor.as_ref().expect("factorized above");
-        f.solve_with_block_in_place(p, &e[..m * m], &mut self.rhs)?;
+        let size = terms.first().map_or(4, |t| t.size);
+        solve_blocks(f, &blocks, size, &mut self.rhs, &mut self.work)?;
         for i in 0..s.d.len() {
             let dn = self.rhs[i];
             let an = a[0] * (dn - s.d[i]) - a[2] * s.v[i] - a[3] * s.a[i];
@@ -309,10 +376,11 @@ impl<'a> Stepper<'a> {
 }
 
 impl Stepper<'_> {
-    /// Replaces d̈ by the acceleration the equation of motion gives with the mass terms `t` at
-    /// the current d and ḋ: (M₀ + ΔM) d̈ = f − (η(M₀ + ΔM) + βK₀ + ΔC) ḋ − (K₀ + ΔK) d (module
-    /// doc, kinematic discontinuities).
-    fn restart_acceleration(&mut self, t: &BlockTerms) -> Result<()> {
+    /// Replaces d̈ by the acceleration the equation of motion gives with the contacts' terms
+    /// `terms` at the current d and ḋ: (M₀ + ΔM) d̈ = f − (η(M₀ + ΔM) + βK₀ + ΔC) ḋ − (K₀ + ΔK) d
+    /// (+ ΔK d_sw with a camber), summed over the contacts (module doc, kinematic
+    /// discontinuities).
+    fn restart_acceleration(&mut self, terms: &[BlockTerms]) -> Result<()> {
         let sys = self.sys;
         if self.mass_factor.is_none() {
             let mut mass = sys.mass.clone();
@@ -322,29 +390,32 @@ impl Stepper<'_> {
             self.mass_factor = Some(TwistedFactor::new(&mass)?);
         }
         let s = &mut self.state;
-        let (p, m) = (t.start, t.size);
         let r = &mut self.rhs;
         r.copy_from_slice(&sys.load);
-        for i in 0..m {
-            r[p + i] += t.weight[i] + t.inertia[i];
-        }
+        add_loads(terms, r);
         sys.stiffness.mul_vec_add(-1.0, &s.d, r);
         sys.stiffness.mul_vec_add(-self.beta, &s.v, r);
         sys.mass.mul_vec_add(-self.eta, &s.v, r);
-        let mut minus = [0.0; 16];
-        for (o, k) in minus.iter_mut().zip(&t.stiffness) {
-            *o = -k;
+        for t in terms {
+            let (p, m) = (t.start, t.size);
+            let mut minus = [0.0; 16];
+            for (o, k) in minus.iter_mut().zip(&t.stiffness) {
+                *o = -k;
+            }
+            BlockTerms::apply(&minus, m, p, &s.d, r);
+            for ((o, c), mm) in minus.iter_mut().zip(&t.damping).zip(&t.mass) {
+                *o = -c - self.eta * mm;
+            }
+            BlockTerms::apply(&minus, m, p, &s.v, r);
         }
-        BlockTerms::apply(&minus, m, p, &s.d, r);
-        for ((o, c), mm) in minus.iter_mut().zip(&t.damping).zip(&t.mass) {
-            *o = -c - self.eta * mm;
-        }
-        BlockTerms::apply(&minus, m, p, &s.v, r);
+        add_camber(terms, self.camber.as_deref(), r);
         for &i in &sys.fixed {
             r[i] = 0.0;
         }
         let f = self.mass_factor.as_ref().expect("factorized above");
-        f.solve_with_block_in_place(p, &t.mass[..m * m], r)?;
+        let blocks = gather_blocks(terms, |t, k| t.mass[k]);
+        let size = terms.first().map_or(4, |t| t.size);
+        solve_blocks(f, &blocks, size, r, &mut self.work)?;
         s.a.copy_from_slice(r);
         Ok(())
     }
@@ -362,33 +433,36 @@ fn left_limit(motion: &crate::profile::Motion, t: f64) -> Kinematics {
 }
 
 /// Initial state of a subsystem at rest: d₀ from K₀ d₀ = f_weight (static) or 0, and d̈₀ from
-/// M(0) d̈₀ = f(0) − K(0) d₀.
+/// M(0) d̈₀ = f(0) − K(0) d₀ (+ ΔK d_sw with a camber), summed over the contacts.
 fn initial_state(
     sys: &Subsystem,
-    t: &BlockTerms,
+    terms: &[BlockTerms],
     initial: Initial,
     k0: &TwistedFactor,
+    camber: Option<&[f64]>,
 ) -> Result<State> {
     let n = sys.n();
-    let (p, m) = (t.start, t.size);
     let mut d = vec![0.0; n];
     if initial == Initial::Static {
         d.copy_from_slice(&sys.load);
-        for i in 0..m {
-            d[p + i] += t.weight[i];
+        for t in terms {
+            for i in 0..t.size {
+                d[t.start + i] += t.weight[i];
+            }
         }
         k0.solve_in_place(&mut d);
     }
     let mut r = sys.load.clone();
-    for i in 0..m {
-        r[p + i] += t.weight[i] + t.inertia[i];
-    }
+    add_loads(terms, &mut r);
     sys.stiffness.mul_vec_add(-1.0, &d, &mut r);
-    let mut minus_k = [0.0; 16];
-    for (o, k) in minus_k.iter_mut().zip(&t.stiffness) {
-        *o = -k;
+    for t in terms {
+        let mut minus_k = [0.0; 16];
+        for (o, k) in minus_k.iter_mut().zip(&t.stiffness) {
+            *o = -k;
+        }
+        BlockTerms::apply(&minus_k, t.size, t.start, &d, &mut r);
     }
-    BlockTerms::apply(&minus_k, m, p, &d, &mut r);
+    add_camber(terms, camber, &mut r);
     let mut mass = sys.mass.clone();
     let scale = max_diagonal(&mass);
     for &i in &sys.fixed {
@@ -396,7 +470,9 @@ fn initial_state(
         r[i] = 0.0;
     }
     let mf = TwistedFactor::new(&mass)?;
-    mf.solve_with_block_in_place(p, &t.mass[..m * m], &mut r)?;
+    let blocks = gather_blocks(terms, |t, k| t.mass[k]);
+    let size = terms.first().map_or(4, |t| t.size);
+    solve_blocks(&mf, &blocks, size, &mut r, &mut BlocksWork::default())?;
     Ok(State {
         d,
         v: vec![0.0; n],
@@ -425,6 +501,11 @@ pub fn run(model: &Model, observer: &mut dyn Observer) -> Result<RunInfo> {
     run_on(model, &matrices, &grid, observer)
 }
 
+/// The bending terms of every contact on the beam.
+fn bending_terms(contacts: &[Coupling]) -> Vec<BlockTerms> {
+    contacts.iter().map(|c| c.bending).collect()
+}
+
 /// As [`run`], with matrices and grid already built (for callers that reuse them).
 pub fn run_on(
     model: &Model,
@@ -434,20 +515,8 @@ pub fn run_on(
 ) -> Result<RunInfo> {
     let placement = model.scheme().placement();
     let load = model.load();
-    let coupling = |t: f64| {
-        let kin = model.motion().at(t);
-        (
-            kin,
-            Coupling::at(
-                matrices,
-                load.model,
-                placement,
-                load.mass,
-                load.gravity,
-                kin,
-            ),
-        )
-    };
+    let contacts =
+        |kin: Kinematics| bending_terms(&Coupling::contacts(matrices, load, placement, kin));
     let k0 = TwistedFactor::new(&matrices.bending.stiffness)?;
     // Static deflection at the sensor by reciprocity: w_s = zᵀ f with K₀ z = g_sensor.
     let (sp, sn) = matrices.sensor_shape(model.sensor());
@@ -459,18 +528,21 @@ pub fn run_on(
         .zip(&matrices.bending.load)
         .map(|(a, b)| a * b)
         .sum();
-    let static_at = |t: &BlockTerms| {
-        static_self_weight
-            + (0..t.size)
+    let static_at = |terms: &[BlockTerms]| {
+        terms.iter().fold(static_self_weight, |acc, t| {
+            acc + (0..t.size)
                 .map(|i| z[t.start + i] * t.weight[i])
                 .sum::<f64>()
+        })
     };
     let sensor = |s: &State| {
         let dot = |x: &[f64]| (0..4).map(|i| sn[i] * x[sp + i]).sum::<f64>();
         (dot(&s.d), dot(&s.v), dot(&s.a))
     };
+    let camber = camber_reference(model, matrices, &k0);
 
-    let (kin0, c0) = coupling(0.0);
+    let kin0 = model.motion().at(0.0);
+    let c0 = contacts(kin0);
     let (eta, beta) = (
         model.damping().mass_coefficient,
         model.damping().stiffness_coefficient,
@@ -479,15 +551,22 @@ pub fn run_on(
         &matrices.bending,
         eta,
         beta,
-        initial_state(&matrices.bending, &c0.bending, model.initial(), &k0)?,
+        initial_state(
+            &matrices.bending,
+            &c0,
+            model.initial(),
+            &k0,
+            camber.as_deref(),
+        )?,
     );
+    bend.camber = camber;
     // The axial subsystem (u) is not stepped: it is decoupled from the bending one (straight
     // beam, module docs of `assembly`) and no sample reads it, so stepping it only cost time
     // (about a third of a step). Every sample is bit-identical without it.
     let emit = |index: usize,
                 time: f64,
                 kin: Kinematics,
-                c: &Coupling,
+                terms: &[BlockTerms],
                 s: &State,
                 obs: &mut dyn Observer| {
         let (w, v, a) = sensor(s);
@@ -496,7 +575,7 @@ pub fn run_on(
             time,
             kinematics: kin,
             deflection: w,
-            static_deflection: static_at(&c.bending),
+            static_deflection: static_at(terms),
             velocity: v,
             acceleration: a,
         };
@@ -535,29 +614,23 @@ pub fn run_on(
             dt_prev = dt;
             nc = NewmarkCoefficients::new(dt, model.gamma());
         }
-        let (kin, c) = coupling(t);
+        let kin = model.motion().at(t);
+        let c = contacts(kin);
         while next_breakpoint < breakpoints.len() && breakpoints[next_breakpoint] < t - 1e-9 * dt {
             next_breakpoint += 1;
         }
         let jump = match breakpoints.get(next_breakpoint) {
             Some(&b) if (b - t).abs() <= 1e-9 * dt => {
-                let left = Coupling::at(
-                    matrices,
-                    load.model,
-                    placement,
-                    load.mass,
-                    load.gravity,
-                    left_limit(model.motion(), t),
-                );
-                (left.bending != c.bending).then_some(left)
+                let left = contacts(left_limit(model.motion(), t));
+                (left != c).then_some(left)
             }
             _ => None,
         };
         match jump {
-            None => bend.step(dt, &nc, &c.bending),
+            None => bend.step(dt, &nc, &c),
             Some(left) => bend
-                .step(dt, &nc, &left.bending)
-                .and_then(|()| bend.restart_acceleration(&c.bending)),
+                .step(dt, &nc, &left)
+                .and_then(|()| bend.restart_acceleration(&c)),
         }
         .map_err(|e| e.at_step(i))?;
         emit(i, t, kin, &c, &bend.state, observer)?;
@@ -567,6 +640,21 @@ pub fn run_on(
         stop_index: grid.stop_index,
         end_time: *grid.times.last().expect("grid is never empty"),
     })
+}
+
+/// d_sw = K₀⁻¹ f_sw, the bare structure's self-weight deflection, when the beam is built
+/// cambered to it (the rolling surface is the sagged shape); none otherwise.
+fn camber_reference(
+    model: &Model,
+    matrices: &BeamMatrices,
+    k0: &TwistedFactor,
+) -> Option<Vec<f64>> {
+    if !model.camber_self_weight() {
+        return None;
+    }
+    let mut d = matrices.bending.load.clone();
+    k0.solve_in_place(&mut d);
+    Some(d)
 }
 
 #[cfg(test)]
@@ -615,7 +703,7 @@ mod tests {
         };
         let mut min_strain = f64::INFINITY;
         for _ in 0..2000 {
-            st.step(dt, &c, &none).unwrap();
+            st.step(dt, &c, &[none]).unwrap();
             let e = energy(&st.state);
             assert!(((e - e0) / e0).abs() < 1e-10, "{e} vs {e0}");
             min_strain = min_strain.min(0.5 * quad(&sys.stiffness, &st.state.d) / e0);
@@ -648,7 +736,7 @@ mod tests {
             ..Default::default()
         };
         for _ in 0..3000 {
-            st.step(1e-3, &c, &none).unwrap();
+            st.step(1e-3, &c, &[none]).unwrap();
         }
         let e = 0.5 * quad(&sys.mass, &st.state.v) + 0.5 * quad(&sys.stiffness, &st.state.d);
         assert!(e < e0);

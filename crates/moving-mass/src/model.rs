@@ -36,6 +36,21 @@ pub struct Beam {
     pub area: f64,
     /// I, m⁴.
     pub second_moment: f64,
+    /// The shape the moving load rolls on: the straight line (the default) or the self-weight
+    /// sag of a beam built cambered to it.
+    pub camber: Camber,
+}
+
+/// What the moving load's convective terms act on (`beam.camber`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Camber {
+    /// The rolling surface is straight before loading: the load follows the total deflection,
+    /// self-weight sag included (a crane runway rail laid straight on a sagging girder).
+    #[default]
+    None,
+    /// The rolling surface is the beam's self-weight equilibrium shape (a deck built flat on
+    /// the deformed structure): the convective terms act on d − d_sw.
+    SelfWeight,
 }
 
 impl Beam {
@@ -73,6 +88,7 @@ impl Beam {
             density: 7820.0,
             area: 0.007646 * 0.11774,
             second_moment: 1.04e-6,
+            camber: Camber::None,
         }
     }
 }
@@ -101,10 +117,20 @@ impl LoadModel {
     }
 }
 
-/// The moving mass and its travel.
+/// One contact of the moving load with the beam: a mass that follows the profile at a fixed
+/// offset from the reference point s(t) (a vehicle's axle, a trolley's wheel pair).
 #[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Axle {
+    /// Offset from the reference point, m (0 for the leading axle, negative behind it).
+    pub offset: f64,
+    /// Mass of the axle, kg.
+    pub mass: f64,
+}
+
+/// The moving load and its travel.
+#[derive(Clone, Debug, PartialEq)]
 pub struct Load {
-    /// m, kg.
+    /// m, kg: the total moving mass (the sum of the axles').
     pub mass: f64,
     /// L_AC, m from A.
     pub start: f64,
@@ -114,6 +140,23 @@ pub struct Load {
     pub gravity: f64,
     /// How the mass acts on the beam.
     pub model: LoadModel,
+    /// The contacts, each at s(t) + offset; one axle of mass `mass` at offset 0 when the
+    /// scenario gives `load.mass`. An axle loads the beam only while it is on it (0 ≤ x ≤ L).
+    pub axles: Vec<Axle>,
+}
+
+impl Load {
+    /// A single mass `mass` (kg) at the reference point: today's model.
+    pub fn single(mass: f64, start: f64, stop: f64, gravity: f64, model: LoadModel) -> Self {
+        Self {
+            mass,
+            start,
+            stop,
+            gravity,
+            model,
+            axles: vec![Axle { offset: 0.0, mass }],
+        }
+    }
 }
 
 /// How the mass is carried along the beam in time.
@@ -272,6 +315,11 @@ impl Model {
     /// Sensor position, m from A.
     pub fn sensor(&self) -> f64 {
         self.parts.sensor
+    }
+    /// Whether the load's convective terms act on the deflection from the self-weight shape
+    /// ([`Camber::SelfWeight`]).
+    pub fn camber_self_weight(&self) -> bool {
+        self.parts.beam.camber == Camber::SelfWeight
     }
     /// t_m, s.
     pub fn move_time(&self) -> f64 {

@@ -25,6 +25,7 @@ fn beam(length: f64, elements: usize) -> Beam {
         density: RHO,
         area: AREA,
         second_moment: I,
+        camber: moving_mass::model::Camber::None,
     }
 }
 
@@ -39,13 +40,15 @@ fn model(length: f64, elements: u64, mass: f64, scheme: &str, load_model: Option
             density: RHO,
             area: AREA,
             second_moment: I,
+            ..Default::default()
         },
         load: LoadSection {
-            mass,
+            mass: Some(mass),
             start: Some(0.0),
             stop: Some(length),
             gravity: None,
             model: load_model.map(String::from),
+            axles: None,
         },
         profile: ProfileSection {
             spec: ProfileSpec::Trapezoidal {

@@ -165,13 +165,15 @@ fn a_singular_solve_carries_the_band_row() {
             density: 0.1,
             area: 1e-14,
             second_moment: 1e-30,
+            ..Default::default()
         },
         load: LoadSection {
-            mass: 1e7,
+            mass: Some(1e7),
             start: Some(0.0),
             stop: Some(1e-6),
             gravity: Some(100.0),
             model: None,
+            axles: None,
         },
         profile: common::constant_speed_crossing(20, 70.0, 1e-6, 0.0, "mass", 1e-3).profile,
         ..Default::default()

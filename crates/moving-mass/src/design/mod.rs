@@ -571,7 +571,10 @@ impl Runner<'_> {
         let mut s = self.base.clone();
         s.profile.spec = design.spec(tm);
         if let Some(c) = case {
-            s.load.mass = self.base.load.mass * c.payload_factor;
+            s.load.mass = self.base.load.mass.map(|m| m * c.payload_factor);
+            if let Some(axles) = &mut s.load.axles {
+                axles.iter_mut().for_each(|a| a.mass *= c.payload_factor);
+            }
             s.load.stop = Some(c.stop_m);
         }
         s

@@ -25,6 +25,8 @@ pub enum ValueType {
     NumberOrText,
     /// A list of numbers (`profile.times`, `profile.positions`): not a single value.
     NumberList,
+    /// A list of tables (`load.axles`): not a single value.
+    TableList,
 }
 
 /// One scenario key.
@@ -87,11 +89,11 @@ const fn key(
         unit,
         range,
         kinds,
-        sweepable: !matches!(value_type, ValueType::NumberList),
+        sweepable: !matches!(value_type, ValueType::NumberList | ValueType::TableList),
     }
 }
 
-use ValueType::{Integer, Number, NumberList, NumberOrText, Text};
+use ValueType::{Integer, Number, NumberList, NumberOrText, TableList, Text};
 
 /// Every key of the scenario schema, in the order of the README's reference.
 pub const KEYS: &[Key] = &[
@@ -101,13 +103,39 @@ pub const KEYS: &[Key] = &[
     key("beam.density", Number, "kg/m³", "> 0", None),
     key("beam.area", Number, "m²", "> 0", None),
     key("beam.second_moment", Number, "m⁴", "> 0", None),
-    key("load.mass", Number, "kg", ">= 0", None),
-    key("load.start", Number, "m", "in [0, beam.length]", None),
+    key(
+        "beam.camber",
+        Text,
+        "",
+        "\"none\" (default) or \"self-weight\"",
+        None,
+    ),
+    key(
+        "load.mass",
+        Number,
+        "kg",
+        ">= 0 (required unless load.axles is given)",
+        None,
+    ),
+    key(
+        "load.axles",
+        TableList,
+        "",
+        "1 to 8 tables { offset (m, <= 0), mass (kg) }, first offset 0; instead of load.mass",
+        None,
+    ),
+    key(
+        "load.start",
+        Number,
+        "m",
+        "in [0, beam.length]; continuous scheme: in [-10 L, 11 L]",
+        None,
+    ),
     key(
         "load.stop",
         Number,
         "m",
-        "in [0, beam.length], not load.start",
+        "as load.start, not load.start",
         None,
     ),
     key("load.gravity", Number, "m/s²", ">= 0 (default 9.81)", None),
@@ -375,6 +403,12 @@ fn typed(key: &Key, value: Value) -> Result<toml::Value, InputError> {
                 "is a list of numbers, not a single value",
             ));
         }
+        (TableList, _) => {
+            return Err(InputError::new(
+                key.path,
+                "is a list of tables, not a single value",
+            ));
+        }
     })
 }
 
@@ -578,6 +612,7 @@ mod tests {
                 density: 7850.0,
                 area: 1e-3,
                 second_moment: 1e-6,
+                ..Default::default()
             },
             ..Scenario::default()
         };
@@ -644,7 +679,7 @@ mod tests {
                     Integer => Value::Int(7),
                     // The first value the range names, e.g. "trapezoidal".
                     Text => Value::Text(key.range.split('"').nth(1).unwrap_or("x").into()),
-                    NumberList => unreachable!(),
+                    NumberList | TableList => unreachable!(),
                 };
                 if key.path == "profile.kind" {
                     continue;

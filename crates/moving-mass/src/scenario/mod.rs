@@ -89,14 +89,23 @@ pub struct BeamSection {
     pub area: f64,
     /// I, m⁴.
     pub second_moment: f64,
+    /// `"none"` (default: the load rolls on the straight line, sag included) or
+    /// `"self-weight"` (on the self-weight equilibrium shape).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub camber: Option<String>,
 }
 
 /// `[load]`: the moving mass.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct LoadSection {
-    /// m, kg.
-    pub mass: f64,
+    /// m, kg: one mass at the reference point (exclusive with `axles`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mass: Option<f64>,
+    /// Several masses that move together at fixed offsets from the reference point (exclusive
+    /// with `mass`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub axles: Option<Vec<AxleSection>>,
     /// L_AC, m from A. Required, except by a table profile, where it defaults to the table's
     /// first position.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -111,6 +120,17 @@ pub struct LoadSection {
     /// `"mass"` (default), `"mass-no-convective"` or `"force"`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub model: Option<String>,
+}
+
+/// One entry of `load.axles`.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AxleSection {
+    /// Offset from the reference point that follows the profile, m (0: the leading axle;
+    /// negative: behind it).
+    pub offset: f64,
+    /// Mass, kg.
+    pub mass: f64,
 }
 
 /// `[profile]`: the motion of the mass. The kind and its keys are one typed value

@@ -426,16 +426,22 @@ mod tests {
     #[test]
     fn base_reads() {
         let s = Scenario::from_toml_str(BASE).unwrap();
-        assert_eq!(s.load.mass, 70.0);
+        assert_eq!(s.load.mass, Some(70.0));
         assert!(s.validate().is_ok());
     }
 
     #[test]
     fn missing_key_names_its_section() {
-        let e = err(&BASE.replace("mass = 70.0\n", ""));
+        // load.mass may give way to load.axles, so validation (not parsing) asks for one.
+        let e = Scenario::from_toml_str(&BASE.replace("mass = 70.0\n", ""))
+            .unwrap()
+            .validate()
+            .unwrap_err();
         assert_eq!(e.field, "load.mass");
-        assert_eq!(e.message, "is required in [load]");
-        assert_eq!(e.line, Some(9), "the [load] header");
+        assert_eq!(
+            e.message,
+            "is required in [load] (kg, in [0, 1e7]), or give load.axles"
+        );
         plain(&e);
     }
 
@@ -477,7 +483,7 @@ mod tests {
         assert_eq!(e.field, "load.mas");
         assert!(
             e.message
-                .starts_with("unknown key (allowed: mass, start, stop, gravity, model"),
+                .starts_with("unknown key (allowed: mass, axles, start, stop, gravity, model"),
             "{e}"
         );
         assert_eq!(e.line, Some(10));

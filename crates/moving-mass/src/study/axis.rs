@@ -316,7 +316,9 @@ fn list(spec: &str, key: &Key, text: &str) -> Result<Vec<Value>, InputError> {
             match key.value_type {
                 ValueType::Number => number(spec, s).map(Value::Num),
                 ValueType::Integer => integral(spec, key, number(spec, s)?),
-                ValueType::Text | ValueType::NumberList => Ok(Value::Text(s.to_string())),
+                ValueType::Text | ValueType::NumberList | ValueType::TableList => {
+                    Ok(Value::Text(s.to_string()))
+                }
                 ValueType::NumberOrText => Ok(match number(spec, s) {
                     Ok(v) => Value::Num(v),
                     Err(_) => Value::Text(s.to_string()),

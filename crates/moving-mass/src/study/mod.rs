@@ -451,7 +451,10 @@ fn check_ties(table: &toml::Table, axes: &[Axis], ties: &[Tie]) -> Result<(), In
     for (i, tie) in ties.iter().enumerate() {
         for k in tie.expr.keys() {
             let key = keys::find(k).map_err(|e| tie_error(&tie.spec, e.to_string()))?;
-            if matches!(key.value_type, ValueType::Text | ValueType::NumberList) {
+            if matches!(
+                key.value_type,
+                ValueType::Text | ValueType::NumberList | ValueType::TableList
+            ) {
                 return Err(tie_error(&tie.spec, format!("`{k}` is not a number")));
             }
             if let Some(a) = axes.iter().find(|a| a.key.path == key.path) {
@@ -662,7 +665,7 @@ time_step = 0.01
             ]
         );
         assert_eq!(s.get("profile.accel_time").unwrap(), Value::Num(0.3));
-        assert_eq!(s.load.mass, 50.0);
+        assert_eq!(s.load.mass, Some(50.0));
     }
 
     #[test]

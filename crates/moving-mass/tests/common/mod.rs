@@ -26,6 +26,7 @@ pub fn example1_beam(elements: u64) -> moving_mass::scenario::BeamSection {
         density: 7820.0,
         area: 9.0024e-4,
         second_moment: 1.04e-6,
+        ..Default::default()
     }
 }
 
@@ -53,11 +54,12 @@ pub fn constant_speed_crossing(
     Scenario {
         beam: example1_beam(elements),
         load: LoadSection {
-            mass,
+            mass: Some(mass),
             start: Some(0.0),
             stop: Some(L),
             gravity: Some(9.81),
             model: Some(load_model.into()),
+            axles: None,
         },
         profile: ProfileSection {
             spec: ProfileSpec::Trapezoidal {

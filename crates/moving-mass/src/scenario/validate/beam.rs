@@ -4,7 +4,7 @@ use super::ranges::{
     BEAM_AREA, BEAM_DENSITY, BEAM_ELEMENTS, BEAM_LENGTH, BEAM_SECOND_MOMENT, BEAM_YOUNGS_MODULUS,
 };
 use crate::error::InputError;
-use crate::model::Beam;
+use crate::model::{Beam, Camber};
 use crate::scenario::BeamSection;
 
 /// Checks `[beam]` and builds the [`Beam`].
@@ -26,5 +26,21 @@ pub(super) fn beam(b: &BeamSection) -> Result<Beam, InputError> {
         density: BEAM_DENSITY.check("beam.density", b.density)?,
         area: BEAM_AREA.check("beam.area", b.area)?,
         second_moment: BEAM_SECOND_MOMENT.check("beam.second_moment", b.second_moment)?,
+        camber: camber(b.camber.as_deref())?,
     })
+}
+
+/// `beam.camber`: `"none"` (default) or `"self-weight"`.
+fn camber(name: Option<&str>) -> Result<Camber, InputError> {
+    match name.unwrap_or("none") {
+        "none" => Ok(Camber::None),
+        "self-weight" => Ok(Camber::SelfWeight),
+        other => Err(InputError::new(
+            "beam.camber",
+            format!(
+                "must be \"none\" or \"self-weight\" (got {})",
+                crate::error::quote(other)
+            ),
+        )),
+    }
 }

@@ -1,26 +1,37 @@
-//! The `[load]` section: the moving mass and its travel.
+//! The `[load]` section: the moving load (one mass, or several axles that move together) and
+//! its travel.
+//!
+//! In the continuous scheme the travel may start and end off the beam (a vehicle approaching,
+//! crossing and leaving): `load.start` and `load.stop` lie in [−10 L, 11 L], and an axle loads
+//! the beam only while 0 ≤ x ≤ L. The nodal scheme is the paper's model: one mass, travel on
+//! the beam ([0, L]).
 
-use super::ranges::{LOAD_GRAVITY, LOAD_MASS};
+use super::ranges::{LOAD_AXLE_OFFSET, LOAD_GRAVITY, LOAD_MASS, MAX_AXLES};
 use super::{DEFAULT_GRAVITY, in_range};
 use crate::error::{InputError, quote};
-use crate::model::{Beam, Load, LoadModel};
+use crate::model::{Axle, Beam, Load, LoadModel};
 use crate::scenario::{LoadSection, ProfileSpec};
 
 /// Checks `[load]` against the validated beam and builds the [`Load`]; `profile` gives a
-/// table profile's default travel ([`travel_ends`]).
+/// table profile's default travel ([`travel_ends`]); `nodal` whether the scheme is the nodal
+/// one (travel on the beam, one mass).
 pub(super) fn load(
     l: &LoadSection,
     profile: &ProfileSpec,
     beam: &Beam,
+    nodal: bool,
 ) -> Result<Load, InputError> {
     let length = beam.length;
     let (start, stop) = travel_ends(l, profile)?;
+    let (lo, hi, unit) = travel_range(length, nodal);
+    let axles = axles(l, nodal)?;
     let load = Load {
         model: load_model(l.model.as_deref())?,
-        mass: LOAD_MASS.check("load.mass", l.mass)?,
-        start: in_range("load.start", start, 0.0, length, "m (on the beam)")?,
-        stop: in_range("load.stop", stop, 0.0, length, "m (on the beam)")?,
+        mass: axles.iter().map(|a| a.mass).sum(),
+        start: in_range("load.start", start, lo, hi, unit)?,
+        stop: in_range("load.stop", stop, lo, hi, unit)?,
         gravity: LOAD_GRAVITY.check("load.gravity", l.gravity.unwrap_or(DEFAULT_GRAVITY))?,
+        axles,
     };
     if load.start == load.stop {
         return Err(InputError::new(
@@ -32,6 +43,72 @@ pub(super) fn load(
         ));
     }
     Ok(load)
+}
+
+/// The allowed travel, m: [0, L] in the nodal scheme, [−10 L, 11 L] in the continuous one.
+pub(super) fn travel_range(length: f64, nodal: bool) -> (f64, f64, &'static str) {
+    if nodal {
+        (0.0, length, "m (on the beam; the nodal scheme)")
+    } else {
+        (
+            -10.0 * length,
+            11.0 * length,
+            "m (-10 L to 11 L: the continuous scheme lets the load approach and leave the beam)",
+        )
+    }
+}
+
+/// The axles: `load.mass` as one axle at offset 0, or `load.axles` (exclusive; the first at
+/// offset 0, every offset ≤ 0, at most [`MAX_AXLES`]; refused by the nodal scheme).
+fn axles(l: &LoadSection, nodal: bool) -> Result<Vec<Axle>, InputError> {
+    let list = match (l.mass, &l.axles) {
+        (Some(_), Some(_)) => {
+            return Err(InputError::new(
+                "load.axles",
+                "and load.mass are exclusive: give one mass or a list of axles",
+            ));
+        }
+        (None, None) => {
+            return Err(InputError::new(
+                "load.mass",
+                "is required in [load] (kg, in [0, 1e7]), or give load.axles",
+            ));
+        }
+        (Some(m), None) => {
+            return Ok(vec![Axle {
+                offset: 0.0,
+                mass: LOAD_MASS.check("load.mass", m)?,
+            }]);
+        }
+        (None, Some(list)) => list,
+    };
+    if nodal {
+        return Err(InputError::new(
+            "load.axles",
+            "needs solver.scheme = \"continuous\" (the nodal scheme is the paper's single mass; use load.mass)",
+        ));
+    }
+    if list.is_empty() || list.len() > MAX_AXLES {
+        return Err(InputError::new(
+            "load.axles",
+            format!("must hold 1 to {MAX_AXLES} axles (got {})", list.len()),
+        ));
+    }
+    let mut out = Vec::with_capacity(list.len());
+    for (i, a) in list.iter().enumerate() {
+        let offset = LOAD_AXLE_OFFSET.check(&format!("load.axles[{i}].offset"), a.offset)?;
+        if i == 0 && offset != 0.0 {
+            return Err(InputError::new(
+                "load.axles[0].offset",
+                format!(
+                    "must be 0: the leading axle is the reference point the profile moves (got {offset} m)"
+                ),
+            ));
+        }
+        let mass = LOAD_MASS.check(&format!("load.axles[{i}].mass"), a.mass)?;
+        out.push(Axle { offset, mass });
+    }
+    Ok(out)
 }
 
 /// `load.start` and `load.stop`, m: as given, or for a table profile the table's first and

@@ -72,7 +72,8 @@ impl Scenario {
     /// the scenario key and the allowed range.
     pub fn validate(&self) -> Result<Model, InputError> {
         let beam = beam::beam(&self.beam)?;
-        let load = load::load(&self.load, &self.profile.spec, &beam)?;
+        let nodal = solver::scheme_name(&self.solver) == "nodal";
+        let load = load::load(&self.load, &self.profile.spec, &beam, nodal)?;
         let damping = damping::damping(&self.damping)?;
         let gamma = solver::gamma(&self.solver)?;
         let initial = solver::initial(&self.solver)?;
@@ -114,9 +115,10 @@ mod tests {
                 density: 7820.0,
                 area: 9.0024e-4,
                 second_moment: 1.04e-6,
+                ..Default::default()
             },
             load: LoadSection {
-                mass: 70.0,
+                mass: Some(70.0),
                 start: Some(0.0),
                 stop: Some(5.0),
                 ..Default::default()
@@ -167,9 +169,57 @@ mod tests {
         rejects("beam.density", |s| s.beam.density = f64::INFINITY);
         rejects("beam.area", |s| s.beam.area = -1e-4);
         rejects("beam.second_moment", |s| s.beam.second_moment = 0.0);
-        rejects("load.mass", |s| s.load.mass = -70.0);
-        rejects("load.stop", |s| s.load.stop = Some(10.5));
-        rejects("load.start", |s| s.load.start = Some(-0.1));
+        rejects("load.mass", |s| s.load.mass = Some(-70.0));
+        rejects("load.stop", |s| s.load.stop = Some(110.5));
+        rejects("load.start", |s| s.load.start = Some(-100.1));
+        let nodal = |s: &mut Scenario| s.solver.scheme = Some("nodal".into());
+        rejects("load.stop", |s| {
+            nodal(s);
+            s.load.stop = Some(10.5)
+        });
+        rejects("load.start", |s| {
+            nodal(s);
+            s.load.start = Some(-0.1)
+        });
+        rejects("load.axles", |s| {
+            s.load.mass = None;
+            s.load.axles = Some(vec![AxleSection {
+                offset: 0.0,
+                mass: 70.0,
+            }]);
+            nodal(s)
+        });
+        rejects("load.axles", |s| {
+            s.load.axles = Some(vec![AxleSection {
+                offset: 0.0,
+                mass: 70.0,
+            }])
+        });
+        rejects("load.axles[1].offset", |s| {
+            s.load.mass = None;
+            s.load.axles = Some(vec![
+                AxleSection {
+                    offset: 0.0,
+                    mass: 70.0,
+                },
+                AxleSection {
+                    offset: 0.5,
+                    mass: 70.0,
+                },
+            ])
+        });
+        rejects("load.axles[0].offset", |s| {
+            s.load.mass = None;
+            s.load.axles = Some(vec![AxleSection {
+                offset: -1.0,
+                mass: 70.0,
+            }])
+        });
+        rejects("beam.camber", |s| s.beam.camber = Some("up".into()));
+        rejects("beam.camber", |s| {
+            s.beam.camber = Some("self-weight".into());
+            nodal(s)
+        });
         rejects("load.stop", |s| s.load.stop = Some(0.0));
         rejects("load.gravity", |s| s.load.gravity = Some(f64::NAN));
         rejects("load.model", |s| s.load.model = Some("masss".into()));
@@ -220,7 +270,7 @@ mod tests {
             &|s| s.load.gravity = Some(1e200),
             "[0, 100] m/s^2",
         );
-        says("load.mass", &|s| s.load.mass = 1e300, "[0, 1e7] kg");
+        says("load.mass", &|s| s.load.mass = Some(1e300), "[0, 1e7] kg");
         says("beam.length", &|s| s.beam.length = 1e300, "[1e-6, 1e4] m");
         says(
             "beam.youngs_modulus",

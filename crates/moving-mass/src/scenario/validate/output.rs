@@ -11,7 +11,13 @@ pub(super) fn sensor(o: &OutputSection, beam: &Beam, load: &Load) -> Result<f64,
     match &o.sensor {
         None => Ok(0.5 * length),
         Some(SensorSpec::Named(n)) if n == "mid" => Ok(0.5 * length),
-        Some(SensorSpec::Named(n)) if n == "stop" => Ok(load.stop),
+        Some(SensorSpec::Named(n)) if n == "stop" => in_range(
+            "output.sensor",
+            load.stop,
+            0.0,
+            length,
+            "m: \"stop\" needs load.stop on the beam (give \"mid\" or a position)",
+        ),
         Some(SensorSpec::Named(n)) => Err(InputError::new(
             "output.sensor",
             format!(

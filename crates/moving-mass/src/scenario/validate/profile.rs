@@ -159,11 +159,12 @@ fn table_path(table: &TableProfile, scheme: Option<&str>, length: f64) -> Result
         })?;
     }
     let (lo, hi) = table.position_range();
-    if lo < 0.0 || hi > length {
+    let (min, max, _) = super::load::travel_range(length, scheme == Some("nodal"));
+    if lo < min || hi > max {
         return Err(InputError::new(
             "profile.positions",
             format!(
-                "the table's motion reaches {lo} m to {hi} m (between the samples too); it must stay on the beam, in [0, {length}] m"
+                "the table's motion reaches {lo} m to {hi} m (between the samples too); it must stay in [{min}, {max}] m (the beam is [0, {length}] m; only the continuous scheme lets the load leave it)"
             ),
         ));
     }

@@ -99,6 +99,10 @@ pub const BEAM_AREA: Range = Range::new(1e-14, 1e2, "m^2");
 pub const BEAM_SECOND_MOMENT: Range = Range::new(1e-30, 1e3, "m^4");
 /// `load.mass`, m: none to 10 000 t.
 pub const LOAD_MASS: Range = Range::new(0.0, 1e7, "kg");
+/// Each `load.axles[i].offset`: behind the leading axle, up to 1 km (a train).
+pub const LOAD_AXLE_OFFSET: Range = Range::new(-1e3, 0.0, "m");
+/// Most axles in `load.axles` (each adds a low-rank correction to a step's solve).
+pub const MAX_AXLES: usize = 8;
 /// `load.gravity`, g: none to about 10 g₀.
 pub const LOAD_GRAVITY: Range = Range::new(0.0, 100.0, "m/s^2");
 /// `profile.move_time`, t_m: 1 µs to about 11 days.
@@ -139,6 +143,8 @@ pub const RANGES: &[(&str, Range)] = &[
     ("beam.area", BEAM_AREA),
     ("beam.second_moment", BEAM_SECOND_MOMENT),
     ("load.mass", LOAD_MASS),
+    ("load.axles.offset", LOAD_AXLE_OFFSET),
+    ("load.axles.mass", LOAD_MASS),
     ("load.gravity", LOAD_GRAVITY),
     ("profile.move_time", PROFILE_MOVE_TIME),
     ("profile.accel_time", PROFILE_CORNER_TIME),

@@ -78,6 +78,12 @@ fn nodal(s: &SolverSection, p: &ProfileSection, g: &GridInputs) -> Result<Scheme
             "by the nodal scheme (its steps follow the mesh; see profile.residual_step)",
         ));
     }
+    if g.beam.camber != crate::model::Camber::None {
+        return Err(InputError::new(
+            "beam.camber",
+            "\"self-weight\" needs solver.scheme = \"continuous\" (the nodal scheme is the paper's model)",
+        ));
+    }
     if g.load.model == LoadModel::MassNoConvective {
         return Err(InputError::new(
             "load.model",
