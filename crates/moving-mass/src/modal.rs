@@ -279,7 +279,7 @@ impl<'a> ModalSolver<'a> {
     /// `coupling` if its blocks do not fit the matrices; [`Error::Numerical`] if the
     /// eigensolver does not converge, a mode fails the backward-error check or its residual
     /// exceeds [`RESIDUAL_LIMIT`] (a mesh too fine for double precision).
-    pub fn modes(&self, coupling: Option<&Coupling>, count: usize) -> Result<Vec<Mode>> {
+    pub fn modes(&self, coupling: &[Coupling], count: usize) -> Result<Vec<Mode>> {
         check_count(count, self.free_dofs())?;
         let bending = self.lowest(coupling, Family::Bending, count)?;
         let axial = self.lowest(coupling, Family::Axial, count)?;
@@ -295,7 +295,7 @@ impl<'a> ModalSolver<'a> {
     /// [`ModalSolver::modes`].
     pub fn family_modes(
         &self,
-        coupling: Option<&Coupling>,
+        coupling: &[Coupling],
         family: Family,
         count: usize,
     ) -> Result<Vec<Mode>> {
@@ -304,39 +304,38 @@ impl<'a> ModalSolver<'a> {
     }
 
     /// The lowest `count` modes of `family` (fewer if it has fewer DOFs).
-    fn lowest(
-        &self,
-        coupling: Option<&Coupling>,
-        family: Family,
-        count: usize,
-    ) -> Result<Vec<Mode>> {
+    fn lowest(&self, coupling: &[Coupling], family: Family, count: usize) -> Result<Vec<Mode>> {
         let m = self.matrices;
-        let (bb, ba) = match coupling {
-            Some(c) => {
-                for (name, t, sys) in [
-                    ("bending", &c.bending, &m.bending),
-                    ("axial", &c.axial, &m.axial),
-                ] {
-                    if t.size > 4 || t.start + t.size > sys.n() {
-                        return Err(InputError::new(
-                            "coupling",
-                            format!(
-                                "the {name} block {}..{} does not fit the {} DOFs of the system",
-                                t.start,
-                                t.start + t.size,
-                                sys.n()
-                            ),
-                        )
-                        .into());
-                    }
+        for c in coupling {
+            for (name, t, sys) in [
+                ("bending", &c.bending, &m.bending),
+                ("axial", &c.axial, &m.axial),
+            ] {
+                if t.size > 4 || t.start + t.size > sys.n() {
+                    return Err(InputError::new(
+                        "coupling",
+                        format!(
+                            "the {name} block {}..{} does not fit the {} DOFs of the system",
+                            t.start,
+                            t.start + t.size,
+                            sys.n()
+                        ),
+                    )
+                    .into());
                 }
-                (Some(&c.bending), Some(&c.axial))
             }
-            None => (None, None),
-        };
-        let (sys, f, added) = match family {
-            Family::Bending => (&m.bending, &self.bending, bb),
-            Family::Axial => (&m.axial, &self.axial, ba),
+        }
+        let (sys, f, added): (_, _, Vec<&BlockTerms>) = match family {
+            Family::Bending => (
+                &m.bending,
+                &self.bending,
+                coupling.iter().map(|c| &c.bending).collect(),
+            ),
+            Family::Axial => (
+                &m.axial,
+                &self.axial,
+                coupling.iter().map(|c| &c.axial).collect(),
+            ),
         };
         Problem {
             sys,
@@ -369,7 +368,7 @@ fn merge(a: Vec<Mode>, b: Vec<Mode>, count: usize) -> Vec<Mode> {
 /// the bare beam); see [`ModalSolver::modes`] (this factorizes K for one call).
 pub fn natural_modes(
     matrices: &BeamMatrices,
-    coupling: Option<&Coupling>,
+    coupling: &[Coupling],
     count: usize,
 ) -> Result<Vec<Mode>> {
     ModalSolver::new(matrices)?.modes(coupling, count)
@@ -381,7 +380,7 @@ pub fn natural_modes(
 ///
 /// # Errors
 /// As [`natural_modes`]; [`Error::Numerical`] if none of the three is a bending mode.
-pub fn first_bending(matrices: &BeamMatrices, coupling: Option<&Coupling>) -> Result<Mode> {
+pub fn first_bending(matrices: &BeamMatrices, coupling: &[Coupling]) -> Result<Mode> {
     let count = 3.min(free_dofs(matrices));
     natural_modes(matrices, coupling, count)?
         .into_iter()
@@ -394,19 +393,24 @@ pub fn first_bending(matrices: &BeamMatrices, coupling: Option<&Coupling>) -> Re
         })
 }
 
-/// [`first_bending`] with the model's mass at rest at `position` (m from A), placed as the
-/// model's scheme places it.
+/// [`first_bending`] with the model's axles at rest with the reference point at `position`
+/// (m from A, on the beam or off it: [`mass_coupling_anywhere`]), placed as the model's
+/// scheme places them.
 ///
 /// # Errors
-/// As [`modes_at`].
+/// [`Error::Input`] naming `position` if it is not finite; otherwise as [`first_bending`].
 pub fn first_bending_at(model: &Model, position: f64) -> Result<Mode> {
+    if !position.is_finite() {
+        return Err(InputError::new("position", format!("must be finite (got {position})")).into());
+    }
     let matrices = BeamMatrices::assemble(model.beam(), model.load().gravity);
-    let coupling = mass_coupling(model, &matrices, position)?;
-    first_bending(&matrices, coupling.as_ref())
+    let coupling = mass_coupling_anywhere(model, &matrices, position);
+    first_bending(&matrices, &coupling)
 }
 
-/// The coupling of the model's mass at rest at `position` (m from A), or `None` when it adds
-/// no inertia ([`LoadModel::Force`]).
+/// The couplings of the model's axles at rest with the reference point at `position` (m from
+/// A), each placed as the scheme places it; axles off the beam add nothing, and none is added
+/// with [`LoadModel::Force`] (no inertia).
 ///
 /// # Errors
 /// An [`InputError`] naming `position` unless it is a finite number in [0, L].
@@ -414,24 +418,27 @@ pub fn mass_coupling(
     model: &Model,
     matrices: &BeamMatrices,
     position: f64,
-) -> Result<Option<Coupling>, InputError> {
+) -> Result<Vec<Coupling>, InputError> {
     check_position("position", position, model.beam().length)?;
+    Ok(mass_coupling_anywhere(model, matrices, position))
+}
+
+/// As [`mass_coupling`] for any reference position, on the beam or off it (the stop of a
+/// vehicle that has left the beam: then only the axles still on it, perhaps none).
+pub fn mass_coupling_anywhere(
+    model: &Model,
+    matrices: &BeamMatrices,
+    position: f64,
+) -> Vec<Coupling> {
     if model.load().model == LoadModel::Force {
-        return Ok(None);
+        return Vec::new();
     }
     let kin = Kinematics {
         position,
         velocity: 0.0,
         acceleration: 0.0,
     };
-    Ok(Some(Coupling::at(
-        matrices,
-        model.load().model,
-        model.scheme().placement(),
-        model.load().mass,
-        model.load().gravity,
-        kin,
-    )))
+    Coupling::contacts(matrices, model.load(), model.scheme().placement(), kin)
 }
 
 fn check_position(field: &str, x: f64, length: f64) -> Result<(), InputError> {
@@ -455,7 +462,7 @@ pub fn modes_at(model: &Model, position: f64, count: usize) -> Result<Vec<Mode>>
     let matrices = BeamMatrices::assemble(model.beam(), model.load().gravity);
     check_count(count, free_dofs(&matrices))?;
     let coupling = mass_coupling(model, &matrices, position)?;
-    natural_modes(&matrices, coupling.as_ref(), count)
+    natural_modes(&matrices, &coupling, count)
 }
 
 /// [`modes_at`] at each of `positions`: K is factorized once and the positions run in
@@ -504,7 +511,7 @@ fn sweep_positions(
     matrices: &BeamMatrices,
     positions: &[f64],
     count: usize,
-    solve: impl Fn(&ModalSolver, Option<&Coupling>) -> Result<Vec<Mode>> + Sync,
+    solve: impl Fn(&ModalSolver, &[Coupling]) -> Result<Vec<Mode>> + Sync,
 ) -> Result<Vec<(f64, Vec<Mode>)>> {
     check_positions(model, positions)?;
     check_work(positions.len(), model.beam().elements, count)?;
@@ -513,7 +520,7 @@ fn sweep_positions(
         .par_iter()
         .map(|&x| {
             let c = mass_coupling(model, matrices, x)?;
-            solve(&solver, c.as_ref())
+            solve(&solver, &c)
         })
         .collect();
     positions
@@ -636,7 +643,7 @@ pub fn frequency_table(
 struct Problem<'s> {
     sys: &'s Subsystem,
     f: &'s Factored,
-    added: Option<&'s BlockTerms>,
+    added: Vec<&'s BlockTerms>,
     family: Family,
     mesh: Mesh,
 }
@@ -645,22 +652,26 @@ impl Problem<'_> {
     /// y = (M₀ + ΔM) x.
     fn mass_mul(&self, x: &[f64], y: &mut [f64]) {
         self.sys.mass.mul_vec(x, y);
-        if let Some(b) = self.added {
+        for b in &self.added {
             BlockTerms::apply(&b.mass, b.size, b.start, x, y);
         }
     }
 
     /// ‖M₀ + ΔM‖∞, bounded by ‖M₀‖∞ + ‖ΔM‖∞.
     fn mass_norm(&self) -> f64 {
-        let added = self.added.map_or(0.0, |b| {
-            (0..b.size)
-                .map(|i| {
-                    (0..b.size)
-                        .map(|j| b.mass[b.size * i + j].abs())
-                        .sum::<f64>()
-                })
-                .fold(0.0, f64::max)
-        });
+        let added: f64 = self
+            .added
+            .iter()
+            .map(|b| {
+                (0..b.size)
+                    .map(|i| {
+                        (0..b.size)
+                            .map(|j| b.mass[b.size * i + j].abs())
+                            .sum::<f64>()
+                    })
+                    .fold(0.0, f64::max)
+            })
+            .sum();
         self.f.m_norm + added
     }
 
@@ -1143,7 +1154,7 @@ mod tests {
     fn bare_beam_first_modes_match_the_closed_form() {
         let beam = Beam::example1(100);
         let m = BeamMatrices::assemble(&beam, 9.81);
-        let modes = natural_modes(&m, None, 4).unwrap();
+        let modes = natural_modes(&m, &[], 4).unwrap();
         for (k, mode) in modes.iter().enumerate() {
             assert_eq!(mode.family, Family::Bending);
             assert_eq!(mode.order, k + 1);
@@ -1176,7 +1187,7 @@ mod tests {
             acceleration: 0.0,
         };
         let c = Coupling::at(&m, LoadModel::Mass, Placement::Continuous, 50.0, 9.81, kin);
-        let modes = natural_modes(&m, Some(&c), 9).unwrap();
+        let modes = natural_modes(&m, std::slice::from_ref(&c), 9).unwrap();
         assert_eq!(modes.len(), 9);
         for (sys, block, fam) in [
             (&m.bending, &c.bending, Family::Bending),
@@ -1237,8 +1248,8 @@ mod tests {
             acceleration: 0.0,
         };
         let c = Coupling::at(&m, LoadModel::Mass, Placement::Continuous, 70.0, 9.81, kin);
-        let a = natural_modes(&m, Some(&c), 5).unwrap();
-        let b = natural_modes(&m, Some(&c), 5).unwrap();
+        let a = natural_modes(&m, std::slice::from_ref(&c), 5).unwrap();
+        let b = natural_modes(&m, std::slice::from_ref(&c), 5).unwrap();
         assert_eq!(a, b);
     }
 
@@ -1247,12 +1258,12 @@ mod tests {
         let m = BeamMatrices::assemble(&Beam::example1(4), 9.81);
         assert_eq!(free_dofs(&m), 12);
         for bad in [0, 13] {
-            match natural_modes(&m, None, bad) {
+            match natural_modes(&m, &[], bad) {
                 Err(Error::Input(e)) => assert_eq!(e.field, "modes"),
                 other => panic!("{other:?}"),
             }
         }
-        assert_eq!(natural_modes(&m, None, 12).unwrap().len(), 12);
+        assert_eq!(natural_modes(&m, &[], 12).unwrap().len(), 12);
     }
 
     #[test]
@@ -1265,16 +1276,16 @@ mod tests {
             ..Beam::example1(40)
         };
         let m = BeamMatrices::assemble(&beam, 9.81);
-        let merged = natural_modes(&m, None, 3).unwrap();
+        let merged = natural_modes(&m, &[], 3).unwrap();
         assert_eq!(merged[1].family, Family::Axial);
         let solver = ModalSolver::new(&m).unwrap();
-        let bending = solver.family_modes(None, Family::Bending, 3).unwrap();
+        let bending = solver.family_modes(&[], Family::Bending, 3).unwrap();
         for (k, mode) in bending.iter().enumerate() {
             assert_eq!(mode.family, Family::Bending);
             let exact = beam.bare_frequency(k + 1);
             assert!(((mode.frequency_hz - exact) / exact).abs() < 1e-5, "{k}");
         }
-        let axial = solver.family_modes(None, Family::Axial, 1).unwrap();
+        let axial = solver.family_modes(&[], Family::Axial, 1).unwrap();
         let exact = (beam.youngs_modulus / beam.density).sqrt() / (4.0 * beam.length);
         assert_eq!(axial[0].family, Family::Axial);
         assert!(((axial[0].frequency_hz - exact) / exact).abs() < 1e-3);
@@ -1286,7 +1297,7 @@ mod tests {
             (Family::Axial, 41),
             (Family::Axial, 0),
         ] {
-            match solver.family_modes(None, family, bad) {
+            match solver.family_modes(&[], family, bad) {
                 Err(Error::Input(e)) => assert_eq!(e.field, "modes"),
                 other => panic!("{other:?}"),
             }

@@ -212,7 +212,7 @@ fn oracle_reproduces_the_bare_beam_and_the_papers_midspan_figure() {
 fn bare_beam_matches_the_closed_form() {
     let b = beam(10.0, 200);
     let m = BeamMatrices::assemble(&b, 9.81);
-    let modes = modal::natural_modes(&m, None, 3).unwrap();
+    let modes = modal::natural_modes(&m, &[], 3).unwrap();
     assert_eq!(modes.len(), 3);
     for (k, mode) in modes.iter().enumerate() {
         let n = (k + 1) as f64;
@@ -347,7 +347,7 @@ fn force_model_adds_no_mass() {
 fn first_axial_mode_lies_between_bending_modes_6_and_7() {
     let b = beam(10.0, 200);
     let m = BeamMatrices::assemble(&b, 9.81);
-    let modes = modal::natural_modes(&m, None, 9).unwrap();
+    let modes = modal::natural_modes(&m, &[], 9).unwrap();
     let families: Vec<Family> = modes.iter().map(|m| m.family).collect();
     let mut expected = vec![Family::Bending; 9];
     expected[6] = Family::Axial;
@@ -450,7 +450,7 @@ fn bad_input_names_the_field() {
         assert!(e.message.contains("positions[1]"), "{}", e.message);
     }
     let mats = BeamMatrices::assemble(&beam(10.0, 20), 9.81);
-    let e = input_error(modal::natural_modes(&mats, None, 0));
+    let e = input_error(modal::natural_modes(&mats, &[], 0));
     assert_eq!(e.field, "modes");
 }
 
@@ -458,7 +458,7 @@ fn bad_input_names_the_field() {
 fn a_mesh_too_fine_for_double_precision_is_refused_not_returned() {
     // at 20 000 elements the rounding of K moves f1 by about 60 %
     let m = BeamMatrices::assemble(&beam(10.0, 20_000), 9.81);
-    match modal::natural_modes(&m, None, 1) {
+    match modal::natural_modes(&m, &[], 1) {
         Err(Error::Numerical { message, .. }) => {
             assert!(message.contains("too fine"), "{message}")
         }
@@ -466,6 +466,6 @@ fn a_mesh_too_fine_for_double_precision_is_refused_not_returned() {
     }
     // 2 000 elements are fine: f1 to about 1e-6
     let m = BeamMatrices::assemble(&beam(10.0, 2000), 9.81);
-    let f = modal::natural_modes(&m, None, 1).unwrap()[0].frequency_hz;
+    let f = modal::natural_modes(&m, &[], 1).unwrap()[0].frequency_hz;
     assert!(rel(f, 2.745_549_479_091_039) < 3e-6, "{f}");
 }

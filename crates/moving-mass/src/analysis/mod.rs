@@ -329,8 +329,8 @@ fn run_summarized(model: &Model, each: &mut dyn FnMut(&Sample)) -> Result<(Summa
         each(s);
     })?;
     let mut summary = summary.finish(model, &info);
-    let coupling = crate::modal::mass_coupling(model, &matrices, model.load().stop)?;
-    let f = crate::modal::first_bending(&matrices, coupling.as_ref())?.frequency_hz;
+    let coupling = crate::modal::mass_coupling_anywhere(model, &matrices, model.load().stop);
+    let f = crate::modal::first_bending(&matrices, &coupling)?.frequency_hz;
     summary.f1_stop_hz = Some(f);
     summary.t1_stop_s = Some(1.0 / f);
     Ok((summary.finite()?, info))

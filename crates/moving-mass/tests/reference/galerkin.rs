@@ -160,6 +160,11 @@ pub struct GalerkinParams {
     pub initial: InitialState,
     /// Record every `output_stride`-th step (≥ 1); t = 0 and t_end are always recorded.
     pub output_stride: usize,
+    /// Further masses (offset m, mass kg) riding at s(t) + offset with the same speed and
+    /// acceleration (a vehicle's other axles), each acting while 0 < s + offset < L; the
+    /// equations above hold for each, summed. Empty by default. (The static initial state
+    /// holds `mass` only: start the others off the beam.)
+    pub extra_axles: Vec<(f64, f64)>,
 }
 
 impl GalerkinParams {
@@ -187,6 +192,7 @@ impl GalerkinParams {
             self_weight: false,
             initial: InitialState::AtRest,
             output_stride: 1,
+            extra_axles: Vec::new(),
         }
     }
 
@@ -265,16 +271,19 @@ impl Model<'_> {
     fn accel(&mut self, piece: usize, t: f64, q: &[f64], qd: &[f64], out: &mut [f64]) {
         let p = self.p;
         let n = p.modes;
-        let (s, v, a) = p.profile.kinematics_in(piece, t);
-        let on = s > 0.0 && s < p.l && p.mass != 0.0;
-        let m = p.mass;
-        // rhs = −m φ (g + e) − C q̇ − K q ; mat = μ I + m φ φᵀ
+        let (s0, v, a) = p.profile.kinematics_in(piece, t);
+        // rhs = −Σ m φ (g + e) − C q̇ − K q ; mat = μ I + Σ m φ φᵀ, over every axle on the beam
         self.mat.iter_mut().for_each(|x| *x = 0.0);
         for i in 0..n {
             self.mat[i * n + i] = self.mu;
             self.rhs[i] = -self.mu * self.om2[i] * q[i];
         }
-        if on {
+        let axles = std::iter::once((0.0, p.mass)).chain(p.extra_axles.iter().copied());
+        for (offset, m) in axles {
+            let s = s0 + offset;
+            if !(s > 0.0 && s < p.l && m != 0.0) {
+                continue;
+            }
             let kx = |i: usize| (i + 1) as f64 * PI / p.l;
             let phi: Vec<f64> = (0..n).map(|i| (kx(i) * s).sin()).collect();
             let mut path = p.g; // g + e

@@ -185,17 +185,12 @@ pub(super) fn design_point(
         velocity: 0.0,
         acceleration: 0.0,
     };
-    let coupling = (load.model != LoadModel::Force).then(|| {
-        Coupling::at(
-            &matrices,
-            load.model,
-            solver::placement(s),
-            load.mass,
-            load.gravity,
-            kin,
-        )
-    });
-    let first = crate::modal::first_bending(&matrices, coupling.as_ref()).map_err(|_| {
+    let coupling = if load.model == LoadModel::Force {
+        Vec::new()
+    } else {
+        Coupling::contacts(&matrices, load, solver::placement(s), kin)
+    };
+    let first = crate::modal::first_bending(&matrices, &coupling).map_err(|_| {
         InputError::new(
             "profile.shaper_frequency",
             "could not be found by modal analysis at the stop; give it (Hz > 0)",
