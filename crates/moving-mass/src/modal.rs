@@ -413,13 +413,14 @@ pub fn first_bending_at(model: &Model, position: f64) -> Result<Mode> {
 /// with [`LoadModel::Force`] (no inertia).
 ///
 /// # Errors
-/// An [`InputError`] naming `position` unless it is a finite number in [0, L].
+/// An [`InputError`] naming `position` unless it is a finite number in [0, L] (or in the
+/// load's travel where that leaves the beam).
 pub fn mass_coupling(
     model: &Model,
     matrices: &BeamMatrices,
     position: f64,
 ) -> Result<Vec<Coupling>, InputError> {
-    check_position("position", position, model.beam().length)?;
+    check_position("position", position, model)?;
     Ok(mass_coupling_anywhere(model, matrices, position))
 }
 
@@ -441,13 +442,23 @@ pub fn mass_coupling_anywhere(
     Coupling::contacts(matrices, model.load(), model.scheme().placement(), kin)
 }
 
-fn check_position(field: &str, x: f64, length: f64) -> Result<(), InputError> {
-    if x.is_finite() && (0.0..=length).contains(&x) {
+/// A reference position is on the beam, [0, L], or within the model's travel where that
+/// leaves the beam (a vehicle approaching or gone: only its axles on the beam count).
+fn check_position(field: &str, x: f64, model: &Model) -> Result<(), InputError> {
+    let (length, load) = (model.beam().length, model.load());
+    let lo = load.start.min(load.stop).min(0.0);
+    let hi = load.start.max(load.stop).max(length);
+    if x.is_finite() && (lo..=hi).contains(&x) {
         Ok(())
-    } else {
+    } else if lo == 0.0 && hi == length {
         Err(InputError::new(
             field,
             format!("must be in [0, {length}] m (a position on the beam) (got {x})"),
+        ))
+    } else {
+        Err(InputError::new(
+            field,
+            format!("must be in [{lo}, {hi}] m (the beam and the load's travel) (got {x})"),
         ))
     }
 }
@@ -559,7 +570,7 @@ pub fn check_work(positions: usize, elements: usize, count: usize) -> Result<(),
 /// Every position on the beam, or an error naming the first one that is not.
 fn check_positions(model: &Model, positions: &[f64]) -> Result<(), InputError> {
     for (i, &x) in positions.iter().enumerate() {
-        check_position("position", x, model.beam().length)
+        check_position("position", x, model)
             .map_err(|e| InputError::new(e.field, format!("{} (positions[{i}])", e.message)))?;
     }
     Ok(())

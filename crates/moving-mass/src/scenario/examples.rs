@@ -38,6 +38,11 @@ pub const EXAMPLES: &[Example] = &[
         description: "L = 10 m, stop at mid-span, t_m = 3 s, t_a = t_d = 0.3 s: continuous moving-mass model",
         toml: include_str!("../../../../scenarios/midspan-stop.toml"),
     },
+    Example {
+        name: "bridge-two-axle",
+        description: "a 2 × 3.5 t two-axle vehicle drives onto a 20 m concrete span at 20 m/s and off again: continuous, axles, off-beam travel",
+        toml: include_str!("../../../../scenarios/bridge-two-axle.toml"),
+    },
 ];
 
 /// The TOML text of the example `name`; an unknown name is an error on `example` listing the
@@ -84,7 +89,7 @@ mod tests {
         assert_eq!(e.field, "example");
         assert_eq!(
             e.message,
-            "unknown example \"nope\\n\" (one of: example1, table2-unshaped, table2-shaped, midspan-stop)"
+            "unknown example \"nope\\n\" (one of: example1, table2-unshaped, table2-shaped, midspan-stop, bridge-two-axle)"
         );
     }
 }
