@@ -22,6 +22,21 @@
 //! Only the element under the mass changes from step to step, so each subsystem's effective
 //! matrix is a constant band part (factorized once per distinct Δt, see
 //! [`crate::banded::TwistedFactor`]) plus one element block: a step costs O(n_fe).
+//!
+//! Several contacts (`load.axles`). Every axle k on the beam at t_{i+1} (at s + offset_k,
+//! 0 ≤ x ≤ L) adds its own terms ΔM_k, ΔC_k, ΔK_k and load to the equation above, summed;
+//! contacts in one element share a block, the others are solved by a Woodbury correction
+//! ([`crate::banded::TwistedFactor::solve_with_blocks_in_place`]), still O(n_fe) per step. An
+//! axle off the beam adds nothing. Entering or leaving at a pinned or clamped support is
+//! continuous: every transverse shape function of a fixed v (and r) vanishes there, so the
+//! terms switch on from zero and no breakpoint is needed. (At a free end the load would jump on
+//! between grid instants, a first-order error like an off-grid breakpoint.) The kinematic
+//! breakpoints of the profile apply to all axles at once.
+//!
+//! Camber (`beam.camber = "self-weight"`). The load rolls on the self-weight shape d_sw =
+//! K₀⁻¹ f_sw of the bare structure, so its vertical acceleration is D²(w − w_sw) and its
+//! convective terms act on d − d_sw: the equation gains + Σ_k ΔK_k d_sw on the right (ΔC_k is
+//! unchanged, d_sw being constant), in the step, at a kinematic restart and at t = 0.
 
 use crate::assembly::{BeamMatrices, BlockTerms, Coupling, Subsystem, max_diagonal};
 use crate::banded::{BandMatrix, BlocksWork, TwistedFactor};
