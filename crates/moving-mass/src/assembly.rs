@@ -441,6 +441,116 @@ mod tests {
         assert!((total - beam.rho_a() * beam.length).abs() < 1e-10);
     }
 
+    /// Which DOFs each structure fixes (module docs); the default is today's (v_0, v_n), (u_0).
+    #[test]
+    fn supports_fix_their_dofs() {
+        use crate::model::{Spring, Supports};
+        let n = 10;
+        let fixed = |supports: Supports, springs: Vec<Spring>, inner: Vec<f64>| {
+            let beam = Beam {
+                supports,
+                springs,
+                intermediate_supports: inner,
+                ..Beam::example1(n)
+            };
+            BeamMatrices::constraints(&beam, &Mesh::of(&beam))
+        };
+        let s = |x: f64| Spring { x, stiffness: 1e6 };
+        let cases = [
+            (Supports::PinnedPinned, vec![], vec![], vec![0, 20], vec![0]),
+            (
+                Supports::ClampedClamped,
+                vec![],
+                vec![],
+                vec![0, 1, 20, 21],
+                vec![0, 10],
+            ),
+            (
+                Supports::ClampedPinned,
+                vec![],
+                vec![],
+                vec![0, 1, 20],
+                vec![0],
+            ),
+            (
+                Supports::PinnedClamped,
+                vec![],
+                vec![],
+                vec![0, 20, 21],
+                vec![0, 10],
+            ),
+            (Supports::ClampedFree, vec![], vec![], vec![0, 1], vec![0]),
+            (
+                Supports::FreeClamped,
+                vec![],
+                vec![],
+                vec![20, 21],
+                vec![10],
+            ),
+            (
+                Supports::PinnedPinned,
+                vec![s(0.0)],
+                vec![4.0],
+                vec![8, 20],
+                vec![0],
+            ),
+            (
+                Supports::ClampedFree,
+                vec![s(0.0)],
+                vec![],
+                vec![1],
+                vec![0],
+            ),
+        ];
+        for (supports, springs, inner, bending, axial) in cases {
+            assert_eq!(
+                fixed(supports, springs, inner),
+                (bending, axial),
+                "{supports:?}"
+            );
+        }
+    }
+
+    /// Point masses add to the translational mass and the weight; springs to K at v only.
+    #[test]
+    fn point_masses_and_springs_are_diagonal_additions() {
+        use crate::model::{PointMass, Spring};
+        let bare = Beam::example1(10);
+        let beam = Beam {
+            point_masses: vec![PointMass { x: 3.0, mass: 40.0 }],
+            springs: vec![Spring {
+                x: 7.0,
+                stiffness: 5e5,
+            }],
+            added_mass_per_length: 2.0,
+            ..bare.clone()
+        };
+        let (a, b) = (
+            BeamMatrices::assemble(&bare, 9.81),
+            BeamMatrices::assemble(&beam, 9.81),
+        );
+        let h = bare.element_length();
+        // consistent masses at an interior node: bending 2 · 156 m̄h/420 at v, axial 2 · 2 m̄h/6
+        let bending_added = 2.0 * 156.0 * 2.0 * h / 420.0;
+        let axial_added = 2.0 * 2.0 * 2.0 * h / 6.0;
+        let dm = b.bending.mass.get(6, 6) - a.bending.mass.get(6, 6);
+        assert!((dm - 40.0 - bending_added).abs() < 1e-9, "{dm}");
+        let dm = b.axial.mass.get(3, 3) - a.axial.mass.get(3, 3);
+        assert!((dm - 40.0 - axial_added).abs() < 1e-9, "{dm}");
+        assert!(
+            (b.bending.stiffness.get(14, 14) - a.bending.stiffness.get(14, 14) - 5e5).abs() < 1e-6
+        );
+        assert_eq!(
+            b.bending.stiffness.get(15, 15),
+            a.bending.stiffness.get(15, 15)
+        );
+        let weight = |m: &BeamMatrices| m.bending.load.iter().step_by(2).sum::<f64>();
+        // the free v loads plus the halves on the two pinned ends make the whole weight
+        let total = |m: &BeamMatrices, mpl: f64| weight(m) - mpl * 9.81 * h;
+        assert!((total(&b, beam.mass_per_length()) + beam.total_mass() * 9.81).abs() < 1e-9);
+        assert!((total(&a, bare.rho_a()) + bare.total_mass() * 9.81).abs() < 1e-9);
+    }
+
     #[test]
     fn continuous_coupling_at_a_node_matches_nodal() {
         let beam = Beam::example1(20);

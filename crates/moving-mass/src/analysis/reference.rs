@@ -66,7 +66,10 @@ pub fn point_mass_frequency(beam: &Beam, mass: f64, position: f64) -> Option<f64
         |lam| frequency_determinant(beam, mass, position, lam),
         beam.length,
     )?;
-    Some(lambda * lambda * (beam.ei() / beam.mass_per_length()).sqrt() / (2.0 * std::f64::consts::PI))
+    Some(
+        lambda * lambda * (beam.ei() / beam.mass_per_length()).sqrt()
+            / (2.0 * std::f64::consts::PI),
+    )
 }
 
 /// The determinant of the frequency equation at λ (1/m).

@@ -8,7 +8,7 @@
 
 use super::ranges::{
     BEAM_ADDED_MASS_PER_LENGTH, BEAM_AREA, BEAM_DENSITY, BEAM_ELEMENTS, BEAM_LENGTH,
-    BEAM_POINT_MASS, BEAM_SECOND_MOMENT, BEAM_SPRING_STIFFNESS, BEAM_YOUNGS_MODULUS, number,
+    BEAM_POINT_MASS, BEAM_SECOND_MOMENT, BEAM_SPRING_STIFFNESS, BEAM_YOUNGS_MODULUS, bound, number,
 };
 use crate::assembly::{BeamMatrices, Mesh};
 use crate::error::{InputError, quote};
@@ -103,9 +103,9 @@ fn on_node(field: &str, x: f64, mesh: &Mesh, lo: f64, hi: f64) -> Result<usize, 
                 "{} m is not on a node (h = {} m); nearest nodes: {} m (node {}) and {} m (node {})",
                 number(x),
                 number(mesh.h),
-                number(a * mesh.h),
+                bound(a * mesh.h),
                 a as usize,
-                number(b * mesh.h),
+                bound(b * mesh.h),
                 b as usize
             ),
         ));
@@ -120,7 +120,7 @@ fn once(field: &str, node: usize, seen: &mut Vec<usize>, mesh: &Mesh) -> Result<
             field,
             format!(
                 "node {node} ({} m) is listed twice; give each node once",
-                number(node as f64 * mesh.h)
+                bound(node as f64 * mesh.h)
             ),
         ));
     }
