@@ -503,10 +503,13 @@ fn explicit_defaults_give_todays_numbers_bit_for_bit() {
     assert_eq!(plain, explicit);
 }
 
+/// The error validation gives, which must be one line.
 fn refused(beam: &str, rest: &str) -> moving_mass::InputError {
-    scenario(10.0, 20, beam, rest)
+    let e = scenario(10.0, 20, beam, rest)
         .validate()
-        .expect_err("must be refused")
+        .expect_err("must be refused");
+    assert!(!e.to_string().contains('\n'), "{e}");
+    e
 }
 
 #[test]
@@ -558,9 +561,7 @@ fn bad_structures_are_refused_with_the_key_and_the_range() {
         .validate()
         .unwrap_err();
     assert_eq!(e.field, "beam.elements");
-    for e in [&e] {
-        assert!(!e.to_string().contains('\n'));
-    }
+    assert!(!e.to_string().contains('\n'));
 }
 
 /// The damping ratio at given frequencies: η and β from ζ = η/(2ω) + βω/2 at both.
