@@ -239,6 +239,23 @@ mod tests {
         assert!(shuffled < 1.15, "busiest shard {shuffled} × the mean");
     }
 
+    /// The partition is part of the shards' file format: shards run by one build must merge
+    /// with another of the same version. These values come from an independent Python
+    /// implementation of the documented algorithm (SplitMix64 with Steele et al.'s constants
+    /// from the seed 0x6d6f76696e676d61, Fisher–Yates from the last position down with
+    /// j = next % (i + 1), then position p to shard p mod N).
+    #[test]
+    fn the_partition_is_the_documented_shuffle() {
+        assert_eq!(
+            partition(12, 3),
+            [vec![4, 5, 6, 10], vec![0, 1, 2, 7], vec![3, 8, 9, 11]]
+        );
+        assert_eq!(
+            partition(10, 4),
+            [vec![4, 5, 7], vec![1, 3, 9], vec![0, 8], vec![2, 6]]
+        );
+    }
+
     #[test]
     fn shards_parse_as_i_over_n_and_refuse_out_of_range() {
         assert_eq!(Shard::parse("2/7").unwrap(), Shard { index: 2, count: 7 });
