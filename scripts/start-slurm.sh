@@ -77,8 +77,10 @@ if ! munge -n 2>/dev/null | unmunge >/dev/null 2>&1; then
   munge -n | unmunge >/dev/null || die "munged does not answer"
 fi
 
-pgrep -x slurmctld >/dev/null || { say "starting slurmctld"; /usr/sbin/slurmctld; }
-pgrep -x slurmd >/dev/null || { say "starting slurmd"; /usr/sbin/slurmd; }
+# Started unless their pid file names a live process (no pgrep: procps may be absent).
+running() { [ -s "$1" ] && kill -0 "$(cat "$1")" 2>/dev/null; }
+running /run/slurmctld.pid || { say "starting slurmctld"; /usr/sbin/slurmctld; }
+running /run/slurmd.pid || { say "starting slurmd"; /usr/sbin/slurmd; }
 
 for _ in $(seq 60); do
   state=$(sinfo -h -o '%T' 2>/dev/null | head -1 || true)
