@@ -25,7 +25,7 @@ fn beam(length: f64, elements: usize) -> Beam {
         density: RHO,
         area: AREA,
         second_moment: I,
-        camber: moving_mass::model::Camber::None,
+        ..Default::default()
     }
 }
 

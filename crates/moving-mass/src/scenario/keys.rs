@@ -25,7 +25,8 @@ pub enum ValueType {
     NumberOrText,
     /// A list of numbers (`profile.times`, `profile.positions`): not a single value.
     NumberList,
-    /// A list of tables (`load.axles`): not a single value.
+    /// A list of tables (`beam.point_masses`, `beam.springs`): not a single value. Lists are
+    /// not sweepable; edit them in the scenario file.
     TableList,
 }
 
@@ -104,10 +105,45 @@ pub const KEYS: &[Key] = &[
     key("beam.area", Number, "m²", "> 0", None),
     key("beam.second_moment", Number, "m⁴", "> 0", None),
     key(
+        "beam.supports",
+        Text,
+        "",
+        "\"pinned-pinned\" (default), \"clamped-clamped\", \"clamped-pinned\", \"pinned-clamped\", \"clamped-free\" or \"free-clamped\"",
+        None,
+    ),
+    key(
+        "beam.intermediate_supports",
+        NumberList,
+        "m",
+        "distinct nodes inside (0, beam.length)",
+        None,
+    ),
+    key(
+        "beam.added_mass_per_length",
+        Number,
+        "kg/m",
+        ">= 0 (default 0)",
+        None,
+    ),
+    key(
         "beam.camber",
         Text,
         "",
         "\"none\" (default) or \"self-weight\"",
+        None,
+    ),
+    key(
+        "beam.point_masses",
+        TableList,
+        "",
+        "[{ x = m on a node, mass = kg }, ...], each node once",
+        None,
+    ),
+    key(
+        "beam.springs",
+        TableList,
+        "",
+        "[{ x = m on a node, stiffness = N/m }, ...], each node once",
         None,
     ),
     key(
@@ -260,6 +296,20 @@ pub const KEYS: &[Key] = &[
         None,
     ),
     key(
+        "damping.ratio",
+        Number,
+        "",
+        "in [0, 1], exclusive with nonzero coefficients",
+        None,
+    ),
+    key(
+        "damping.frequencies",
+        NumberList,
+        "Hz",
+        "[f1, f2], f1 < f2 (default: the bare structure's first two bending frequencies)",
+        None,
+    ),
+    key(
         "solver.scheme",
         Text,
         "",
@@ -291,7 +341,7 @@ pub const KEYS: &[Key] = &[
         "output.sensor",
         NumberOrText,
         "m",
-        "\"mid\" (default), \"stop\" or a position in [0, beam.length]",
+        "\"mid\" (default), \"stop\", \"tip\" (a cantilever's free end) or a position in [0, beam.length]",
         None,
     ),
 ];
@@ -406,7 +456,7 @@ fn typed(key: &Key, value: Value) -> Result<toml::Value, InputError> {
         (TableList, _) => {
             return Err(InputError::new(
                 key.path,
-                "is a list of tables, not a single value",
+                "is a list of tables, not a single value (edit it in the scenario file)",
             ));
         }
     })
@@ -450,7 +500,10 @@ pub(crate) fn get_in(table: &toml::Table, key: &Key) -> Result<Option<Value>, In
         _ => {
             return Err(InputError::new(
                 key.path,
-                "is a list of numbers, not a single value",
+                match key.value_type {
+                    TableList => "is a list of tables, not a single value",
+                    _ => "is a list of numbers, not a single value",
+                },
             ));
         }
     }))

@@ -73,8 +73,11 @@ impl Scenario {
     pub fn validate(&self) -> Result<Model, InputError> {
         let beam = beam::beam(&self.beam)?;
         let nodal = solver::scheme_name(&self.solver) == "nodal";
+        if nodal {
+            beam::nodal_refuses(&self.beam)?;
+        }
         let load = load::load(&self.load, &self.profile.spec, &beam, nodal)?;
-        let damping = damping::damping(&self.damping)?;
+        let damping = damping::damping(&self.damping, &beam)?;
         let gamma = solver::gamma(&self.solver)?;
         let initial = solver::initial(&self.solver)?;
         profile::check_ranges(&self.profile)?;
