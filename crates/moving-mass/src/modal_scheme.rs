@@ -117,7 +117,7 @@ impl ModalBasis {
             )
             .into());
         }
-        let modes = ModalSolver::new(matrices)?.family_modes(None, Family::Bending, count)?;
+        let modes = ModalSolver::new(matrices)?.family_modes(&[], Family::Bending, count)?;
         let n = matrices.bending.n();
         let mut phi = vec![0.0; n * count];
         for (j, m) in modes.iter().enumerate() {

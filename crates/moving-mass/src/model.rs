@@ -270,10 +270,20 @@ impl LoadModel {
     }
 }
 
-/// The moving mass and its travel.
+/// One contact of the moving load with the beam: a mass that follows the profile at a fixed
+/// offset from the reference point s(t) (a vehicle's axle, a trolley's wheel pair).
 #[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Axle {
+    /// Offset from the reference point, m (0 for the leading axle, negative behind it).
+    pub offset: f64,
+    /// Mass of the axle, kg.
+    pub mass: f64,
+}
+
+/// The moving load and its travel.
+#[derive(Clone, Debug, PartialEq)]
 pub struct Load {
-    /// m, kg.
+    /// m, kg: the total moving mass (the sum of the axles').
     pub mass: f64,
     /// L_AC, m from A.
     pub start: f64,
@@ -283,6 +293,23 @@ pub struct Load {
     pub gravity: f64,
     /// How the mass acts on the beam.
     pub model: LoadModel,
+    /// The contacts, each at s(t) + offset; one axle of mass `mass` at offset 0 when the
+    /// scenario gives `load.mass`. An axle loads the beam only while it is on it (0 ≤ x ≤ L).
+    pub axles: Vec<Axle>,
+}
+
+impl Load {
+    /// A single mass `mass` (kg) at the reference point: today's model.
+    pub fn single(mass: f64, start: f64, stop: f64, gravity: f64, model: LoadModel) -> Self {
+        Self {
+            mass,
+            start,
+            stop,
+            gravity,
+            model,
+            axles: vec![Axle { offset: 0.0, mass }],
+        }
+    }
 }
 
 /// How the mass is carried along the beam in time.
@@ -502,6 +529,11 @@ impl Model {
     /// Sensor position, m from A.
     pub fn sensor(&self) -> f64 {
         self.parts.sensor
+    }
+    /// Whether the load's convective terms act on the deflection from the self-weight shape
+    /// ([`Camber::SelfWeight`]).
+    pub fn camber_self_weight(&self) -> bool {
+        self.parts.beam.camber == Camber::SelfWeight
     }
     /// t_m, s.
     pub fn move_time(&self) -> f64 {

@@ -48,8 +48,21 @@ fn modal_matches_continuous_400_within_half_percent_on_every_example() {
     println!("| example | quantity | modal | continuous-400 | rel. diff | modes |");
     println!("|---|---|---|---|---|---|");
     for e in examples::EXAMPLES {
+        let modal_scenario = scenario(e.name, "modal", 400);
+        if let Err(err) = modal_scenario.validate() {
+            // several axles or camber: refused by the modal scheme (tested below)
+            assert!(
+                ["load.axles", "beam.camber"].contains(&err.field.as_str()),
+                "{err}"
+            );
+            println!(
+                "| {} | (refused by the modal scheme: {}) | | | | |",
+                e.name, err.field
+            );
+            continue;
+        }
         let reference = run(&scenario(e.name, "continuous", 400));
-        let modal = run(&scenario(e.name, "modal", 400));
+        let modal = run(&modal_scenario);
         let k = modal
             .modes_used
             .expect("the modal scheme reports its modes");
@@ -105,4 +118,20 @@ fn fewer_modes_are_worse_and_reported() {
     let rel = few.rms.residual.dynamic_deflection_m.unwrap() / c - 1.0;
     println!("midspan-stop, 8 modes: Region-2 rms dynamic deflection off by {rel:+.2e}");
     assert!(rel.abs() > 5e-3, "{rel}");
+}
+
+/// What the modal scheme does not carry (yet) is refused on the key that asks for it: several
+/// axles (`bridge-two-axle`) and a cambered beam.
+#[test]
+fn several_axles_and_camber_are_refused() {
+    let mut s: Scenario = examples::example("bridge-two-axle").unwrap();
+    s.solver.scheme = Some("modal".into());
+    s.profile.residual_step = None;
+    let e = s.validate().unwrap_err();
+    assert_eq!(e.field, "load.axles", "{e}");
+    let mut s = scenario("midspan-stop", "modal", 20);
+    s.beam.camber = Some("self-weight".into());
+    let e = s.validate().unwrap_err();
+    assert_eq!(e.field, "beam.camber", "{e}");
+    assert!(!e.to_string().contains('\n'));
 }

@@ -54,7 +54,7 @@ fn bending_hz(b: &Beam, count: usize) -> Vec<f64> {
     let m = BeamMatrices::assemble(b, 9.81);
     ModalSolver::new(&m)
         .unwrap()
-        .family_modes(None, Family::Bending, count)
+        .family_modes(&[], Family::Bending, count)
         .unwrap()
         .iter()
         .map(|m| m.frequency_hz)
@@ -503,10 +503,13 @@ fn explicit_defaults_give_todays_numbers_bit_for_bit() {
     assert_eq!(plain, explicit);
 }
 
+/// The error validation gives, which must be one line.
 fn refused(beam: &str, rest: &str) -> moving_mass::InputError {
-    scenario(10.0, 20, beam, rest)
+    let e = scenario(10.0, 20, beam, rest)
         .validate()
-        .expect_err("must be refused")
+        .expect_err("must be refused");
+    assert!(!e.to_string().contains('\n'), "{e}");
+    e
 }
 
 #[test]
@@ -558,9 +561,7 @@ fn bad_structures_are_refused_with_the_key_and_the_range() {
         .validate()
         .unwrap_err();
     assert_eq!(e.field, "beam.elements");
-    for e in [&e] {
-        assert!(!e.to_string().contains('\n'));
-    }
+    assert!(!e.to_string().contains('\n'));
 }
 
 /// The damping ratio at given frequencies: η and β from ζ = η/(2ω) + βω/2 at both.
@@ -606,7 +607,7 @@ fn axial_frequencies_follow_the_supports() {
         let mats = BeamMatrices::assemble(&b, 9.81);
         let modes = ModalSolver::new(&mats)
             .unwrap()
-            .family_modes(None, Family::Axial, 2)
+            .family_modes(&[], Family::Axial, 2)
             .unwrap();
         for (k, mode) in modes.iter().enumerate() {
             let n = (k + 1) as f64;

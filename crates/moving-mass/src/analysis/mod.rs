@@ -369,8 +369,9 @@ fn run_summarized(model: &Model, each: &mut dyn FnMut(&Sample)) -> Result<(Summa
             crate::modal_scheme::stop_frequency(model, &matrices, modes)?
         }
         _ => {
-            let coupling = crate::modal::mass_coupling(model, &matrices, model.load().stop)?;
-            crate::modal::first_bending(&matrices, coupling.as_ref())?.frequency_hz
+            let coupling =
+                crate::modal::mass_coupling_anywhere(model, &matrices, model.load().stop);
+            crate::modal::first_bending(&matrices, &coupling)?.frequency_hz
         }
     };
     summary.f1_stop_hz = Some(f);
@@ -389,7 +390,7 @@ fn damping_report(
         return Ok(None);
     };
     let modes = crate::modal::ModalSolver::new(matrices)?.family_modes(
-        None,
+        &[],
         crate::modal::Family::Bending,
         2,
     )?;

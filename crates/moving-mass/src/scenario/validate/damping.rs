@@ -79,7 +79,7 @@ fn given_frequencies(f: &[f64]) -> Result<[f64; 2], InputError> {
 fn bare_bending_frequencies(beam: &Beam) -> Result<[f64; 2], InputError> {
     let matrices = BeamMatrices::assemble(beam, 0.0);
     let modes = ModalSolver::new(&matrices)
-        .and_then(|s| s.family_modes(None, Family::Bending, 2))
+        .and_then(|s| s.family_modes(&[], Family::Bending, 2))
         .map_err(|e| {
             let why = match e {
                 Error::Input(e) => e.message,
