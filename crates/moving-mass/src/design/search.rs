@@ -308,7 +308,7 @@ impl DesignSpace {
             ProfileKind::Trapezoidal => Some(DesignSpace::Trapezoidal),
             ProfileKind::SCurve => Some(DesignSpace::SCurve),
             ProfileKind::Cycloidal => Some(DesignSpace::Cycloidal),
-            ProfileKind::Shaped | ProfileKind::Table => None,
+            ProfileKind::Shaped | ProfileKind::Table | ProfileKind::Limits => None,
         }
     }
 

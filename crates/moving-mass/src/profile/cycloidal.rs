@@ -50,6 +50,15 @@ impl UnitMotion for Cycloidal {
             2.0 * PI * s / (tm * tm),
         )
     }
+
+    /// u''' = 4π² cos θ / t_m³ (1/s³) inside the move; it jumps from 0 at both ends.
+    fn unit_jerk(&self, t: f64) -> f64 {
+        let tm = self.move_time;
+        if t < 0.0 || t >= tm {
+            return 0.0;
+        }
+        4.0 * PI * PI * (2.0 * PI * t / tm).cos() / (tm * tm * tm)
+    }
 }
 
 #[cfg(test)]

@@ -13,7 +13,12 @@
 //! - [`Cycloidal`]: u = t/t_m − sin(2πt/t_m)/(2π) (smooth acceleration, zero at both ends);
 //! - [`Shaped`]: a base motion convolved with an input [`Shaper`] (ZV, ZVD, EI or custom)
 //!   so that the move leaves no residual vibration at a design frequency;
-//! - [`TableProfile`]: a clamped cubic spline through user samples (time, position).
+//! - [`TableProfile`]: a clamped cubic spline through user samples (time, position);
+//! - [`Limits`]: the time-optimal move under drive limits (velocity, acceleration,
+//!   deceleration, optional jerk), its move time derived.
+//!
+//! [`drive`] samples a motion at a drive's cycle (the table a motion controller runs) and
+//! measures its peaks against [`DriveLimits`].
 //!
 //! [`ProfileSpec`] is the scenario's `[profile]` section, which builds a [`Motion`].
 //!
@@ -21,7 +26,9 @@
 //! and its allowed range.
 
 mod cycloidal;
+pub mod drive;
 mod error;
+mod limits;
 mod scurve;
 mod shaped;
 mod shaper;
@@ -33,7 +40,9 @@ mod trapezoidal;
 pub(crate) mod testing;
 
 pub use cycloidal::Cycloidal;
+pub use drive::{DrivePeaks, DriveSample, sample_drive};
 pub use error::ProfileError;
+pub use limits::{DriveLimits, Limits, Segment};
 pub use scurve::SCurve;
 pub use shaped::{BaseShape, Shaped};
 pub use shaper::Shaper;
@@ -63,6 +72,21 @@ pub trait UnitMotion: Send + Sync + std::fmt::Debug {
     /// smooth. The default is [0, t_m].
     fn breakpoints(&self) -> Vec<f64> {
         vec![0.0, self.move_time()]
+    }
+    /// u'''(t), 1/s³ (the right-hand value where it jumps; 0 outside [0, t_m)). The default is
+    /// a central difference of ü with step 1e-7 t_m, for kinds without a closed form.
+    fn unit_jerk(&self, t: f64) -> f64 {
+        let tm = self.move_time();
+        if t < 0.0 || t >= tm {
+            return 0.0;
+        }
+        let h = 1e-7 * tm;
+        (self.unit_state(t + h).2 - self.unit_state(t - h).2) / (2.0 * h)
+    }
+    /// The constant-jerk segments of the unit motion (u, u̇, ü and u''' in 1/s^k), where the
+    /// kind is made of them and a drive can take them; `None` otherwise.
+    fn segments(&self) -> Option<Vec<Segment>> {
+        None
     }
 }
 
@@ -134,6 +158,29 @@ impl Motion {
             velocity: d * du,
             acceleration: d * ddu,
         }
+    }
+
+    /// The jerk s⃛(t), m/s³ (the right-hand value where it jumps).
+    pub fn jerk(&self, t: f64) -> f64 {
+        (self.stop - self.start) * self.shape.unit_jerk(t)
+    }
+
+    /// The motion's constant-jerk segments in physical units (m, m/s, m/s², m/s³, signed
+    /// along the travel; positions from A), where its kind has them.
+    pub fn segments(&self) -> Option<Vec<Segment>> {
+        let d = self.stop - self.start;
+        self.shape.segments().map(|segs| {
+            segs.into_iter()
+                .map(|s| Segment {
+                    start_s: s.start_s,
+                    duration_s: s.duration_s,
+                    jerk_m_s3: d * s.jerk_m_s3,
+                    position_m: self.start + d * s.position_m,
+                    velocity_m_s: d * s.velocity_m_s,
+                    acceleration_m_s2: d * s.acceleration_m_s2,
+                })
+                .collect()
+        })
     }
 
     /// The first time (s) at which the mass has covered the fraction `fraction` ∈ [0, 1] of

@@ -181,6 +181,35 @@ impl UnitMotion for SCurve {
         );
         vec![0.0, tj, ta - tj, ta, tm - td, tm - td + tj, tm - tj, tm]
     }
+
+    /// ±A/t_j, ±D/t_j or 0, constant on each of the seven segments (the right-hand value at
+    /// a breakpoint).
+    fn unit_jerk(&self, t: f64) -> f64 {
+        let (tm, ta, td, tj) = (
+            self.move_time,
+            self.accel_time,
+            self.decel_time,
+            self.jerk_time,
+        );
+        let (a, d) = self.unit_peak_accelerations();
+        if t < 0.0 || t >= tm {
+            0.0
+        } else if t < tj {
+            a / tj
+        } else if t < ta - tj {
+            0.0
+        } else if t < ta {
+            -a / tj
+        } else if t < tm - td {
+            0.0
+        } else if t < tm - td + tj {
+            -d / tj
+        } else if t < tm - tj {
+            0.0
+        } else {
+            d / tj
+        }
+    }
 }
 
 #[cfg(test)]

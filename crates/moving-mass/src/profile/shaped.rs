@@ -135,6 +135,19 @@ impl UnitMotion for Shaped {
         state
     }
 
+    /// Σ A_i u'''_b(t − t_i).
+    fn unit_jerk(&self, t: f64) -> f64 {
+        if t < 0.0 || t >= self.move_time {
+            return 0.0;
+        }
+        self.shaper
+            .impulses()
+            .iter()
+            .take_while(|&&(ti, _)| ti <= t)
+            .map(|&(ti, a)| a * self.base.unit_jerk(t - ti))
+            .sum()
+    }
+
     fn breakpoints(&self) -> Vec<f64> {
         let base = self.base.breakpoints();
         let mut v: Vec<f64> = self

@@ -18,10 +18,11 @@ use std::sync::Arc;
 use serde::{Deserialize, Serialize};
 
 use super::{
-    BaseShape, Cycloidal, Motion, ProfileError, SCurve, Shaped, Shaper, TableProfile, Trapezoidal,
-    UnitMotion,
+    BaseShape, Cycloidal, DriveLimits, Limits, Motion, ProfileError, SCurve, Shaped, Shaper,
+    TableProfile, Trapezoidal, UnitMotion,
 };
 use crate::error::{InputError, quote};
+use crate::scenario::validate::ranges::PROFILE_MOVE_TIME;
 use crate::validate::{in_range, non_negative, not_allowed, positive};
 
 /// The profile kinds, as spelt by `profile.kind`.
@@ -38,16 +39,19 @@ pub enum ProfileKind {
     Cycloidal,
     /// A spline through samples.
     Table,
+    /// The time-optimal move under drive limits.
+    Limits,
 }
 
 impl ProfileKind {
     /// Every kind, in the order the documentation lists them.
-    pub const ALL: [ProfileKind; 5] = [
+    pub const ALL: [ProfileKind; 6] = [
         ProfileKind::Trapezoidal,
         ProfileKind::SCurve,
         ProfileKind::Cycloidal,
         ProfileKind::Shaped,
         ProfileKind::Table,
+        ProfileKind::Limits,
     ];
 
     /// The scenario spelling.
@@ -58,6 +62,7 @@ impl ProfileKind {
             ProfileKind::Shaped => "shaped",
             ProfileKind::Cycloidal => "cycloidal",
             ProfileKind::Table => "table",
+            ProfileKind::Limits => "limits",
         }
     }
 
@@ -198,6 +203,17 @@ pub enum ProfileSpec {
         /// A CSV file of the samples, resolved by the reader of the scenario file.
         file: Option<String>,
     },
+    /// `kind = "limits"`: the time-optimal move under these limits; t_m is derived.
+    Limits {
+        /// V, m/s (required).
+        max_velocity: Option<f64>,
+        /// A, m/s² (required).
+        max_acceleration: Option<f64>,
+        /// J, m/s³ (default: no jerk limit, a trapezoidal velocity).
+        max_jerk: Option<f64>,
+        /// B, m/s² (default A).
+        max_deceleration: Option<f64>,
+    },
 }
 
 impl Default for ProfileSpec {
@@ -228,6 +244,7 @@ impl ProfileSpec {
             ProfileSpec::Cycloidal { .. } => ProfileKind::Cycloidal,
             ProfileSpec::Shaped { .. } => ProfileKind::Shaped,
             ProfileSpec::Table { .. } => ProfileKind::Table,
+            ProfileSpec::Limits { .. } => ProfileKind::Limits,
         }
     }
 
@@ -239,6 +256,7 @@ impl ProfileSpec {
             | ProfileSpec::Cycloidal { move_time }
             | ProfileSpec::Shaped { move_time, .. }
             | ProfileSpec::Table { move_time, .. } => move_time,
+            ProfileSpec::Limits { .. } => None,
         }
     }
 
@@ -272,6 +290,22 @@ impl ProfileSpec {
                 *move_time,
                 times.as_deref(),
                 positions.as_deref(),
+                start,
+                stop,
+            );
+        }
+        if let ProfileSpec::Limits {
+            max_velocity,
+            max_acceleration,
+            max_jerk,
+            max_deceleration,
+        } = *self
+        {
+            return limits_motion(
+                max_velocity,
+                max_acceleration,
+                max_jerk,
+                max_deceleration,
                 start,
                 stop,
             );
@@ -316,7 +350,9 @@ impl ProfileSpec {
                     designed_shaper(shaper, shaper_frequency, shaper_damping, design_point)?;
                 Arc::new(Shaped::new(tm, base, shaper).map_err(profile_error)?)
             }
-            ProfileSpec::Table { .. } => unreachable!("handled above"),
+            ProfileSpec::Table { .. } | ProfileSpec::Limits { .. } => {
+                unreachable!("handled above")
+            }
         };
         Ok(Motion::new(start, stop, shape))
     }
@@ -445,6 +481,66 @@ fn table_motion(
     Ok(table.motion())
 }
 
+/// The limits profile's time-optimal move; `move_time` must land in [`PROFILE_MOVE_TIME`].
+fn limits_motion(
+    max_velocity: Option<f64>,
+    max_acceleration: Option<f64>,
+    max_jerk: Option<f64>,
+    max_deceleration: Option<f64>,
+    start: f64,
+    stop: f64,
+) -> Result<Motion, InputError> {
+    let required = |key: &str, v: Option<f64>, unit: &str| {
+        v.ok_or_else(|| {
+            InputError::new(
+                format!("profile.{key}"),
+                format!("is required by kind = \"limits\" ({unit} > 0)"),
+            )
+        })
+    };
+    let v = positive(
+        "profile.max_velocity",
+        required("max_velocity", max_velocity, "m/s")?,
+        "m/s",
+    )?;
+    let a = positive(
+        "profile.max_acceleration",
+        required("max_acceleration", max_acceleration, "m/s^2")?,
+        "m/s^2",
+    )?;
+    let b = positive(
+        "profile.max_deceleration",
+        max_deceleration.unwrap_or(a),
+        "m/s^2",
+    )?;
+    let j = max_jerk
+        .map(|j| positive("profile.max_jerk", j, "m/s^3"))
+        .transpose()?;
+    let limits = DriveLimits {
+        max_velocity: v,
+        max_acceleration: a,
+        max_deceleration: b,
+        max_jerk: j,
+    };
+    let shape = Limits::new((stop - start).abs(), limits).map_err(|e| match e {
+        ProfileError::OutOfRange {
+            name: "distance", ..
+        } => InputError::new("load.stop", "must differ from load.start"),
+        e => profile_error(e),
+    })?;
+    let tm = shape.move_time();
+    if !PROFILE_MOVE_TIME.contains(tm) {
+        return Err(InputError::new(
+            "profile.max_velocity",
+            format!(
+                "the limits give a move time of {} s, outside profile.move_time's {PROFILE_MOVE_TIME}: check the units of the limits",
+                crate::scenario::validate::ranges::bound(tm)
+            ),
+        ));
+    }
+    Ok(Motion::new(start, stop, Arc::new(shape)))
+}
+
 /// A profile construction error as an input error on the scenario key it is about.
 fn profile_error(e: ProfileError) -> InputError {
     let field = match &e {
@@ -518,6 +614,14 @@ pub(crate) struct ProfileTable {
     pub(crate) positions: Option<Vec<f64>>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub(crate) file: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub(crate) max_velocity: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub(crate) max_acceleration: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub(crate) max_jerk: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub(crate) max_deceleration: Option<f64>,
 }
 
 impl From<crate::scenario::ProfileSection> for ProfileTable {
@@ -577,6 +681,17 @@ impl From<crate::scenario::ProfileSection> for ProfileTable {
                 t.positions = positions;
                 t.file = file;
             }
+            ProfileSpec::Limits {
+                max_velocity,
+                max_acceleration,
+                max_jerk,
+                max_deceleration,
+            } => {
+                t.max_velocity = max_velocity;
+                t.max_acceleration = max_acceleration;
+                t.max_jerk = max_jerk;
+                t.max_deceleration = max_deceleration;
+            }
         }
         t
     }
@@ -590,7 +705,7 @@ impl TryFrom<ProfileTable> for crate::scenario::ProfileSection {
             InputError::new(
                 "profile.kind",
                 format!(
-                    "must be \"trapezoidal\", \"s-curve\", \"cycloidal\", \"shaped\" or \"table\" (got {})",
+                    "must be \"trapezoidal\", \"s-curve\", \"cycloidal\", \"shaped\", \"table\" or \"limits\" (got {})",
                     quote(&t.kind)
                 ),
             )
@@ -636,6 +751,12 @@ impl TryFrom<ProfileTable> for crate::scenario::ProfileSection {
                 times: t.times,
                 positions: t.positions,
                 file: t.file,
+            },
+            ProfileKind::Limits => ProfileSpec::Limits {
+                max_velocity: t.max_velocity,
+                max_acceleration: t.max_acceleration,
+                max_jerk: t.max_jerk,
+                max_deceleration: t.max_deceleration,
             },
         };
         Ok(Self {
@@ -728,6 +849,23 @@ impl ProfileTable {
             ("times", self.times.is_some(), &[K::Table]),
             ("positions", self.positions.is_some(), &[K::Table]),
             ("file", self.file.is_some(), &[K::Table]),
+            ("max_velocity", self.max_velocity.is_some(), &[K::Limits]),
+            (
+                "max_acceleration",
+                self.max_acceleration.is_some(),
+                &[K::Limits],
+            ),
+            ("max_jerk", self.max_jerk.is_some(), &[K::Limits]),
+            (
+                "max_deceleration",
+                self.max_deceleration.is_some(),
+                &[K::Limits],
+            ),
+            (
+                "move_time",
+                self.move_time.is_some(),
+                &[K::Trapezoidal, K::SCurve, K::Cycloidal, K::Shaped, K::Table],
+            ),
         ];
         match keys
             .iter()

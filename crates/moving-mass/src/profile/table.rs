@@ -584,6 +584,17 @@ impl UnitMotion for TableProfile {
     fn breakpoints(&self) -> Vec<f64> {
         self.times.clone()
     }
+
+    /// The spline's ü is linear on each interval: u''' = (M_{i+1} − M_i)/h_i there.
+    fn unit_jerk(&self, t: f64) -> f64 {
+        let (t_lo, t_hi) = (self.times[self.lo], self.times[self.hi]);
+        if t < t_lo || t >= t_hi {
+            return 0.0;
+        }
+        let i = self.times.partition_point(|&x| x <= t).saturating_sub(1);
+        let i = i.clamp(self.lo, self.hi - 1);
+        (self.m[i + 1] - self.m[i]) / (self.times[i + 1] - self.times[i])
+    }
 }
 
 #[cfg(test)]

@@ -98,6 +98,12 @@ impl UnitMotion for Trapezoidal {
         let (tm, ta, td) = (self.move_time, self.accel_time, self.decel_time);
         vec![0.0, ta, tm - td, tm]
     }
+
+    /// 0 between the corners; the acceleration jumps at them (an impulse of jerk, which
+    /// [`super::peak_jerk`] reports as infinite).
+    fn unit_jerk(&self, _t: f64) -> f64 {
+        0.0
+    }
 }
 
 #[cfg(test)]

@@ -66,13 +66,21 @@ impl Key {
 }
 
 /// The profile kinds, as written in `profile.kind`.
-pub const PROFILE_KINDS: &[&str] = &["trapezoidal", "s-curve", "cycloidal", "shaped", "table"];
+pub const PROFILE_KINDS: &[&str] = &[
+    "trapezoidal",
+    "s-curve",
+    "cycloidal",
+    "shaped",
+    "table",
+    "limits",
+];
 
 const RAMPED: &[&str] = &["trapezoidal", "s-curve", "shaped"];
 const TIMED: &[&str] = &["trapezoidal", "s-curve", "cycloidal", "shaped"];
 const JERK: &[&str] = &["s-curve", "shaped"];
 const SHAPED: &[&str] = &["shaped"];
 const TABLE: &[&str] = &["table"];
+const LIMITS: &[&str] = &["limits"];
 
 const fn key(
     path: &'static str,
@@ -122,14 +130,14 @@ pub const KEYS: &[Key] = &[
         "profile.kind",
         Text,
         "",
-        "\"trapezoidal\", \"s-curve\", \"cycloidal\", \"shaped\" or \"table\"",
+        "\"trapezoidal\", \"s-curve\", \"cycloidal\", \"shaped\", \"table\" or \"limits\"",
         None,
     ),
     key(
         "profile.move_time",
         Number,
         "s",
-        "> 0 (a table profile takes it from its last time)",
+        "> 0 (a table profile takes it from its last time; limits derive it)",
         Some(TIMED),
     ),
     key(
@@ -218,6 +226,34 @@ pub const KEYS: &[Key] = &[
         sweepable: false,
     },
     key(
+        "profile.max_velocity",
+        Number,
+        "m/s",
+        "in [1e-6, 1e4]",
+        Some(LIMITS),
+    ),
+    key(
+        "profile.max_acceleration",
+        Number,
+        "m/s²",
+        "in [1e-6, 1e6]",
+        Some(LIMITS),
+    ),
+    key(
+        "profile.max_jerk",
+        Number,
+        "m/s³",
+        "in [1e-6, 1e9] (default: no jerk limit)",
+        Some(LIMITS),
+    ),
+    key(
+        "profile.max_deceleration",
+        Number,
+        "m/s²",
+        "in [1e-6, 1e6] (default profile.max_acceleration)",
+        Some(LIMITS),
+    ),
+    key(
         "damping.mass_coefficient",
         Number,
         "1/s",
@@ -257,6 +293,28 @@ pub const KEYS: &[Key] = &[
         Text,
         "",
         "\"static\" (default) or \"undeformed\"",
+        None,
+    ),
+    key("drive.max_velocity", Number, "m/s", "in [1e-6, 1e4]", None),
+    key(
+        "drive.max_acceleration",
+        Number,
+        "m/s²",
+        "in [1e-6, 1e6]",
+        None,
+    ),
+    key(
+        "drive.max_deceleration",
+        Number,
+        "m/s²",
+        "in [1e-6, 1e6] (default drive.max_acceleration)",
+        None,
+    ),
+    key(
+        "drive.max_jerk",
+        Number,
+        "m/s³",
+        "in [1e-6, 1e9] (default: not limited)",
         None,
     ),
     key(

@@ -7,9 +7,9 @@
 //! built and only when the profile needs it.
 
 use super::ranges::{
-    MIN_TIME_FRACTION, PROFILE_CORNER_TIME, PROFILE_MOVE_TIME, PROFILE_RESIDUAL_STEP,
-    PROFILE_RESIDUAL_TIME, PROFILE_SHAPER_DAMPING, PROFILE_SHAPER_FREQUENCY, PROFILE_TIMES, bound,
-    number,
+    MAX_ACCELERATION, MAX_JERK, MAX_VELOCITY, MIN_TIME_FRACTION, PROFILE_CORNER_TIME,
+    PROFILE_MOVE_TIME, PROFILE_RESIDUAL_STEP, PROFILE_RESIDUAL_TIME, PROFILE_SHAPER_DAMPING,
+    PROFILE_SHAPER_FREQUENCY, PROFILE_TIMES, bound, number,
 };
 use super::solver;
 use crate::assembly::{BeamMatrices, Coupling};
@@ -54,7 +54,21 @@ pub(super) fn check_ranges(p: &ProfileSection) -> Result<(), InputError> {
             PROFILE_SHAPER_DAMPING,
         ),
     ];
-    for (field, value, range) in scalars {
+    let limits = [
+        ("profile.max_velocity", p.max_velocity, MAX_VELOCITY),
+        (
+            "profile.max_acceleration",
+            p.max_acceleration,
+            MAX_ACCELERATION,
+        ),
+        ("profile.max_jerk", p.max_jerk, MAX_JERK),
+        (
+            "profile.max_deceleration",
+            p.max_deceleration,
+            MAX_ACCELERATION,
+        ),
+    ];
+    for (field, value, range) in scalars.into_iter().chain(limits) {
         if let Some(v) = value {
             range.check(field, v)?;
         }

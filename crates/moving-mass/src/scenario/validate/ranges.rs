@@ -116,6 +116,12 @@ pub const PROFILE_SHAPER_FREQUENCY: Range = Range::new(1e-6, 1e9, "Hz");
 pub const PROFILE_SHAPER_DAMPING: Range = Range::new(0.0, 0.99, "");
 /// Each entry of `profile.times` of a table profile.
 pub const PROFILE_TIMES: Range = Range::new(0.0, 1e6, "s");
+/// `profile.max_velocity` and `drive.max_velocity`: 1 µm/s to 10 km/s.
+pub const MAX_VELOCITY: Range = Range::new(1e-6, 1e4, "m/s");
+/// `profile.max_acceleration`, `profile.max_deceleration` and their `drive.*` keys.
+pub const MAX_ACCELERATION: Range = Range::new(1e-6, 1e6, "m/s^2");
+/// `profile.max_jerk` and `drive.max_jerk`.
+pub const MAX_JERK: Range = Range::new(1e-6, 1e9, "m/s^3");
 /// `damping.mass_coefficient`, η: ζ = η/(2ω) covers a MHz resonator's ζ = 1.
 pub const DAMPING_MASS_COEFFICIENT: Range = Range::new(0.0, 1e7, "1/s");
 /// `damping.stiffness_coefficient`, β: ζ = βω/2 covers a 0.01 Hz mode's ζ = 1.
@@ -149,6 +155,14 @@ pub const RANGES: &[(&str, Range)] = &[
     ("profile.shaper_frequency", PROFILE_SHAPER_FREQUENCY),
     ("profile.shaper_damping", PROFILE_SHAPER_DAMPING),
     ("profile.times", PROFILE_TIMES),
+    ("profile.max_velocity", MAX_VELOCITY),
+    ("profile.max_acceleration", MAX_ACCELERATION),
+    ("profile.max_jerk", MAX_JERK),
+    ("profile.max_deceleration", MAX_ACCELERATION),
+    ("drive.max_velocity", MAX_VELOCITY),
+    ("drive.max_acceleration", MAX_ACCELERATION),
+    ("drive.max_deceleration", MAX_ACCELERATION),
+    ("drive.max_jerk", MAX_JERK),
     ("damping.mass_coefficient", DAMPING_MASS_COEFFICIENT),
     (
         "damping.stiffness_coefficient",
