@@ -14,6 +14,7 @@ mod input;
 mod modal;
 mod output;
 mod plot;
+mod profile;
 mod reproduce;
 mod simulate;
 mod sweep;
@@ -146,6 +147,10 @@ enum Command {
     /// with --max-residual, the shortest move under a bound), with the paper's rule and the
     /// unshaped move as references and a robustness band over payload and stop shifts.
     Tune(tune::TuneArgs),
+    /// The scenario's motion as a drive runs it: a table sampled at --rate HZ (time_s,
+    /// position_m, velocity_m_s, acceleration_m_s2, jerk_m_s3; positions exact, the last row
+    /// the stop at rest), or with --format json its segments and peaks.
+    Profile(profile::ProfileArgs),
     /// Print a built-in scenario's TOML, or list them.
     Example {
         /// Example name; omit to list them.
@@ -194,6 +199,7 @@ fn run(cli: Cli) -> Result<(), CliError> {
             out: out.as_deref(),
         }),
         Command::Tune(args) => tune::run(&args),
+        Command::Profile(args) => profile::run(&args),
         Command::Example { name: None } => {
             for e in moving_mass::scenario::examples::EXAMPLES {
                 println!("{:<16} {}", e.name, e.description);

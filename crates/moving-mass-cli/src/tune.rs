@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use clap::Args;
 use moving_mass::analysis::{self, Simulation};
 use moving_mass::design::{self as tune, Event, Objective, Options, Report, Role, Row};
-use moving_mass::profile::ProfileKind;
+use moving_mass::profile::{DriveLimits, ProfileKind};
 use rayon::prelude::*;
 
 use crate::format::{FIGURES, PAPER_FIGURES, sig, sig_or_dash};
@@ -38,6 +38,76 @@ pub struct TuneArgs {
     /// Print the report as JSON on stdout (the tune.json content).
     #[arg(long)]
     pub json: bool,
+    /// The drive's velocity limit, m/s (overrides `drive.max_velocity`).
+    #[arg(long, value_name = "V", allow_hyphen_values = true)]
+    pub max_velocity: Option<String>,
+    /// The drive's acceleration limit, m/s² (overrides `drive.max_acceleration`).
+    #[arg(long, value_name = "A", allow_hyphen_values = true)]
+    pub max_acceleration: Option<String>,
+    /// The drive's jerk limit, m/s³ (overrides `drive.max_jerk`).
+    #[arg(long, value_name = "J", allow_hyphen_values = true)]
+    pub max_jerk: Option<String>,
+    /// Also write the recommended motion as a drive table (CSV, see `moving-mass profile`).
+    #[arg(long, value_name = "FILE", requires = "rate")]
+    pub export_drive: Option<PathBuf>,
+    /// The drive's cycle rate for --export-drive, Hz.
+    #[arg(long, value_name = "HZ", allow_hyphen_values = true)]
+    pub rate: Option<String>,
+}
+
+/// The drive limits: the scenario's `[drive]`, each limit overridden by its flag; a flag
+/// without `[drive]` needs both --max-velocity and --max-acceleration.
+fn drive_limits(
+    args: &TuneArgs,
+    scenario: Option<DriveLimits>,
+) -> Result<Option<DriveLimits>, CliError> {
+    let flag = |name: &str, text: &Option<String>, unit: &str| {
+        text.as_deref()
+            .map(|t| {
+                let v = number(name, t, &format!("a number > 0 {unit}"))?;
+                if v > 0.0 {
+                    Ok(v)
+                } else {
+                    Err(CliError::Input(format!(
+                        "{name}: must be > 0 {unit} (got {v})"
+                    )))
+                }
+            })
+            .transpose()
+    };
+    let v = flag("--max-velocity", &args.max_velocity, "m/s")?;
+    let a = flag("--max-acceleration", &args.max_acceleration, "m/s^2")?;
+    let j = flag("--max-jerk", &args.max_jerk, "m/s^3")?;
+    if v.is_none() && a.is_none() && j.is_none() {
+        return Ok(scenario);
+    }
+    let (sv, sa, sb, sj) = scenario.map_or((None, None, None, None), |d| {
+        (
+            Some(d.max_velocity),
+            Some(d.max_acceleration),
+            Some(d.max_deceleration),
+            d.max_jerk,
+        )
+    });
+    let need = |x: Option<f64>, name: &str| {
+        x.ok_or_else(|| {
+            CliError::Input(format!(
+                "{name}: is required with the other drive limits (or a [drive] section in the scenario)"
+            ))
+        })
+    };
+    let max_velocity = need(v.or(sv), "--max-velocity")?;
+    let max_acceleration = need(a.or(sa), "--max-acceleration")?;
+    Ok(Some(DriveLimits {
+        max_velocity,
+        max_acceleration,
+        max_deceleration: if a.is_some() {
+            max_acceleration
+        } else {
+            sb.unwrap_or(max_acceleration)
+        },
+        max_jerk: j.or(sj),
+    }))
 }
 
 fn number(flag: &str, text: &str, what: &str) -> Result<f64, CliError> {
@@ -106,9 +176,18 @@ pub fn options(args: &TuneArgs) -> Result<Options, CliError> {
 
 /// Runs `tune`.
 pub fn run(args: &TuneArgs) -> Result<(), CliError> {
-    let opts = options(args)?;
+    let mut opts = options(args)?;
+    let rate = args
+        .rate
+        .as_deref()
+        .map(|r| number("--rate", r, "a rate in Hz > 0"))
+        .transpose()?;
+    if let Some(r) = rate.filter(|&r| r <= 0.0) {
+        return Err(CliError::Input(format!("--rate: must be > 0 Hz (got {r})")));
+    }
     let source = args.scenario.source()?;
-    let (scenario, _) = crate::input::load(&source)?;
+    let (scenario, model) = crate::input::load(&source)?;
+    opts.drive = drive_limits(args, model.drive().copied())?;
 
     let bar = indicatif::ProgressBar::new_spinner();
     bar.set_draw_target(indicatif::ProgressDrawTarget::stderr());
@@ -125,8 +204,21 @@ pub fn run(args: &TuneArgs) -> Result<(), CliError> {
     })?;
     bar.finish_and_clear();
 
+    let drive_table = match (&args.export_drive, report.recommended, rate) {
+        (Some(_), Some(i), Some(rate)) => {
+            let model = report.rows[i]
+                .scenario
+                .validate()
+                .map_err(|e| CliError::Input(e.to_string()))?;
+            Some(crate::profile::drive_csv(&model, rate)?)
+        }
+        _ => None,
+    };
     if let Some(dir) = &args.out {
         write_outputs(&source.name, &report, dir)?;
+    }
+    if let (Some(path), Some(bytes)) = (&args.export_drive, &drive_table) {
+        write_atomic(path, bytes)?;
     }
     if args.json {
         print!("{}", String::from_utf8_lossy(&output::json_bytes(&report)?));
@@ -158,6 +250,9 @@ fn flag_error(e: &moving_mass::InputError) -> String {
         "kinds" => "--kinds",
         "payload_range" => "--payload-range",
         "max_residual" => "--max-residual",
+        "max_velocity" => "--max-velocity",
+        "max_acceleration" | "max_deceleration" => "--max-acceleration",
+        "max_jerk" => "--max-jerk",
         _ => return e.to_string(),
     };
     format!("{flag}: {}", e.message)
@@ -235,34 +330,57 @@ pub fn print_report(name: &str, r: &Report) {
         cases.len(),
         cases.join(", ")
     );
+    if let Some(d) = &r.drive {
+        println!(
+            "  drive: V = {} m/s, A = {} m/s², B = {} m/s², J = {}; rows outside it (x) are never recommended",
+            sig(d.max_velocity, FIGURES),
+            sig(d.max_acceleration, FIGURES),
+            sig(d.max_deceleration, FIGURES),
+            d.max_jerk.map_or("not limited".into(), |j| format!(
+                "{} m/s³",
+                sig(j, FIGURES)
+            ))
+        );
+    }
     println!();
+    let drive = r.drive.is_some();
     println!(
-        "  {:<12} {:>7} {:>8} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>8}  parameters",
+        "  {:<16} {:>7} {:>8} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>8}{}  parameters",
         "kind",
         "t_m s",
         "v_pk m/s",
         "a_pk m/s²",
+        "j_pk m/s³",
         "R1 w mm",
         "R1 a m/s²",
         "R2 w mm",
         "R2 a m/s²",
         "reduction",
-        "robust"
+        "robust",
+        if drive { "  vs t-opt" } else { "" }
     );
     for (i, row) in r.rows.iter().enumerate() {
         let mark = if Some(i) == r.recommended {
             "*"
+        } else if row.within_drive == Some(false) {
+            "x"
         } else if !row.feasible {
             "!"
         } else {
             " "
         };
+        let vs = match row.reduction_vs_time_optimal {
+            Some(x) if drive => format!(" {:>9}", pct(x)),
+            _ => String::new(),
+        };
         println!(
-            "{mark} {:<12} {:>7} {:>8} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>8}  {}",
+            "{mark} {:<16} {:>7} {:>8} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>8}{vs}  {}",
             row.label,
             sig(row.move_time_s, FIGURES),
             sig(row.peak_velocity_m_s, FIGURES),
             row.peak_acceleration_m_s2
+                .map_or("∞".to_string(), |a| sig(a, FIGURES)),
+            row.peak_jerk_m_s3
                 .map_or("∞".to_string(), |a| sig(a, FIGURES)),
             mm(row.rms.motion.dynamic_deflection_m),
             num(row.rms.motion.acceleration_m_s2),
@@ -280,6 +398,14 @@ pub fn print_report(name: &str, r: &Report) {
     );
     for note in &r.skipped {
         println!("  skipped {note}");
+    }
+    if drive {
+        println!(
+            "  vs t-opt: reduction of the Region-2 deflection rms against the time-optimal move under the drive's limits"
+        );
+    }
+    if r.rows.iter().any(|row| row.within_drive == Some(false)) {
+        println!("  x : exceeds the drive's limits (never recommended)");
     }
     if r.rows.iter().any(|row| !row.feasible) {
         println!("  ! : does not meet the bound within the range (shown at the longest move time)");
@@ -389,6 +515,7 @@ fn residual_plot(
             Role::Unshaped => "unshaped".to_string(),
             Role::Rule => "rule t_a = t_d = T_1m".to_string(),
             Role::Searched(_) => format!("recommended: {}", row.label),
+            Role::Baseline => row.label.clone(),
         };
         format!(
             "{what} (R2 rms {} mm)",

@@ -17,6 +17,8 @@ use crate::scenario::validate::ranges::{
 /// 20 000. The continuous scheme converges long before (Region-2 rms within 1 % from 50
 /// elements), so nothing is lost.
 pub const MAX_ELEMENTS: usize = 5_000;
+/// Samples of the profile used for its peaks against the `[drive]` limits.
+pub const DRIVE_PEAK_SAMPLES: usize = 4001;
 /// Largest number of time steps accepted (the stored time series then needs about 1.3 GiB).
 pub const MAX_STEPS: usize = 20_000_000;
 
@@ -205,6 +207,8 @@ pub struct ModelParts {
     pub initial: Initial,
     /// Sensor position, m from A.
     pub sensor: f64,
+    /// The drive's limits (`[drive]`), if stated.
+    pub drive: Option<crate::profile::DriveLimits>,
 }
 
 /// A validated scenario, ready to simulate. Built by [`crate::scenario::Scenario::validate`]
@@ -287,9 +291,16 @@ impl Model {
         (5.0 * b.rho_a() * g * span.powi(4) / 384.0 + l.mass * g * span.powi(3) / 48.0) / b.ei()
     }
 
+    /// The drive's limits (`[drive]`), if stated.
+    pub fn drive(&self) -> Option<&crate::profile::DriveLimits> {
+        self.parts.drive.as_ref()
+    }
+
     /// Units-sanity warnings, one line each: E outside 1e8–1e13 Pa, ρ outside
     /// 100–30 000 kg/m³, or a static deflection above L/50 (the small-deflection beam theory no
-    /// longer holds). Allowed values; a warning never changes the numbers.
+    /// longer holds); and, with a `[drive]`, each drive limit the profile's peak velocity,
+    /// acceleration or jerk exceeds ([`crate::profile::DrivePeaks::exceedances`]). Allowed
+    /// values; a warning never changes the numbers.
     pub fn warnings(&self) -> Vec<String> {
         let b = &self.parts.beam;
         let mut out = Vec::new();
@@ -316,6 +327,10 @@ impl Model {
                 bound(w),
                 bound(b.length / 50.0)
             ));
+        }
+        if let Some(drive) = &self.parts.drive {
+            let peaks = crate::profile::DrivePeaks::of(&self.parts.motion, DRIVE_PEAK_SAMPLES);
+            out.extend(peaks.exceedances(drive));
         }
         out
     }

@@ -76,7 +76,8 @@ use crate::error::{Error, InputError, Result};
 use crate::modal;
 use crate::model::{Model, Scheme};
 use crate::profile::{
-    BaseKind, ProfileKind, ProfileSpec, ShaperKind, peak_velocity_and_acceleration,
+    BaseKind, BaseShape, DriveLimits, DrivePeaks, Limits, ProfileKind, ProfileSpec, ShaperKind,
+    UnitMotion, peak_velocity_and_acceleration,
 };
 use crate::scenario::Scenario;
 
@@ -134,6 +135,12 @@ pub enum Design {
     },
     /// Cycloidal.
     Cycloidal,
+    /// A fixed profile, run as it is (the baselines: the scenario's own profile, the
+    /// time-optimal move under the drive's limits, and that move convolved with a shaper).
+    Given {
+        /// The profile; its move time is its own.
+        spec: ProfileSpec,
+    },
 }
 
 impl Design {
@@ -176,6 +183,7 @@ impl Design {
                 shaper_damping: Some(shaper_damping),
             },
             Design::Cycloidal => ProfileSpec::Cycloidal { move_time },
+            Design::Given { ref spec } => spec.clone(),
         }
     }
 
@@ -210,6 +218,7 @@ impl Design {
                 ad(accel_time, decel_time)
             ),
             Design::Cycloidal => "-".into(),
+            Design::Given { ref spec } => describe_given(spec),
         }
     }
 
@@ -228,6 +237,55 @@ impl Design {
             } => accel_time == 0.0 || decel_time == 0.0,
             _ => false,
         }
+    }
+}
+
+/// The parameters of a fixed profile, e.g. `V = 1 m/s, A = 2 m/s², J = 20 m/s³`.
+fn describe_given(spec: &ProfileSpec) -> String {
+    match *spec {
+        ProfileSpec::Limits {
+            max_velocity,
+            max_acceleration,
+            max_jerk,
+            max_deceleration,
+        } => {
+            let n = |x: Option<f64>| x.map_or("-".into(), |v| format!("{v}"));
+            let mut s = format!(
+                "V = {} m/s, A = {} m/s²",
+                n(max_velocity),
+                n(max_acceleration)
+            );
+            if max_deceleration.is_some() {
+                s += &format!(", B = {} m/s²", n(max_deceleration));
+            }
+            if max_jerk.is_some() {
+                s += &format!(", J = {} m/s³", n(max_jerk));
+            }
+            s
+        }
+        ProfileSpec::Shaped {
+            move_time,
+            accel_time,
+            decel_time,
+            jerk_time,
+            shaper,
+            shaper_frequency,
+            shaper_damping,
+            ..
+        } => {
+            let f = |x: Option<f64>| x.map_or("-".into(), |v| format!("{v:.4}"));
+            format!(
+                "{} at {} Hz, ζ = {}; base t_a = {} s, t_d = {} s{}, t_m = {} s",
+                shaper.map_or("-", |s| s.name()).to_uppercase(),
+                f(shaper_frequency),
+                f(shaper_damping),
+                f(accel_time),
+                f(decel_time),
+                jerk_time.map_or(String::new(), |j| format!(", t_j = {j:.4} s")),
+                f(move_time)
+            )
+        }
+        ref other => format!("kind = \"{}\"", other.kind().name()),
     }
 }
 
@@ -266,6 +324,10 @@ pub struct Options {
     pub closeness: f64,
     /// Closeness margin of the recommendation on the move time, with a residual bound.
     pub move_time_closeness: f64,
+    /// The drive's limits (None: the scenario's `[drive]`, if any). With limits, the table
+    /// gains the baselines `as-given`, `time-optimal` and `time-optimal+zv/zvd/ei`, every row
+    /// says whether it is within them, and a row outside them is never recommended.
+    pub drive: Option<DriveLimits>,
 }
 
 impl Default for Options {
@@ -286,6 +348,7 @@ impl Default for Options {
             tolerance: 1e-4,
             closeness: 1.25,
             move_time_closeness: 1.05,
+            drive: None,
         }
     }
 }
@@ -301,6 +364,15 @@ impl Options {
                     "move_time",
                     format!("must be a finite number > 0 s (got {t})"),
                 );
+            }
+        }
+        if let Some(d) = &self.drive {
+            use crate::scenario::validate::ranges::{MAX_ACCELERATION, MAX_JERK, MAX_VELOCITY};
+            MAX_VELOCITY.check("max_velocity", d.max_velocity)?;
+            MAX_ACCELERATION.check("max_acceleration", d.max_acceleration)?;
+            MAX_ACCELERATION.check("max_deceleration", d.max_deceleration)?;
+            if let Some(j) = d.max_jerk {
+                MAX_JERK.check("max_jerk", j)?;
             }
         }
         if self.kinds.is_empty() {
@@ -412,6 +484,9 @@ pub enum Role {
     Rule,
     /// A searched kind.
     Searched(ProfileKind),
+    /// A fixed baseline under the drive's limits (`as-given`, `time-optimal`,
+    /// `time-optimal+zv` …).
+    Baseline,
 }
 
 /// One row of the table.
@@ -429,6 +504,15 @@ pub struct Row {
     pub peak_velocity_m_s: f64,
     /// Peak |s̈| of the mass, m/s² (None: unbounded, the velocity jumps).
     pub peak_acceleration_m_s2: Option<f64>,
+    /// Peak |s⃛| of the mass, m/s³ (None: unbounded, the acceleration jumps).
+    pub peak_jerk_m_s3: Option<f64>,
+    /// With drive limits: whether the profile keeps within them.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub within_drive: Option<bool>,
+    /// With drive limits: the Region-2 deflection rms reduction against the `time-optimal`
+    /// row.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub reduction_vs_time_optimal: Option<f64>,
     /// Region-1 and Region-2 rms.
     pub rms: Levels,
     /// Region-2 deflection rms reduction against the unshaped move of the same move time.
@@ -525,6 +609,9 @@ pub struct Report {
     pub evaluations: usize,
     /// Rows left out, with the reason (a shaper longer than the move).
     pub skipped: Vec<String>,
+    /// The drive's limits the rows were checked against (the options' or the scenario's).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub drive: Option<DriveLimits>,
     /// The settings.
     pub options: Options,
 }
@@ -560,6 +647,7 @@ struct Runner<'a> {
     count: AtomicUsize,
     observer: &'a (dyn Fn(Event) + Sync),
     cancel: &'a AtomicBool,
+    drive: Option<DriveLimits>,
 }
 
 /// The unwinding payload that stops a cancelled run ([`tune_cancellable`]).
@@ -608,6 +696,16 @@ impl Runner<'_> {
             ))
         })?;
         Ok((r, s))
+    }
+
+    /// Whether the design at `tm` exceeds the drive's limits (false without limits).
+    fn exceeds_drive(&self, design: &Design, tm: f64) -> Result<bool> {
+        let Some(drive) = &self.drive else {
+            return Ok(false);
+        };
+        let model = self.scenario(design, tm, None).validate()?;
+        let peaks = DrivePeaks::of(model.motion(), PEAK_SAMPLES);
+        Ok(!peaks.exceedances(drive).is_empty())
     }
 
     /// The stop of a perturbed case: clamped to the beam, on a node for the nodal scheme.
@@ -686,9 +784,30 @@ fn run(
         count: AtomicUsize::new(0),
         observer,
         cancel,
+        drive: opts.drive.or(base_model.drive().copied()),
     };
-    let (spaces, skipped) = usable_spaces(opts, &mode, tm)?;
-    let (objective, entries) = search_all(&runner, opts, &mode, &spaces, tm)?;
+    let (spaces, mut skipped) = usable_spaces(opts, &mode, tm)?;
+    let (objective, mut entries) = search_all(&runner, opts, &mode, &spaces, tm)?;
+    if let Some(drive) = runner.drive {
+        let (given, notes) = baselines(scenario, &base_model, &drive, &mode)?;
+        skipped.extend(notes);
+        let fixed: Vec<Entry> = given
+            .into_par_iter()
+            .map(|(label, design, t)| {
+                let found = search::fixed(&runner, design, t)?;
+                let feasible = opts.max_residual.is_none_or(|b| found.value <= b);
+                Ok(Entry {
+                    label,
+                    role: Role::Baseline,
+                    move_time: t,
+                    found,
+                    feasible,
+                })
+            })
+            .collect::<Result<_>>()?;
+        let at = entries.len().min(2);
+        entries.splice(at..at, fixed);
+    }
     observer(Event::Stage("robustness band"));
     let cases = robustness::cases(&runner, opts);
     let bands = robustness::bands(&runner, &entries, &cases)?;
@@ -697,6 +816,7 @@ fn run(
         .zip(bands)
         .map(|(entry, band)| build_row(&runner, entry, band))
         .collect::<Result<Vec<_>>>()?;
+    let rows = against_time_optimal(rows);
     let recommended = recommend::recommend(&rows, opts);
     Ok(Report {
         stop_mode: mode,
@@ -712,8 +832,117 @@ fn run(
         cases,
         evaluations: runner.count.load(Ordering::Relaxed),
         skipped,
+        drive: runner.drive,
         options: opts.clone(),
     })
+}
+
+/// Each row's reduction against the `time-optimal` row, when there is one.
+fn against_time_optimal(mut rows: Vec<Row>) -> Vec<Row> {
+    let Some(r0) = rows
+        .iter()
+        .find(|r| r.label == TIME_OPTIMAL)
+        .map(Row::residual_rms)
+    else {
+        return rows;
+    };
+    for r in &mut rows {
+        r.reduction_vs_time_optimal = Some(1.0 - r.residual_rms() / r0);
+    }
+    rows
+}
+
+/// The label of the time-optimal baseline.
+pub const TIME_OPTIMAL: &str = "time-optimal";
+
+/// The baselines under `drive` (label, design, move time s): the scenario's own profile, the
+/// time-optimal move, and that move convolved with each shaper at the design point; with the
+/// shapers that cannot take its base (asymmetric limits with a jerk limit) noted.
+fn baselines(
+    scenario: &Scenario,
+    base_model: &Model,
+    drive: &DriveLimits,
+    mode: &StopMode,
+) -> Result<(Vec<(String, Design, f64)>, Vec<String>)> {
+    let own = scenario.validate()?;
+    let mut out = vec![(
+        "as-given".to_string(),
+        Design::Given {
+            spec: scenario.profile.spec.clone(),
+        },
+        own.move_time(),
+    )];
+    let distance = (base_model.load().stop - base_model.load().start).abs();
+    let plan = Limits::new(distance, *drive)
+        .map_err(|e| Error::Input(InputError::new("max_velocity", e.to_string())))?;
+    let t_opt = plan.move_time();
+    out.push((
+        TIME_OPTIMAL.into(),
+        Design::Given {
+            spec: ProfileSpec::Limits {
+                max_velocity: Some(drive.max_velocity),
+                max_acceleration: Some(drive.max_acceleration),
+                max_jerk: drive.max_jerk,
+                max_deceleration: (drive.max_deceleration != drive.max_acceleration)
+                    .then_some(drive.max_deceleration),
+            },
+        },
+        t_opt,
+    ));
+    let Some(base) = plan.as_base() else {
+        return Ok((
+            out,
+            vec![format!(
+                "{TIME_OPTIMAL}+zv/zvd/ei: the time-optimal move with unequal acceleration and deceleration ramps is not a shaped profile's base"
+            )],
+        ));
+    };
+    for s in ShaperKind::ALL {
+        let shaper = search::shaper(s, mode)?;
+        let tm = t_opt + shaper.duration();
+        // Without a cruise t_a + t_d = t_opt exactly; keep it within the base's time after
+        // the rounding of (t_opt + t_last) − t_last.
+        let fit = |x: f64| x * (1.0 - 1e-12);
+        let (ta, td, tj, base_kind) = match base {
+            BaseShape::Trapezoidal {
+                accel_time,
+                decel_time,
+            } => (
+                fit(accel_time),
+                fit(decel_time),
+                None,
+                BaseKind::Trapezoidal,
+            ),
+            BaseShape::SCurve {
+                accel_time,
+                decel_time,
+                jerk_time,
+            } => (
+                fit(accel_time),
+                fit(decel_time),
+                Some(fit(jerk_time)),
+                BaseKind::SCurve,
+            ),
+            BaseShape::Cycloidal => unreachable!("a limits base is piecewise cubic"),
+        };
+        out.push((
+            format!("{TIME_OPTIMAL}+{}", s.name()),
+            Design::Given {
+                spec: ProfileSpec::Shaped {
+                    move_time: Some(tm),
+                    accel_time: Some(ta),
+                    decel_time: Some(td),
+                    jerk_time: tj,
+                    base: Some(base_kind),
+                    shaper: Some(s),
+                    shaper_frequency: Some(mode.frequency_hz),
+                    shaper_damping: Some(mode.damping_ratio),
+                },
+            },
+            tm,
+        ));
+    }
+    Ok((out, Vec::new()))
 }
 
 /// The scenario with its profile replaced by the unshaped move at the nominal move time, its
@@ -834,8 +1063,15 @@ fn search_all(
                         let d = search::shaper(s, mode)?.duration();
                         lo = lo.max(d * (1.0 + 1e-6) + opts.tolerance);
                     }
-                    let (t, found, ok) =
-                        search::shortest(opts, &|t| best_at(role, space, t), (lo, range.1), bound)?;
+                    // A design outside the drive's limits does not meet the bound.
+                    let within = |t: f64| -> Result<Found> {
+                        let mut f = best_at(role, space, t)?;
+                        if runner.exceeds_drive(&f.design, t)? {
+                            f.value = f64::INFINITY;
+                        }
+                        Ok(f)
+                    };
+                    let (t, found, ok) = search::shortest(opts, &within, (lo, range.1), bound)?;
                     Ok(entry(label, role, t, found, ok))
                 })
                 .collect::<Result<_>>()?;
@@ -854,11 +1090,16 @@ fn build_row(runner: &Runner, e: Entry, robustness: Robustness) -> Result<Row> {
     let m = sc.validate()?;
     let (pv, pa) = peak_velocity_and_acceleration(m.motion().shape(), PEAK_SAMPLES);
     let distance = (runner.stop - runner.start).abs();
+    let peaks = DrivePeaks::of(m.motion(), PEAK_SAMPLES);
+    let jumps = e.found.design.has_velocity_jumps() || peaks.acceleration.is_infinite();
     Ok(Row {
         label: e.label,
         role: e.role,
         peak_velocity_m_s: pv * distance,
-        peak_acceleration_m_s2: (!e.found.design.has_velocity_jumps()).then_some(pa * distance),
+        peak_acceleration_m_s2: (!jumps).then_some(pa * distance),
+        peak_jerk_m_s3: peaks.jerk.is_finite().then_some(peaks.jerk),
+        within_drive: runner.drive.map(|d| peaks.exceedances(&d).is_empty()),
+        reduction_vs_time_optimal: None,
         design: e.found.design,
         move_time_s: e.move_time,
         rms: e.found.summary.rms,

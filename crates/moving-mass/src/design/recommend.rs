@@ -16,7 +16,10 @@ best, or move time ≤ move-time closeness × shortest) the one with the largest
 pub(super) fn recommend(rows: &[Row], opts: &Options) -> Option<usize> {
     let searched: Vec<usize> = (0..rows.len())
         .filter(|&i| {
-            matches!(rows[i].role, Role::Searched(_)) && rows[i].feasible && rows[i].is_finite()
+            matches!(rows[i].role, Role::Searched(_))
+                && rows[i].feasible
+                && rows[i].within_drive != Some(false)
+                && rows[i].is_finite()
         })
         .collect();
     let score = |i: usize| match opts.max_residual {
@@ -65,6 +68,9 @@ mod tests {
             move_time_s: 3.0,
             peak_velocity_m_s: 1.0,
             peak_acceleration_m_s2: Some(1.0),
+            peak_jerk_m_s3: None,
+            within_drive: None,
+            reduction_vs_time_optimal: None,
             rms: Levels {
                 motion: region,
                 residual: region,

@@ -9,7 +9,7 @@
 //! jumps, show as 0 and are reported by [`DrivePeaks::jerk`] as infinite).
 
 use super::error::{ProfileError, require};
-use super::{DriveLimits, Motion, UnitMotion, peak_velocity_and_acceleration};
+use super::{DriveLimits, Motion, Segment, UnitMotion, peak_velocity_and_acceleration};
 
 /// The largest number of samples [`sample_drive`] writes (a day at 200 Hz is 1.7e7).
 pub const MAX_DRIVE_SAMPLES: usize = 20_000_000;
@@ -78,13 +78,106 @@ pub fn sample_drive(motion: &Motion, rate_hz: f64) -> Result<Vec<DriveSample>, P
         .collect())
 }
 
+/// The segments of a piecewise-cubic unit motion (constant u''' between consecutive
+/// breakpoints): each starts at a breakpoint with the right-hand state there.
+pub(crate) fn piecewise_cubic_segments(shape: &dyn UnitMotion) -> Vec<Segment> {
+    let mut bps = shape.breakpoints();
+    bps.sort_by(f64::total_cmp);
+    bps.dedup();
+    bps.windows(2)
+        .filter(|w| w[1] > w[0])
+        .map(|w| {
+            let (u, v, a) = shape.unit_state(w[0]);
+            Segment {
+                start_s: w[0],
+                duration_s: w[1] - w[0],
+                jerk_m_s3: shape.unit_jerk(w[0]),
+                position_m: u,
+                velocity_m_s: v,
+                acceleration_m_s2: a,
+            }
+        })
+        .collect()
+}
+
+/// What `moving-mass profile --format json` writes: the move, its peaks, its segments where
+/// the kind has them (for drives that take segments), and the samples at a rate if asked.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct DriveExport {
+    /// The profile kind, as spelt in `profile.kind`.
+    pub kind: String,
+    /// L_AC, m from A.
+    pub start_m: f64,
+    /// L_AD, m from A.
+    pub stop_m: f64,
+    /// t_m, s.
+    pub move_time_s: f64,
+    /// Peak |velocity|, m/s.
+    pub peak_velocity_m_s: f64,
+    /// Peak |acceleration|, m/s²; `null` when the velocity jumps (infinite acceleration).
+    pub peak_acceleration_m_s2: Option<f64>,
+    /// Peak |jerk|, m/s³; `null` (JSON) when the acceleration jumps (infinite jerk).
+    pub peak_jerk_m_s3: Option<f64>,
+    /// The constant-jerk segments (physical units, positions from A), if the kind has them.
+    pub segments: Option<Vec<Segment>>,
+    /// The sampling rate, Hz, if samples were asked for.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rate_hz: Option<f64>,
+    /// The samples at `rate_hz` ([`sample_drive`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub samples: Option<Vec<DriveSample>>,
+}
+
+impl DriveExport {
+    /// The export of `motion` (of profile kind `kind`), sampled at `rate_hz` if given.
+    pub fn new(kind: &str, motion: &Motion, rate_hz: Option<f64>) -> Result<Self, ProfileError> {
+        let peaks = DrivePeaks::of(motion, crate::model::DRIVE_PEAK_SAMPLES);
+        let samples = rate_hz.map(|r| sample_drive(motion, r)).transpose()?;
+        Ok(Self {
+            kind: kind.into(),
+            start_m: motion.start(),
+            stop_m: motion.stop(),
+            move_time_s: motion.move_time(),
+            peak_velocity_m_s: peaks.velocity,
+            peak_acceleration_m_s2: peaks.acceleration.is_finite().then_some(peaks.acceleration),
+            peak_jerk_m_s3: peaks.jerk.is_finite().then_some(peaks.jerk),
+            segments: motion.segments(),
+            rate_hz,
+            samples,
+        })
+    }
+}
+
+/// The columns of a drive table (CSV), in order.
+pub const DRIVE_COLUMNS: [&str; 5] = [
+    "time_s",
+    "position_m",
+    "velocity_m_s",
+    "acceleration_m_s2",
+    "jerk_m_s3",
+];
+
+impl DriveSample {
+    /// The row in [`DRIVE_COLUMNS`] order.
+    pub fn row(&self) -> [f64; 5] {
+        [
+            self.time_s,
+            self.position_m,
+            self.velocity_m_s,
+            self.acceleration_m_s2,
+            self.jerk_m_s3,
+        ]
+    }
+}
+
 /// Peak |velocity| (m/s), |acceleration| (m/s²) and |jerk| (m/s³) of a motion; the jerk is
-/// infinite when the acceleration jumps (a trapezoid's corners, a table's clamped ends).
+/// infinite when the acceleration jumps (a trapezoid's corners, a table's clamped ends), the
+/// acceleration (and the jerk) when the velocity jumps (an abrupt stop, t_d = 0).
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 pub struct DrivePeaks {
     /// Peak |ṡ|, m/s.
     pub velocity: f64,
-    /// Peak |s̈|, m/s².
+    /// Peak |s̈|, m/s² (infinite when ṡ jumps).
     pub acceleration: f64,
     /// Peak |s⃛|, m/s³ (infinite when s̈ jumps).
     pub jerk: f64,
@@ -98,6 +191,17 @@ impl DrivePeaks {
         let shape = motion.shape();
         let d = (motion.stop() - motion.start()).abs();
         let (v, a) = peak_velocity_and_acceleration(shape, samples);
+        let delta = 1e-12 * shape.move_time();
+        let velocity_jumps = shape.breakpoints().into_iter().any(|b| {
+            (shape.unit_state(b + delta).1 - shape.unit_state(b - delta).1).abs() > 1e-6 * v
+        });
+        if velocity_jumps {
+            return Self {
+                velocity: d * v,
+                acceleration: f64::INFINITY,
+                jerk: f64::INFINITY,
+            };
+        }
         Self {
             velocity: d * v,
             acceleration: d * a,
@@ -121,7 +225,12 @@ impl DrivePeaks {
             ));
         }
         let amax = drive.max_acceleration.max(drive.max_deceleration);
-        if over(self.acceleration, amax) {
+        if self.acceleration.is_infinite() {
+            out.push(format!(
+                "the profile's velocity jumps (infinite acceleration, e.g. an abrupt stop with decel_time = 0) but drive.max_acceleration = {} m/s^2",
+                fmt(drive.max_acceleration)
+            ));
+        } else if over(self.acceleration, amax) {
             let key = if drive.max_acceleration >= drive.max_deceleration {
                 "max_acceleration"
             } else {

@@ -76,7 +76,8 @@ impl Segment {
 /// Drive limits of a time-optimal move (all > 0 and finite): `max_velocity` V (m/s),
 /// `max_acceleration` A and `max_deceleration` B (m/s²), `max_jerk` J (m/s³, `None`: no
 /// jerk limit, the acceleration may jump).
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct DriveLimits {
     /// V, m/s.
     pub max_velocity: f64,
@@ -85,6 +86,7 @@ pub struct DriveLimits {
     /// B, m/s² (equal to A when not given).
     pub max_deceleration: f64,
     /// J, m/s³, if the drive limits it.
+    #[serde(default)]
     pub max_jerk: Option<f64>,
 }
 
@@ -256,6 +258,33 @@ fn segments(d: f64, v: f64, l: &DriveLimits) -> Vec<Segment> {
 }
 
 impl Limits {
+    /// The same move as a shaped profile's base, where one exists: without a jerk limit the
+    /// trapezoid (t_a, t_d) = (v/A, v/B); with one, the s-curve (t_a, t_d, t_j) when both
+    /// phases have the same ramp t_j (A = B, or neither limit reached). Times in s; the move
+    /// time of that base is [`UnitMotion::move_time`].
+    pub fn as_base(&self) -> Option<super::BaseShape> {
+        let v = self.peak_velocity;
+        let (a, b, j) = (
+            self.limits.max_acceleration,
+            self.limits.max_deceleration,
+            self.limits.max_jerk,
+        );
+        let (tja, tca, _) = phase(v, a, j);
+        let (tjb, tcb, _) = phase(v, b, j);
+        match j {
+            None => Some(super::BaseShape::Trapezoidal {
+                accel_time: tca,
+                decel_time: tcb,
+            }),
+            Some(_) if tja == tjb => Some(super::BaseShape::SCurve {
+                accel_time: 2.0 * tja + tca,
+                decel_time: 2.0 * tjb + tcb,
+                jerk_time: tja,
+            }),
+            Some(_) => None,
+        }
+    }
+
     /// The segment holding time `t` ∈ (0, t_m).
     fn segment_at(&self, t: f64) -> &Segment {
         let k = self.segments.partition_point(|s| s.start_s <= t);

@@ -210,6 +210,10 @@ impl UnitMotion for SCurve {
             d / tj
         }
     }
+
+    fn segments(&self) -> Option<Vec<super::Segment>> {
+        Some(super::drive::piecewise_cubic_segments(self))
+    }
 }
 
 #[cfg(test)]

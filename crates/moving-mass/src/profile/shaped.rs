@@ -148,6 +148,12 @@ impl UnitMotion for Shaped {
             .sum()
     }
 
+    /// Piecewise cubic when its base is (not a cycloidal base).
+    fn segments(&self) -> Option<Vec<super::Segment>> {
+        self.base.segments()?;
+        Some(super::drive::piecewise_cubic_segments(self))
+    }
+
     fn breakpoints(&self) -> Vec<f64> {
         let base = self.base.breakpoints();
         let mut v: Vec<f64> = self

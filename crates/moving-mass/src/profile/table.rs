@@ -4,7 +4,9 @@
 //! CSV format ([`read_csv`]): a header row naming the columns, then one row per sample, comma
 //! separated; blank lines and lines starting with `#` are skipped, fields are trimmed and may
 //! be quoted. The columns are `time_s` and one of `position_m` (m from A) or `velocity_m_s`
-//! (m/s, signed, positive towards B), in either order. Times must strictly increase; a log
+//! (m/s, signed, positive towards B), in either order (with both, as in a drive table written
+//! by `moving-mass profile`, the positions are read, and its `acceleration_m_s2` and
+//! `jerk_m_s3` columns are ignored). Times must strictly increase; a log
 //! whose first time is not 0 is shifted to start at 0. A velocity log is integrated to
 //! positions by the trapezoidal rule, x_{i+1} = x_i + (t_{i+1} − t_i)(v_i + v_{i+1})/2, from
 //! `load.start` at the first row, and must start and end at rest (|v| at most 1e-3 of its
@@ -381,13 +383,14 @@ fn fields(line: &str) -> Vec<&str> {
 /// The column indices (time, value) and what the value is, from the header fields.
 fn header(names: &[&str], line: usize) -> Result<(usize, usize, Sampled), InputError> {
     let allowed = "time_s and one of position_m, velocity_m_s";
-    let mut time = None;
-    let mut value = None;
+    let (mut time, mut position, mut velocity) = (None, None, None);
     for (k, name) in names.iter().enumerate() {
         let slot = match *name {
             "time_s" => &mut time,
-            "position_m" => &mut value,
-            "velocity_m_s" => &mut value,
+            "position_m" => &mut position,
+            "velocity_m_s" => &mut velocity,
+            // A drive table (`moving-mass profile`) also carries these; they are not read.
+            "acceleration_m_s2" | "jerk_m_s3" => continue,
             other => {
                 return Err(csv_error(format!(
                     "line {line}: unknown column {} (the header must name the columns {allowed})",
@@ -397,19 +400,20 @@ fn header(names: &[&str], line: usize) -> Result<(usize, usize, Sampled), InputE
         };
         if slot.is_some() {
             return Err(csv_error(format!(
-                "line {line}: column {} is given twice or with another value column (the header must name the columns {allowed})",
+                "line {line}: column {} is given twice (the header must name the columns {allowed})",
                 quote(name)
             )));
         }
-        let sampled = if *name == "velocity_m_s" {
-            Sampled::Velocity
-        } else {
-            Sampled::Position
-        };
-        *slot = Some((k, sampled));
+        *slot = Some(k);
     }
+    // With both, the positions are read (a drive table's are exact; the velocities follow).
+    let value = match (position, velocity) {
+        (Some(p), _) => Some((p, Sampled::Position)),
+        (None, Some(v)) => Some((v, Sampled::Velocity)),
+        (None, None) => None,
+    };
     match (time, value) {
-        (Some((t, _)), Some((v, sampled))) => Ok((t, v, sampled)),
+        (Some(t), Some((v, sampled))) => Ok((t, v, sampled)),
         _ => Err(csv_error(format!(
             "line {line}: the header must name the columns {allowed} (got {})",
             quote(&names.join(","))
@@ -428,6 +432,7 @@ pub fn read_csv(bytes: &[u8]) -> Result<TableSamples, InputError> {
     })?;
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let mut columns = None;
+    let mut width = 0;
     let (mut times, mut values) = (Vec::new(), Vec::new());
     for (k, raw) in text.lines().enumerate() {
         let line = k + 1;
@@ -438,9 +443,9 @@ pub fn read_csv(bytes: &[u8]) -> Result<TableSamples, InputError> {
         let f = fields(trimmed);
         let Some((t, v, _)) = columns else {
             columns = Some(header(&f, line)?);
+            width = f.len();
             continue;
         };
-        let width = columns.map_or(0, |(t, v, _): (usize, usize, Sampled)| t.max(v) + 1);
         if f.len() != width {
             return Err(csv_error(format!(
                 "line {line}: {} fields, the header has {width}",
@@ -594,6 +599,10 @@ impl UnitMotion for TableProfile {
         let i = self.times.partition_point(|&x| x <= t).saturating_sub(1);
         let i = i.clamp(self.lo, self.hi - 1);
         (self.m[i + 1] - self.m[i]) / (self.times[i + 1] - self.times[i])
+    }
+
+    fn segments(&self) -> Option<Vec<super::Segment>> {
+        Some(super::drive::piecewise_cubic_segments(self))
     }
 }
 
@@ -808,8 +817,8 @@ mod tests {
             (b"0,0\n1,1\n", "line 1: unknown column \"0\""),
             (b"time_s\n0\n", "line 1: the header must name the columns"),
             (
-                b"time_s,position_m,velocity_m_s\n",
-                "line 1: column \"velocity_m_s\"",
+                b"time_s,position_m,position_m\n",
+                "line 1: column \"position_m\" is given twice",
             ),
             (b"", "the file is empty"),
         ] {
@@ -818,6 +827,14 @@ mod tests {
             assert!(e.message.starts_with(starts), "{e}");
             assert!(e.message.contains(allowed), "{e}");
         }
+        // A drive table (moving-mass profile): positions read, the other columns ignored.
+        let s = read_csv(
+            b"time_s,position_m,velocity_m_s,acceleration_m_s2,jerk_m_s3\n\
+              0,0,0,0,0\n1,0.5,1,0,0\n2,2,1,0,0\n3,2.5,0,0,0\n",
+        )
+        .unwrap();
+        assert_eq!(s.sampled, Sampled::Position);
+        assert_eq!(s.positions(0.0), [0.0, 0.5, 2.0, 2.5]);
         let e = read_csv(b"time_s,position_m\n0,0\n1,abc\n").unwrap_err();
         assert_eq!(
             e.message,

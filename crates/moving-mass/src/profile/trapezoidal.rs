@@ -104,6 +104,10 @@ impl UnitMotion for Trapezoidal {
     fn unit_jerk(&self, _t: f64) -> f64 {
         0.0
     }
+
+    fn segments(&self) -> Option<Vec<super::Segment>> {
+        Some(super::drive::piecewise_cubic_segments(self))
+    }
 }
 
 #[cfg(test)]

@@ -650,7 +650,9 @@ mod tests {
     fn the_key_table_is_the_schema() {
         let mut schema: Vec<String> = Vec::new();
         for kind in PROFILE_KINDS {
-            for section in ["beam", "load", "profile", "damping", "solver", "output"] {
+            for section in [
+                "beam", "load", "profile", "damping", "solver", "output", "drive",
+            ] {
                 let mut t = example(kind);
                 let s = t
                     .entry(section)
@@ -678,7 +680,9 @@ mod tests {
         let sections = expected(top);
         assert_eq!(
             sections,
-            ["beam", "load", "profile", "damping", "solver", "output"]
+            [
+                "beam", "load", "profile", "damping", "solver", "output", "drive"
+            ]
         );
         let mut ours: Vec<String> = KEYS.iter().map(|k| k.path.to_string()).collect();
         if !schema.contains(&"profile.kind".to_string()) {

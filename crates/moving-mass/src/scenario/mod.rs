@@ -71,6 +71,28 @@ pub struct Scenario {
     /// `[output]`: where the response is read.
     #[serde(default)]
     pub output: OutputSection,
+    /// `[drive]`: what the machine that moves the mass can do (optional).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub drive: Option<DriveSection>,
+}
+
+/// `[drive]`: the limits of the drive that runs the motion. `simulate` warns when the profile
+/// exceeds them; `tune` keeps every candidate within them.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DriveSection {
+    /// V, m/s (required).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_velocity: Option<f64>,
+    /// A, m/s² (required).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_acceleration: Option<f64>,
+    /// B, m/s² (default A).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_deceleration: Option<f64>,
+    /// J, m/s³ (default: not limited).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_jerk: Option<f64>,
 }
 
 /// `[beam]`: a uniform simply supported Euler-Bernoulli beam, pin at A (x = 0), roller at B.

@@ -23,7 +23,9 @@ use super::{MAX_SCENARIO_BYTES, Scenario, read_limited};
 use crate::error::{InputError, escape, quote};
 
 /// The sections of a scenario, in file order.
-const SECTIONS: &[&str] = &["beam", "load", "profile", "damping", "solver", "output"];
+const SECTIONS: &[&str] = &[
+    "beam", "load", "profile", "damping", "solver", "output", "drive",
+];
 
 impl Scenario {
     /// Parses a scenario from TOML text. Errors name the key path (`load.mass`, `extra`,
@@ -465,7 +467,7 @@ mod tests {
         assert_eq!(e.field, "extra");
         assert_eq!(
             e.message,
-            "unknown section or key (allowed sections: beam, load, profile, damping, solver, output)"
+            "unknown section or key (allowed sections: beam, load, profile, damping, solver, output, drive)"
         );
         assert_eq!(e.line, Some(21));
         plain(&e);

@@ -76,5 +76,6 @@ pub fn constant_speed_crossing(
             initial: Some("static".into()),
         },
         output: OutputSection::default(),
+        ..Default::default()
     }
 }

@@ -7,6 +7,7 @@
 
 mod beam;
 mod damping;
+mod drive;
 mod load;
 mod output;
 mod profile;
@@ -87,6 +88,7 @@ impl Scenario {
         };
         let scheme = solver::scheme(&self.solver, &self.profile, &grid)?;
         let sensor = output::sensor(&self.output, &beam, &load)?;
+        let drive = drive::drive(self.drive.as_ref())?;
         Ok(Model::from_validated(ModelParts {
             beam,
             load,
@@ -97,6 +99,7 @@ impl Scenario {
             gamma,
             initial,
             sensor,
+            drive,
         }))
     }
 }
