@@ -79,7 +79,8 @@ fn drive_limits(
     let a = flag("--max-acceleration", &args.max_acceleration, "m/s^2")?;
     let j = flag("--max-jerk", &args.max_jerk, "m/s^3")?;
     if v.is_none() && a.is_none() && j.is_none() {
-        return Ok(scenario);
+        // The library falls back to the scenario's [drive] itself.
+        return Ok(None);
     }
     let (sv, sa, sb, sj) = scenario.map_or((None, None, None, None), |d| {
         (
@@ -215,7 +216,7 @@ pub fn run(args: &TuneArgs) -> Result<(), CliError> {
         _ => None,
     };
     if let Some(dir) = &args.out {
-        write_outputs(&source.name, &report, dir)?;
+        write_outputs(&source.name, &source.text, &report, dir)?;
     }
     if let (Some(path), Some(bytes)) = (&args.export_drive, &drive_table) {
         write_atomic(path, bytes)?;
@@ -453,14 +454,15 @@ fn header(name: &str, r: &Report, row: &Row) -> String {
     )
 }
 
-fn write_outputs(name: &str, r: &Report, dir: &Path) -> Result<(), CliError> {
+fn write_outputs(name: &str, text: &str, r: &Report, dir: &Path) -> Result<(), CliError> {
     // Build everything first, then write, so a failure leaves nothing half-done.
     let json = output::json_bytes(r)?;
     let toml_text = match r.recommended {
         Some(i) => {
             let row = &r.rows[i];
-            let body = toml::to_string(&row.scenario)
-                .map_err(|e| CliError::Other(anyhow::anyhow!("cannot serialize: {e}")))?;
+            // The input file edited in place: its comments and number formats stay.
+            let body = tune::recommended_toml(text, &row.scenario)
+                .map_err(|e| CliError::Other(anyhow::anyhow!("cannot write the scenario: {e}")))?;
             Some(header(name, r, row) + &body)
         }
         None => None,

@@ -87,8 +87,9 @@ def test_tune_equals_the_cli(cli, tmp_path):
     assert rec == json.loads(p.stdout)
     assert rec["recommended"] is not None
     cli_toml = (out / "recommended.toml").read_text()
-    # The CLI's file is a comment header and then the same scenario text.
-    assert cli_toml.endswith(recommended)
+    # The CLI's file is a comment header and then the input file edited (comments and number
+    # formats kept) to hold the same scenario.
+    assert cli_toml.startswith("# moving-mass tune")
     assert mm.Scenario.from_toml(recommended) == mm.Scenario.from_toml(cli_toml)
 
 

@@ -308,3 +308,82 @@ fn a_cancelled_tune_stops_and_an_uncancelled_one_equals_tune() {
     let json = |r: &Report| serde_json::to_string(r).unwrap();
     assert_eq!(json(&same.expect("not cancelled")), json(&full));
 }
+
+/// With drive limits: the baselines are in the table, the time-optimal row has the closed-form
+/// move time, its shaped versions last exactly one shaper longer and stay within the limits
+/// (a convex combination of copies of the time-optimal move), and nothing outside the limits
+/// is recommended. The paper's 5 m move under V = 2.5 m/s, A = 2 m/s², J = 4 m/s³: A²/J = 1 <
+/// V, so each phase lasts V/A + A/J = 1.75 s over 2.1875 m, then 0.625 m of cruise, 0.25 s:
+/// t_m = 3.75 s.
+#[test]
+fn drive_limits_add_the_time_optimal_baselines() {
+    let mut s = coarse();
+    s.beam.elements = 20;
+    s.solver.time_step = Some(5e-3);
+    let drive = moving_mass::profile::DriveLimits {
+        max_velocity: 2.5,
+        max_acceleration: 2.0,
+        max_deceleration: 2.0,
+        max_jerk: Some(4.0),
+    };
+    let o = Options {
+        kinds: vec![Kind::Trapezoidal],
+        payload_cases: 1,
+        payload_range: (1.0, 1.0),
+        stop_shift: 0.0,
+        drive: Some(drive),
+        ..Options::default()
+    };
+    let r = tune::tune(&s, &o, &quiet).unwrap();
+    let labels: Vec<&str> = r.rows.iter().map(|x| x.label.as_str()).collect();
+    assert_eq!(
+        labels,
+        [
+            "unshaped",
+            "rule",
+            "as-given",
+            "time-optimal",
+            "time-optimal+zv",
+            "time-optimal+zvd",
+            "time-optimal+ei",
+            "trapezoidal"
+        ]
+    );
+    let t_opt = row(&r, "time-optimal");
+    println!(
+        "time-optimal t_m = {} s (closed form 3.75 s)",
+        t_opt.move_time_s
+    );
+    assert!((t_opt.move_time_s - 3.75).abs() < 1e-12);
+    assert_eq!(t_opt.role, Role::Baseline);
+    assert_eq!(t_opt.reduction_vs_time_optimal, Some(0.0));
+    assert_eq!(t_opt.within_drive, Some(true));
+    assert!((t_opt.peak_jerk_m_s3.unwrap() - 4.0).abs() < 1e-9);
+    let f = r.stop_mode.frequency_hz;
+    for (label, shaper) in [
+        (
+            "time-optimal+zv",
+            moving_mass::profile::Shaper::zv(f, 0.0).unwrap(),
+        ),
+        (
+            "time-optimal+zvd",
+            moving_mass::profile::Shaper::zvd(f, 0.0).unwrap(),
+        ),
+    ] {
+        let x = row(&r, label);
+        assert!(
+            (x.move_time_s - 3.75 - shaper.duration()).abs() < 1e-9,
+            "{label}"
+        );
+        assert_eq!(x.within_drive, Some(true), "{label}");
+        assert!(x.peak_velocity_m_s <= 2.5 * (1.0 + 1e-9));
+        assert!(x.peak_acceleration_m_s2.unwrap() <= 2.0 * (1.0 + 1e-9));
+    }
+    // The as-given trapezoid (t_a = t_d = 0.3 s over 5 m in 3 s: 1.852 m/s, 6.2 m/s², jumps)
+    // exceeds the drive, and so does the unshaped move; neither is recommended.
+    assert_eq!(row(&r, "as-given").within_drive, Some(false));
+    assert_eq!(row(&r, "unshaped").within_drive, Some(false));
+    if let Some(i) = r.recommended {
+        assert_eq!(r.rows[i].within_drive, Some(true));
+    }
+}

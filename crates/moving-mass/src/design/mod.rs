@@ -62,6 +62,7 @@
 //! default 1.05×) of it and has a larger robustness band. A row with a non-finite number is
 //! never recommended. See [`recommend`].
 
+pub mod edit;
 pub mod recommend;
 pub mod robustness;
 pub mod search;
@@ -81,6 +82,7 @@ use crate::profile::{
 };
 use crate::scenario::Scenario;
 
+pub use edit::recommended_toml;
 pub use recommend::RECOMMENDATION_RULE;
 pub use robustness::{CaseResult, Perturbation, Robustness};
 use search::{DesignSpace, Found};
