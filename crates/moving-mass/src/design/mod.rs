@@ -854,6 +854,9 @@ fn against_time_optimal(mut rows: Vec<Row>) -> Vec<Row> {
     rows
 }
 
+/// A baseline row before it is run: label, design, move time (s).
+type Baseline = (String, Design, f64);
+
 /// The label of the time-optimal baseline.
 pub const TIME_OPTIMAL: &str = "time-optimal";
 
@@ -865,7 +868,7 @@ fn baselines(
     base_model: &Model,
     drive: &DriveLimits,
     mode: &StopMode,
-) -> Result<(Vec<(String, Design, f64)>, Vec<String>)> {
+) -> Result<(Vec<Baseline>, Vec<String>)> {
     let own = scenario.validate()?;
     let mut out = vec![(
         "as-given".to_string(),
