@@ -196,7 +196,7 @@ fn profile_keys_are_read_by_kind_and_refused_where_the_kind_does_not_use_them() 
         ),
         (
             "kind = \"trapezoid\"".to_string(),
-            ":20: profile.kind: must be \"trapezoidal\", \"s-curve\", \"cycloidal\", \"shaped\" or \"table\" (got \"trapezoid\")",
+            ":20: profile.kind: must be \"trapezoidal\", \"s-curve\", \"cycloidal\", \"shaped\", \"table\" or \"limits\" (got \"trapezoid\")",
         ),
         (
             "kind = \"shaped\"\nshaper = \"zx\"".to_string(),
@@ -652,7 +652,7 @@ fn argument_errors_are_one_line_with_a_pointer_to_help() {
         ),
         (
             &[],
-            "error: a command is required (one of: simulate, sweep, merge, reproduce, modal, tune, example); see 'moving-mass --help'",
+            "error: a command is required (one of: simulate, sweep, merge, reproduce, modal, tune, profile, example); see 'moving-mass --help'",
         ),
         (
             &["sweep", "--example", "example1"],
