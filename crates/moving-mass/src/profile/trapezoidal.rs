@@ -100,7 +100,7 @@ impl UnitMotion for Trapezoidal {
     }
 
     /// 0 between the corners; the acceleration jumps at them (an impulse of jerk, which
-    /// [`super::peak_jerk`] reports as infinite).
+    /// [`super::DrivePeaks`] reports as infinite).
     fn unit_jerk(&self, _t: f64) -> f64 {
         0.0
     }
