@@ -28,11 +28,12 @@ fn model() -> Model {
             ..Default::default()
         },
         load: LoadSection {
-            mass: 70.0,
+            mass: Some(70.0),
             start: Some(0.0),
             stop: Some(10.0),
             gravity: None,
             model: None,
+            axles: None,
         },
         profile: ProfileSection {
             spec: ProfileSpec::Trapezoidal {

@@ -54,7 +54,7 @@ fn bending_hz(b: &Beam, count: usize) -> Vec<f64> {
     let m = BeamMatrices::assemble(b, 9.81);
     ModalSolver::new(&m)
         .unwrap()
-        .family_modes(None, Family::Bending, count)
+        .family_modes(&[], Family::Bending, count)
         .unwrap()
         .iter()
         .map(|m| m.frequency_hz)
@@ -607,7 +607,7 @@ fn axial_frequencies_follow_the_supports() {
         let mats = BeamMatrices::assemble(&b, 9.81);
         let modes = ModalSolver::new(&mats)
             .unwrap()
-            .family_modes(None, Family::Axial, 2)
+            .family_modes(&[], Family::Axial, 2)
             .unwrap();
         for (k, mode) in modes.iter().enumerate() {
             let n = (k + 1) as f64;

@@ -53,6 +53,11 @@ pub const EXAMPLES: &[Example] = &[
         description: "crane runway continuous over two 6 m spans (HEB 300, 30 kg/m rail), 4 t wheel load, damping ratio 2 %",
         toml: include_str!("../../../../scenarios/runway-two-span.toml"),
     },
+    Example {
+        name: "bridge-two-axle",
+        description: "a 2 × 3.5 t two-axle vehicle drives onto a 20 m concrete span at 20 m/s and off again: continuous, axles, off-beam travel",
+        toml: include_str!("../../../../scenarios/bridge-two-axle.toml"),
+    },
 ];
 
 /// The TOML text of the example `name`; an unknown name is an error on `example` listing the
@@ -99,7 +104,7 @@ mod tests {
         assert_eq!(e.field, "example");
         assert_eq!(
             e.message,
-            "unknown example \"nope\\n\" (one of: example1, table2-unshaped, table2-shaped, midspan-stop, crane-clamped, gantry-cantilever, runway-two-span)"
+            "unknown example \"nope\\n\" (one of: example1, table2-unshaped, table2-shaped, midspan-stop, crane-clamped, gantry-cantilever, runway-two-span, bridge-two-axle)"
         );
     }
 }

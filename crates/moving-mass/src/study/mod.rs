@@ -670,7 +670,7 @@ time_step = 0.01
             ]
         );
         assert_eq!(s.get("profile.accel_time").unwrap(), Value::Num(0.3));
-        assert_eq!(s.load.mass, 50.0);
+        assert_eq!(s.load.mass, Some(50.0));
     }
 
     #[test]

@@ -54,11 +54,12 @@ pub fn constant_speed_crossing(
     Scenario {
         beam: example1_beam(elements),
         load: LoadSection {
-            mass,
+            mass: Some(mass),
             start: Some(0.0),
             stop: Some(L),
             gravity: Some(9.81),
             model: Some(load_model.into()),
+            axles: None,
         },
         profile: ProfileSection {
             spec: ProfileSpec::Trapezoidal {

@@ -173,11 +173,12 @@ fn table_path(table: &TableProfile, scheme: Option<&str>, length: f64) -> Result
         })?;
     }
     let (lo, hi) = table.position_range();
-    if lo < 0.0 || hi > length {
+    let (min, max, _) = super::load::travel_range(length, scheme == Some("nodal"));
+    if lo < min || hi > max {
         return Err(InputError::new(
             "profile.positions",
             format!(
-                "the table's motion reaches {lo} m to {hi} m (between the samples too); it must stay on the beam, in [0, {length}] m"
+                "the table's motion reaches {lo} m to {hi} m (between the samples too); it must stay in [{min}, {max}] m (the beam is [0, {length}] m; only the continuous scheme lets the load leave it)"
             ),
         ));
     }
@@ -198,17 +199,12 @@ pub(super) fn design_point(
         velocity: 0.0,
         acceleration: 0.0,
     };
-    let coupling = (load.model != LoadModel::Force).then(|| {
-        Coupling::at(
-            &matrices,
-            load.model,
-            solver::placement(s),
-            load.mass,
-            load.gravity,
-            kin,
-        )
-    });
-    let first = crate::modal::first_bending(&matrices, coupling.as_ref()).map_err(|_| {
+    let coupling = if load.model == LoadModel::Force {
+        Vec::new()
+    } else {
+        Coupling::contacts(&matrices, load, solver::placement(s), kin)
+    };
+    let first = crate::modal::first_bending(&matrices, &coupling).map_err(|_| {
         InputError::new(
             "profile.shaper_frequency",
             "could not be found by modal analysis at the stop; give it (Hz > 0)",

@@ -107,6 +107,10 @@ pub const BEAM_POINT_MASS: Range = Range::new(0.0, 1e7, "kg");
 pub const BEAM_SPRING_STIFFNESS: Range = Range::new(1e-6, 1e15, "N/m");
 /// `load.mass`, m: none to 10 000 t.
 pub const LOAD_MASS: Range = Range::new(0.0, 1e7, "kg");
+/// Each `load.axles[i].offset`: behind the leading axle, up to 1 km (a train).
+pub const LOAD_AXLE_OFFSET: Range = Range::new(-1e3, 0.0, "m");
+/// Most axles in `load.axles` (each adds a low-rank correction to a step's solve).
+pub const MAX_AXLES: usize = 8;
 /// `load.gravity`, g: none to about 10 g₀.
 pub const LOAD_GRAVITY: Range = Range::new(0.0, 100.0, "m/s^2");
 /// `profile.move_time`, t_m: 1 µs to about 11 days.
@@ -160,6 +164,8 @@ pub const RANGES: &[(&str, Range)] = &[
     ("beam.point_masses.mass", BEAM_POINT_MASS),
     ("beam.springs.stiffness", BEAM_SPRING_STIFFNESS),
     ("load.mass", LOAD_MASS),
+    ("load.axles.offset", LOAD_AXLE_OFFSET),
+    ("load.axles.mass", LOAD_MASS),
     ("load.gravity", LOAD_GRAVITY),
     ("profile.move_time", PROFILE_MOVE_TIME),
     ("profile.accel_time", PROFILE_CORNER_TIME),
