@@ -98,6 +98,16 @@ impl UnitMotion for Trapezoidal {
         let (tm, ta, td) = (self.move_time, self.accel_time, self.decel_time);
         vec![0.0, ta, tm - td, tm]
     }
+
+    /// 0 between the corners; the acceleration jumps at them (an impulse of jerk, which
+    /// [`super::DrivePeaks`] reports as infinite).
+    fn unit_jerk(&self, _t: f64) -> f64 {
+        0.0
+    }
+
+    fn segments(&self) -> Option<Vec<super::Segment>> {
+        Some(super::drive::piecewise_cubic_segments(self))
+    }
 }
 
 #[cfg(test)]

@@ -79,5 +79,6 @@ pub fn constant_speed_crossing(
             ..Default::default()
         },
         output: OutputSection::default(),
+        ..Default::default()
     }
 }
