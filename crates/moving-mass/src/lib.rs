@@ -33,6 +33,7 @@ pub mod banded;
 pub mod design;
 pub mod element;
 pub mod error;
+pub mod identify;
 pub mod integrate;
 pub mod modal;
 pub mod model;
