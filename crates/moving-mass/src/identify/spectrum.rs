@@ -13,13 +13,13 @@
 //! ```
 //!
 //! with c_k = 2 except at 0 and the Nyquist frequency (c_k = 1), in (signal unit)²/Hz, so that
-//! Σ P Δf is the signal's variance. n_s is the largest power of two not above half the record
-//! (at least [`MIN_SEGMENT`] samples, or the whole record when it is shorter): a resolution
-//! f_s/n_s that separates modes a few bins apart, at the price of few averages, which suits
-//! peak finding in a decaying record. Zero-padding interpolates the spectrum between bins.
+//! Σ P Δf is the signal's variance. n_s is the whole record up to [`MAX_SEGMENT`] samples (a
+//! single Hann periodogram: the finest resolution f_s/n_s, which a short decaying record
+//! needs to place its modes), and [`MAX_SEGMENT`] beyond (averaging lowers the variance of
+//! long records). Zero-padding interpolates the spectrum between bins.
 //!
 //! Peaks are the local maxima of P above 0 Hz and above [`PEAK_FLOOR`] of the largest one,
-//! at least one Hann main-lobe half-width (2 f_s/n_s) apart, highest first; their frequency
+//! at least one Hann main-lobe half-width (2 f_s/n_s) apart and from 0 Hz, highest first; their frequency
 //! is refined by a parabola through the logarithm of P at the three bins around the maximum.
 
 use realfft::RealFftPlanner;
@@ -27,8 +27,8 @@ use serde::Serialize;
 
 /// Zero-padding factor of each segment's transform.
 pub const PAD: usize = 4;
-/// The shortest segment used when the record is long enough.
-pub const MIN_SEGMENT: usize = 64;
+/// The longest segment; longer records are averaged over segments of this length.
+pub const MAX_SEGMENT: usize = 65_536;
 /// Peaks lower than this fraction of the highest one are ignored (40 dB down).
 pub const PEAK_FLOOR: f64 = 1e-4;
 
@@ -56,16 +56,10 @@ pub struct Peak {
     pub psd: f64,
 }
 
-/// n_s for a record of `n` samples (see the module docs).
+/// n_s for a record of `n` samples: the whole record up to [`MAX_SEGMENT`] samples, else
+/// [`MAX_SEGMENT`].
 pub fn segment_length(n: usize) -> usize {
-    if n <= MIN_SEGMENT {
-        return n.max(1);
-    }
-    let mut s = MIN_SEGMENT;
-    while s * 2 <= n / 2 {
-        s *= 2;
-    }
-    s
+    n.clamp(1, MAX_SEGMENT)
 }
 
 /// Welch's PSD of `x` sampled at `sample_rate` Hz (module docs); `x` needs at least 2 samples.
@@ -184,7 +178,7 @@ mod tests {
             .map(|i| 2.0 * (2.0 * std::f64::consts::PI * 12.5 * i as f64 / fs).sin())
             .collect();
         let s = welch(&x, fs);
-        assert_eq!(s.segment_length, 512);
+        assert_eq!((s.segment_length, s.segments), (2000, 1));
         let df = s.frequency_hz[1];
         let power: f64 = s.psd.iter().sum::<f64>() * df;
         // Parseval with a Hann window and zero-padding: the integral equals the mean square
