@@ -30,6 +30,7 @@
 pub mod analysis;
 pub mod assembly;
 pub mod banded;
+pub mod calibrate;
 pub mod design;
 pub mod element;
 pub mod error;

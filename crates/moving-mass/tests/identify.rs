@@ -224,3 +224,37 @@ fn three_periods_give_f_within_1_percent() {
         assert!(e < 0.01);
     }
 }
+
+#[test]
+fn calibration_from_a_log_of_a_stiffer_beam_recovers_its_ei() {
+    // The "machine": midspan-stop with E 7 % higher (and ζ₁ = 0.01); its log, with noise, is
+    // identified and the nominal scenario calibrated on it. Only EI enters the frequencies,
+    // so adjusting I recovers EI: I_calibrated / I = E_machine / E = 1.07, within 0.5 %.
+    let e = 206.8e9;
+    let eta = 2.0 * 0.01 * 2.0 * std::f64::consts::PI * 1.64;
+    let machine = scenario(
+        "midspan-stop",
+        &[
+            ("beam.youngs_modulus", 1.07 * e),
+            ("profile.residual_time", 8.0),
+            ("damping.mass_coefficient", eta),
+        ],
+    );
+    let id = identify_text(&timeseries_log(&machine, 1, 51), 3);
+    println!("{:?}", id.modes);
+    let request = moving_mass::calibrate::Request {
+        targets: moving_mass::calibrate::Target::from_identification(&id),
+        position: None,
+        adjust: vec![moving_mass::calibrate::Adjust::SecondMoment],
+    };
+    let text = examples::example_text("midspan-stop").unwrap();
+    let c = moving_mass::calibrate::calibrate(text, std::path::Path::new("."), &request).unwrap();
+    let ratio = c.changes[0].after / 1.04e-6;
+    println!(
+        "calibrated I / I = {ratio:.6} (E ratio 1.07, error {:.2e}); modes {:?}",
+        (ratio / 1.07 - 1.0).abs(),
+        c.modes
+    );
+    assert_eq!(c.changes[0].key, "beam.second_moment");
+    assert!((ratio / 1.07 - 1.0).abs() < 5e-3);
+}

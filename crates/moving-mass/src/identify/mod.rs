@@ -11,7 +11,9 @@
 //!    start of the fit and the frequency band of interest.
 //! 3. [`fit`]: the matrix pencil (faer's SVD) on the record decimated to that band gives a
 //!    pole near each peak; Levenberg-Marquardt then fits K decaying sinusoids and an offset to
-//!    every sample, and the covariance of the fit gives the uncertainties.
+//!    every sample, and the covariance of the fit gives the uncertainties. A mode whose
+//!    amplitude is less than [`SIGNIFICANCE`] standard uncertainties (noise, leakage) is
+//!    dropped and the others fitted again.
 //!
 //! The frequency reported is the undamped natural frequency f = ω_n/2π (what
 //! [`crate::modal`] computes for the model), from the damped one by ω_n = √(σ² + ω_d²); the
@@ -36,6 +38,8 @@ pub const MAX_MODES: usize = 10;
 /// The number of modes identified by default (up to; fewer when the spectrum has fewer
 /// peaks).
 pub const DEFAULT_MODES: usize = 3;
+/// A fitted mode is kept when its amplitude is at least this many standard uncertainties.
+pub const SIGNIFICANCE: f64 = 3.0;
 /// ζ used to start a mode that the matrix pencil did not place.
 pub const START_DAMPING: f64 = 0.01;
 
@@ -143,9 +147,22 @@ pub fn identify(record: &Record, modes: usize) -> Result<Identification> {
         )
         .into());
     }
-    let start = start_poles(y, fs, &peaks, spectrum.resolution_hz)?;
-    let f = fit::fit(y, 1.0 / fs, &start)?;
+    let mut start = start_poles(y, fs, &peaks, spectrum.resolution_hz)?;
+    let mut f = fit::fit(y, 1.0 / fs, &start)?;
     let mut out = modes_of(&f);
+    // A mode whose amplitude is within SIGNIFICANCE standard uncertainties of zero is noise
+    // or leakage: fit again without it.
+    while out.len() > 1 {
+        let Some(weakest) = (0..out.len())
+            .filter(|&k| out[k].amplitude < SIGNIFICANCE * out[k].amplitude_std)
+            .min_by(|&a, &b| out[a].amplitude.total_cmp(&out[b].amplitude))
+        else {
+            break;
+        };
+        start.remove(weakest);
+        f = fit::fit(y, 1.0 / fs, &start)?;
+        out = modes_of(&f);
+    }
     out.sort_by(|a, b| a.frequency_hz.total_cmp(&b.frequency_hz));
     if let Some(m) = out.iter().find(|m| !(m.frequency_hz > 0.0 && m.damping_ratio < 1.0)) {
         return Err(Error::numerical(
