@@ -9,7 +9,9 @@ use std::process::ExitCode;
 
 use clap::{Args, CommandFactory, Parser, Subcommand};
 
+mod calibrate;
 mod format;
+mod identify;
 mod input;
 mod modal;
 mod output;
@@ -146,6 +148,12 @@ enum Command {
     /// with --max-residual, the shortest move under a bound), with the paper's rule and the
     /// unshaped move as references and a robustness band over payload and stop shifts.
     Tune(tune::TuneArgs),
+    /// Identify frequencies, damping ratios and amplitudes of a log's free vibration (a CSV
+    /// with time_s and a signal column; a simulation's own timeseries.csv works too).
+    Identify(identify::IdentifyArgs),
+    /// Adjust a scenario's second_moment, added_mass_per_length or damping so that its modes
+    /// at the load position match measured ones; writes calibrated.toml.
+    Calibrate(calibrate::CalibrateArgs),
     /// Print a built-in scenario's TOML, or list them.
     Example {
         /// Example name; omit to list them.
@@ -194,6 +202,8 @@ fn run(cli: Cli) -> Result<(), CliError> {
             out: out.as_deref(),
         }),
         Command::Tune(args) => tune::run(&args),
+        Command::Identify(args) => identify::run(&args),
+        Command::Calibrate(args) => calibrate::run(&args),
         Command::Example { name: None } => {
             for e in moving_mass::scenario::examples::EXAMPLES {
                 println!("{:<16} {}", e.name, e.description);

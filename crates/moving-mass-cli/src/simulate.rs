@@ -218,9 +218,45 @@ pub fn response_plot(name: &str, sim: &Simulation, stem: &Path) -> anyhow::Resul
         "{name}: {} scheme, load model \"{}\"",
         s.scheme, s.load_model
     );
-    crate::plot::write_figure(
-        &Figure::new(title, vec![deflection, dynamic, accel, mass]),
-        stem,
-    )?;
+    let mut panels = vec![deflection, dynamic, accel, mass];
+    panels.extend(residual_spectrum(sim));
+    crate::plot::write_figure(&Figure::new(title, panels), stem)?;
     Ok(())
+}
+
+/// The PSD (Welch, [`moving_mass::identify::spectrum`]) of the acceleration at the sensor
+/// after the stop, with f_1m marked; none when Region-2 has fewer than
+/// [`moving_mass::identify::log::MIN_SAMPLES`] samples or no vibration.
+fn residual_spectrum(sim: &Simulation) -> Option<Panel> {
+    use moving_mass::identify::{log, spectrum};
+    let residual = sim.samples.get(sim.stop_index..)?;
+    let (first, last) = (residual.first()?.time, residual.last()?.time);
+    let acc: Vec<f64> = residual.iter().map(|p| p.acceleration).collect();
+    let fs = (acc.len().saturating_sub(1)) as f64 / (last - first);
+    let record = log::Record::new("acceleration_m_s2", first, fs, acc).ok()?;
+    let psd = spectrum::welch(&record.signal, fs);
+    let markers = sim
+        .summary
+        .f1_stop_hz
+        .map(|f| Marker {
+            x: f,
+            label: format!("f_1m = {} Hz", sig(f, PAPER_FIGURES)),
+        })
+        .into_iter()
+        .collect();
+    let f1 = sim.summary.f1_stop_hz.unwrap_or(0.0);
+    Some(Panel {
+        title: "Spectrum of the residual vibration (acceleration after the stop)".into(),
+        x_label: "frequency (Hz)".into(),
+        y_label: "PSD ((m/s²)²/Hz)".into(),
+        series: vec![crate::identify::psd_series(
+            "acceleration at the sensor",
+            &psd,
+            8.0 * f1,
+            LineStyle::solid(3),
+        )],
+        spans: vec![],
+        markers,
+        log_y: true,
+    })
 }

@@ -106,17 +106,17 @@ pub struct Target {
 }
 
 impl Target {
-    /// The measured modes of an identification, weighted by their relative uncertainty.
+    /// The measured modes of an identification, each with weight 1: every frequency counts
+    /// alike in relative terms. (Weighting by the fit's uncertainty would let the sharpest
+    /// higher modes decide, where the beam model itself, and a simulated log's time step,
+    /// are least exact.)
     pub fn from_identification(id: &Identification) -> Vec<Target> {
         id.modes
             .iter()
-            .map(|m| {
-                let rel = (m.frequency_std_hz / m.frequency_hz).max(1e-12);
-                Target {
-                    frequency_hz: m.frequency_hz,
-                    damping_ratio: Some(m.damping_ratio),
-                    weight: 1.0 / (rel * rel),
-                }
+            .map(|m| Target {
+                frequency_hz: m.frequency_hz,
+                damping_ratio: Some(m.damping_ratio),
+                weight: 1.0,
             })
             .collect()
     }
@@ -369,12 +369,12 @@ fn fit_frequencies(
             "frequency",
             format!(
                 "{} Hz cannot be matched: {} in its range {} gives mode {} from {} to {} Hz",
-                targets[0].frequency_hz,
+                ranges::bound(targets[0].frequency_hz),
                 par.key,
                 par.range,
                 matched[0] + 1,
-                shortest(a.min(b)),
-                shortest(a.max(b))
+                ranges::bound(a.min(b)),
+                ranges::bound(a.max(b))
             ),
         )
         .into());

@@ -192,15 +192,14 @@ pub fn read_csv(bytes: &[u8], column: &str) -> Result<Log, InputError> {
 }
 
 /// Reads the log CSV at `path`, refusing a file over [`MAX_LOG_BYTES`] before reading it.
-/// Errors carry the path in their message.
+/// The errors do not repeat the path: [`InputError::located`] adds it.
 ///
 /// # Errors
-/// As [`read_csv`], or the file cannot be read.
+/// As [`read_csv`], or the file cannot be read (field `log`).
 pub fn read_file(path: &Path, column: &str) -> Result<Log, InputError> {
-    let name = quote(&path.display().to_string());
     let bytes = read_limited(path, MAX_LOG_BYTES)
-        .map_err(|e| csv_error("log", format!("cannot read {name}: {e}")))?;
-    read_csv(&bytes, column).map_err(|e| InputError::new(e.field, format!("{name}: {}", e.message)))
+        .map_err(|e| csv_error("log", format!("cannot read the file: {e}")))?;
+    read_csv(&bytes, column)
 }
 
 fn number(text: &str, column: &str, line: usize) -> Result<f64, InputError> {

@@ -66,7 +66,7 @@ impl fmt::Display for Range {
 
 /// A number as a user would write it, in shortest round-trip form: `0`, `0.5`, `100`, `1e-6`,
 /// `1e14`, `NaN`.
-pub(crate) fn number(v: f64) -> String {
+pub fn number(v: f64) -> String {
     if !v.is_finite() || v == 0.0 || (1e-3..1e4).contains(&v.abs()) {
         format!("{v}")
     } else {
@@ -76,7 +76,7 @@ pub(crate) fn number(v: f64) -> String {
 
 /// A derived bound rounded to 6 significant digits, as [`number`] writes it: `3e-9`, not
 /// `3.0000000000000004e-9`.
-pub(crate) fn bound(v: f64) -> String {
+pub fn bound(v: f64) -> String {
     number(format!("{v:.5e}").parse().unwrap_or(v))
 }
 
