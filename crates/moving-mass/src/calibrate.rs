@@ -9,6 +9,7 @@
 //! it in ln f (distinct modes).
 //!
 //! * **Frequencies** (`beam.second_moment`, or `beam.added_mass_per_length`): one parameter p
+//!   (from a log: fitted to its lowest mode, see [`Target::from_identification`])
 //!   minimizes the weighted least squares Σ w_k (ln f_k(p) − ln F_k)² over the key's
 //!   admissible range (its row of [`crate::scenario::validate::ranges`]), by Gauss-Newton in
 //!   u = ln I (f ∝ √I exactly: K is linear in EI and M does not depend on it, so the
@@ -101,22 +102,27 @@ pub struct Target {
     pub frequency_hz: f64,
     /// Z, if measured.
     pub damping_ratio: Option<f64>,
-    /// Relative weight in the frequency fit (1 for a stated value; 1/(σ_F/F)² from a log).
+    /// Weight in the frequency fit (≥ 0, not all 0): 1 for a stated value; see
+    /// [`Target::from_identification`] for a log.
     pub weight: f64,
 }
 
 impl Target {
-    /// The measured modes of an identification, each with weight 1: every frequency counts
-    /// alike in relative terms. (Weighting by the fit's uncertainty would let the sharpest
-    /// higher modes decide, where the beam model itself, and a simulated log's time step,
-    /// are least exact.)
+    /// The measured modes of an identification, ascending in frequency. The frequency fit
+    /// matches the lowest one (weight 1; the others weight 0): it is the mode residual
+    /// vibration and `tune` depend on, while higher modes are where the beam model, and a
+    /// simulated log's time step (Newmark's period error grows as (ωΔt)²), are least exact.
+    /// Every mode's damping ratio enters the damping fit.
     pub fn from_identification(id: &Identification) -> Vec<Target> {
-        id.modes
+        let mut modes = id.modes.clone();
+        modes.sort_by(|a, b| a.frequency_hz.total_cmp(&b.frequency_hz));
+        modes
             .iter()
-            .map(|m| Target {
+            .enumerate()
+            .map(|(k, m)| Target {
                 frequency_hz: m.frequency_hz,
                 damping_ratio: Some(m.damping_ratio),
-                weight: 1.0,
+                weight: if k == 0 { 1.0 } else { 0.0 },
             })
             .collect()
     }
@@ -192,6 +198,12 @@ pub fn check_targets(targets: &[Target]) -> Result<(), InputError> {
                 "give 1 to {MAX_TARGETS} measured modes (got {})",
                 targets.len()
             ),
+        ));
+    }
+    if !targets.iter().any(|t| t.weight > 0.0) || targets.iter().any(|t| !(t.weight >= 0.0 && t.weight.is_finite())) {
+        return Err(InputError::new(
+            "frequency",
+            "weights must be finite, non-negative and not all 0",
         ));
     }
     for t in targets {
@@ -357,22 +369,26 @@ fn fit_frequencies(
     let f = log_frequencies(model, par, p, x, matched)?;
     let at_bound = u <= lo + 1e-9 || u >= hi - 1e-9;
     let worst = (0..targets.len())
+        .filter(|&k| targets[k].weight > 0.0)
         .map(|k| (f[k] - ln_target[k]).abs())
         .fold(0.0, f64::max);
+    let first = (0..targets.len())
+        .find(|&k| targets[k].weight > 0.0)
+        .unwrap_or(0);
     if at_bound && worst > 1e-6 {
         let reach = |b: f64| -> Result<f64> {
             let f = log_frequencies(model, par, b, x, matched)?;
-            Ok(f[0].exp() / (2.0 * std::f64::consts::PI))
+            Ok(f[first].exp() / (2.0 * std::f64::consts::PI))
         };
         let (a, b) = (reach(par.range.min)?, reach(par.range.max)?);
         return Err(InputError::new(
             "frequency",
             format!(
                 "{} Hz cannot be matched: {} in its range {} gives mode {} from {} to {} Hz",
-                ranges::bound(targets[0].frequency_hz),
+                ranges::bound(targets[first].frequency_hz),
                 par.key,
                 par.range,
-                matched[0] + 1,
+                matched[first] + 1,
                 ranges::bound(a.min(b)),
                 ranges::bound(a.max(b))
             ),
