@@ -45,7 +45,9 @@ pub struct CalibrateArgs {
 }
 
 /// The measured modes: from --frequency/--damping-ratio, or identified from the log.
-fn targets(a: &CalibrateArgs) -> Result<(Vec<Target>, Option<(identify::Record, Identification)>), CliError> {
+fn targets(
+    a: &CalibrateArgs,
+) -> Result<(Vec<Target>, Option<(identify::Record, Identification)>), CliError> {
     match (&a.from_log, a.frequency.is_empty()) {
         (Some(_), false) => Err(CliError::Input(
             "give either --frequency or --from-log, not both".into(),
@@ -222,9 +224,18 @@ fn calibration_plot(
             .collect()
     };
     let f_max = c.modes.iter().map(|m| m.measured_hz).fold(0.0, f64::max);
-    let f_min = c.modes.iter().map(|m| m.measured_hz).fold(f64::INFINITY, f64::min);
+    let f_min = c
+        .modes
+        .iter()
+        .map(|m| m.measured_hz)
+        .fold(f64::INFINITY, f64::min);
     let (t0, fs, signal, unit) = match log {
-        Some((r, id)) => (r.start_time, r.sample_rate, r.signal.clone(), unit_of(&id.column)),
+        Some((r, id)) => (
+            r.start_time,
+            r.sample_rate,
+            r.signal.clone(),
+            unit_of(&id.column),
+        ),
         None => {
             let fs = 40.0 * f_max;
             let n = ((10.0 / f_min) * fs) as usize + 1;
@@ -234,18 +245,32 @@ fn calibration_plot(
     };
     let n = signal.len();
     let t: Vec<f64> = (0..n).map(|i| t0 + i as f64 / fs).collect();
-    let sampled = |modes: &[Mode]| -> Vec<f64> {
-        (0..n).map(|i| decay(modes, i as f64 / fs)).collect()
-    };
+    let sampled =
+        |modes: &[Mode]| -> Vec<f64> { (0..n).map(|i| decay(modes, i as f64 / fs)).collect() };
     let (after, before) = (sampled(&model(true)), sampled(&model(false)));
     let psd = Panel {
         title: "Spectrum: measured against the model".into(),
         x_label: "frequency (Hz)".into(),
         y_label: format!("PSD (({unit})²/Hz)"),
         series: vec![
-            psd_series("measured", &spectrum::welch(&signal, fs), f_max, LineStyle::solid(0)),
-            psd_series("model, calibrated", &spectrum::welch(&after, fs), f_max, LineStyle::solid(1)),
-            psd_series("model, before", &spectrum::welch(&before, fs), f_max, LineStyle::dashed(2)),
+            psd_series(
+                "measured",
+                &spectrum::welch(&signal, fs),
+                f_max,
+                LineStyle::solid(0),
+            ),
+            psd_series(
+                "model, calibrated",
+                &spectrum::welch(&after, fs),
+                f_max,
+                LineStyle::solid(1),
+            ),
+            psd_series(
+                "model, before",
+                &spectrum::welch(&before, fs),
+                f_max,
+                LineStyle::dashed(2),
+            ),
         ],
         spans: vec![],
         markers: vec![],

@@ -60,7 +60,9 @@ pub fn identify_log(file: &Path, a: &LogArgs) -> Result<(Record, Identification)
     let name = escape(&file.display().to_string());
     identify::check_modes(a.modes).map_err(|e| input_error(&name, e))?;
     let log = log::read_file(file, &a.column).map_err(|e| input_error(&name, e))?;
-    let record = log.window(a.from, a.to).map_err(|e| input_error(&name, e))?;
+    let record = log
+        .window(a.from, a.to)
+        .map_err(|e| input_error(&name, e))?;
     let id = identify::identify(&record, a.modes).map_err(|e| match e {
         moving_mass::Error::Input(i) => input_error(&name, i),
         other => other.into(),
@@ -77,14 +79,22 @@ pub fn run(a: &IdentifyArgs) -> Result<(), CliError> {
     if let Some(dir) = &a.out {
         output::ensure_dir(dir)?;
         write_atomic(&dir.join("identify.json"), &output::json_bytes(&id)?)?;
-        spectrum_plot(&a.file.display().to_string(), &record, &id, &dir.join("spectrum"))?;
+        spectrum_plot(
+            &a.file.display().to_string(),
+            &record,
+            &id,
+            &dir.join("spectrum"),
+        )?;
     }
     if a.json {
         print!("{}", String::from_utf8_lossy(&output::json_bytes(&id)?));
     } else {
         print_modes(&escape(&a.file.display().to_string()), &id);
         if let Some(dir) = &a.out {
-            println!("wrote {}/identify.json, spectrum.svg, spectrum.png", dir.display());
+            println!(
+                "wrote {}/identify.json, spectrum.svg, spectrum.png",
+                dir.display()
+            );
         }
     }
     Ok(())
@@ -176,7 +186,12 @@ fn spectrum_plot(name: &str, r: &Record, id: &Identification, stem: &Path) -> an
         title: format!("Power spectral density of {} (Welch)", id.column),
         x_label: "frequency (Hz)".into(),
         y_label: format!("PSD (({unit})²/Hz)"),
-        series: vec![psd_series("measured", &id.spectrum, f_max, LineStyle::solid(0))],
+        series: vec![psd_series(
+            "measured",
+            &id.spectrum,
+            f_max,
+            LineStyle::solid(0),
+        )],
         spans: vec![],
         markers,
         log_y: true,
@@ -198,7 +213,10 @@ fn spectrum_plot(name: &str, r: &Record, id: &Identification, stem: &Path) -> an
         log_y: false,
     };
     crate::plot::write_figure(
-        &Figure::new(format!("{}: modal identification", escape(name)), vec![psd, time]),
+        &Figure::new(
+            format!("{}: modal identification", escape(name)),
+            vec![psd, time],
+        ),
         stem,
     )?;
     Ok(())

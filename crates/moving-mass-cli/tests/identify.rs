@@ -33,7 +33,11 @@ fn simulate(dir: &std::path::Path, text: &str) -> std::path::PathBuf {
         .arg(dir.join("sim"))
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     dir.join("sim/timeseries.csv")
 }
 
@@ -48,7 +52,11 @@ fn identify_reads_a_simulation_log_and_writes_json_and_plots() {
         .arg(dir.path().join("id"))
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["sample_rate_hz"].as_f64(), Some(1000.0));
     // The default window starts when the mass has stopped, at t_m = 3 s.
@@ -109,7 +117,11 @@ fn garbage_logs_get_one_line_and_exit_2() {
     };
     let sine = |i: usize| format!("{},{}", i as f64 * 0.01, (i as f64 * 0.5).sin());
     let cases: Vec<(String, Vec<&str>, &str)> = vec![
-        (rows(&|i| format!("{},1.5", i as f64 * 0.01)), vec![], "is constant"),
+        (
+            rows(&|i| format!("{},1.5", i as f64 * 0.01)),
+            vec![],
+            "is constant",
+        ),
         (
             rows(&|i| if i == 40 { "0.4,NaN".into() } else { sine(i) }),
             vec![],
@@ -125,16 +137,31 @@ fn garbage_logs_get_one_line_and_exit_2() {
             vec![],
             "needs at least 16 samples",
         ),
-        (rows(&sine), vec!["--column", "deflection_m"], "no \"deflection_m\" column"),
-        (rows(&sine), vec!["--modes", "0"], "--modes: must be a whole number in [1, 10]"),
-        (rows(&sine), vec!["--from", "7"], "--from: must be a time in the log"),
+        (
+            rows(&sine),
+            vec!["--column", "deflection_m"],
+            "no \"deflection_m\" column",
+        ),
+        (
+            rows(&sine),
+            vec!["--modes", "0"],
+            "--modes: must be a whole number in [1, 10]",
+        ),
+        (
+            rows(&sine),
+            vec!["--from", "7"],
+            "--from: must be a time in the log",
+        ),
     ];
     for (text, extra, want) in cases {
         let (code, err, wrote) = identify_text(&text, &extra);
         assert_eq!(code, 2, "{want}: {err}");
         assert_eq!(err.lines().count(), 1, "{err}");
         assert!(err.contains(want), "want {want:?}, got {err}");
-        assert!(err.contains("log.csv") || err.starts_with("error: --"), "{err}");
+        assert!(
+            err.contains("log.csv") || err.starts_with("error: --"),
+            "{err}"
+        );
         assert!(!wrote, "{want}: wrote output");
     }
 }
@@ -156,7 +183,11 @@ fn calibrate_from_a_stiffer_machine_recovers_ei_and_refuses_the_impossible() {
         .arg(&out_dir)
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let after = v["changes"][0]["after"].as_f64().unwrap();
     // Only EI enters: I must grow by E's factor, 1.07, within 0.5 %.
@@ -194,14 +225,28 @@ fn calibrate_from_a_stiffer_machine_recovers_ei_and_refuses_the_impossible() {
     let err = String::from_utf8(out.stderr).unwrap();
     assert_eq!(out.status.code(), Some(2), "{err}");
     assert_eq!(err.lines().count(), 1, "{err}");
-    assert!(err.contains("--frequency: 1e8 Hz cannot be matched"), "{err}");
+    assert!(
+        err.contains("--frequency: 1e8 Hz cannot be matched"),
+        "{err}"
+    );
     assert!(!refused.exists());
     // Damping without a measured ratio, and an unknown --adjust.
     for (args, want) in [
-        (vec!["--frequency", "1.6", "--adjust", "damping"], "--damping-ratio"),
-        (vec!["--frequency", "1.6", "--adjust", "length"], "--adjust: must be one of"),
+        (
+            vec!["--frequency", "1.6", "--adjust", "damping"],
+            "--damping-ratio",
+        ),
+        (
+            vec!["--frequency", "1.6", "--adjust", "length"],
+            "--adjust: must be one of",
+        ),
     ] {
-        let out = cmd().arg("calibrate").arg(&nominal).args(&args).output().unwrap();
+        let out = cmd()
+            .arg("calibrate")
+            .arg(&nominal)
+            .args(&args)
+            .output()
+            .unwrap();
         let err = String::from_utf8(out.stderr).unwrap();
         assert_eq!(out.status.code(), Some(2), "{err}");
         assert!(err.contains(want) && err.lines().count() == 1, "{err}");

@@ -200,7 +200,11 @@ pub fn check_targets(targets: &[Target]) -> Result<(), InputError> {
             ),
         ));
     }
-    if !targets.iter().any(|t| t.weight > 0.0) || targets.iter().any(|t| !(t.weight >= 0.0 && t.weight.is_finite())) {
+    if !targets.iter().any(|t| t.weight > 0.0)
+        || targets
+            .iter()
+            .any(|t| !(t.weight >= 0.0 && t.weight.is_finite()))
+    {
         return Err(InputError::new(
             "frequency",
             "weights must be finite, non-negative and not all 0",
@@ -304,7 +308,8 @@ fn with_parameter(model: &Model, adjust: Adjust, p: f64) -> Result<Model, InputE
     let mut parts = model.clone().into_parts();
     match adjust {
         Adjust::SecondMoment => parts.beam.second_moment = p,
-        Adjust::AddedMassPerLength | Adjust::Damping => {
+        Adjust::AddedMassPerLength => parts.beam.added_mass_per_length = p,
+        Adjust::Damping => {
             return Err(InputError::new(
                 "adjust",
                 format!("{} is not a key of this version", adjust.key()),
@@ -337,7 +342,10 @@ fn fit_frequencies(
     targets: &[Target],
     matched: &[usize],
 ) -> Result<f64> {
-    let ln_target: Vec<f64> = targets.iter().map(|t| (2.0 * std::f64::consts::PI * t.frequency_hz).ln()).collect();
+    let ln_target: Vec<f64> = targets
+        .iter()
+        .map(|t| (2.0 * std::f64::consts::PI * t.frequency_hz).ln())
+        .collect();
     let (lo, hi) = par.bounds();
     let mut u = par.u(start);
     let h = 1e-6;
@@ -449,7 +457,10 @@ fn fit_damping(eta0: f64, beta0: f64, w: &[f64], z: &[f64]) -> Result<(f64, f64)
         } else {
             Err(InputError::new(
                 "damping_ratio",
-                format!("cannot be matched: it needs {key} = {} outside its range {r}", shortest(v)),
+                format!(
+                    "cannot be matched: it needs {key} = {} outside its range {r}",
+                    shortest(v)
+                ),
             ))
         }
     };
@@ -517,7 +528,11 @@ pub fn calibrate(text: &str, dir: &Path, request: &Request) -> Result<Calibratio
     let mut current = scenario.clone();
     if let Some(&adjust) = frequency_params.first() {
         let par = Parameter::new(adjust, &model)?;
-        let start = scenario.get(par.key).ok().and_then(|v| v.as_f64()).unwrap_or(0.0);
+        let start = scenario
+            .get(par.key)
+            .ok()
+            .and_then(|v| v.as_f64())
+            .unwrap_or(0.0);
         let p = fit_frequencies(&model, &par, start, x, targets, &matched)?;
         current.set(par.key, Value::Num(p))?;
         edit(&mut doc, par.key, p);
@@ -543,7 +558,11 @@ pub fn calibrate(text: &str, dir: &Path, request: &Request) -> Result<Calibratio
         let (eta, beta) = fit_damping(d.mass_coefficient, d.stiffness_coefficient, &w, &z)?;
         for (key, before, after) in [
             ("damping.mass_coefficient", d.mass_coefficient, eta),
-            ("damping.stiffness_coefficient", d.stiffness_coefficient, beta),
+            (
+                "damping.stiffness_coefficient",
+                d.stiffness_coefficient,
+                beta,
+            ),
         ] {
             edit(&mut doc, key, after);
             changes.push(Change {
@@ -571,7 +590,10 @@ pub fn calibrate(text: &str, dir: &Path, request: &Request) -> Result<Calibratio
         })
         .collect();
     if changes.iter().any(|c| !c.after.is_finite()) {
-        return Err(Error::numerical("the calibration", "a non-finite parameter"));
+        return Err(Error::numerical(
+            "the calibration",
+            "a non-finite parameter",
+        ));
     }
     Ok(Calibration {
         position_m: x,
@@ -602,15 +624,23 @@ mod tests {
 
     #[test]
     fn second_moment_scales_as_frequency_squared_and_keeps_the_text() {
-        let before = calibrate(TEXT, Path::new("."), &request(1.5, None, &[Adjust::SecondMoment]))
-            .unwrap()
-            .modes[0]
+        let before = calibrate(
+            TEXT,
+            Path::new("."),
+            &request(1.5, None, &[Adjust::SecondMoment]),
+        )
+        .unwrap()
+        .modes[0]
             .before_hz;
         // f ∝ √I exactly, so 3 % more frequency needs 1.03² the second moment.
         let c = calibrate(
             TEXT,
             Path::new("."),
-            &request(1.03 * before, Some(0.02), &[Adjust::SecondMoment, Adjust::Damping]),
+            &request(
+                1.03 * before,
+                Some(0.02),
+                &[Adjust::SecondMoment, Adjust::Damping],
+            ),
         )
         .unwrap();
         let i = c.changes[0].after;
@@ -623,18 +653,59 @@ mod tests {
     }
 
     #[test]
+    fn added_mass_lowers_the_frequency_as_the_mass_per_length_grows() {
+        // Without the moving mass, f ∝ 1/√(ρA + μ): 5 % lower needs μ = ρA (1/0.95² − 1).
+        let text = TEXT.replace("mass = 70.0", "mass = 0.0");
+        let adjust = [Adjust::AddedMassPerLength];
+        let before = calibrate(&text, Path::new("."), &request(1.0, None, &adjust))
+            .unwrap()
+            .modes[0]
+            .before_hz;
+        let c = calibrate(
+            &text,
+            Path::new("."),
+            &request(0.95 * before, None, &adjust),
+        )
+        .unwrap();
+        let rho_a = 7820.0 * 9.0024e-4;
+        let want = rho_a * (1.0 / (0.95 * 0.95) - 1.0);
+        assert_eq!(c.changes[0].key, "beam.added_mass_per_length");
+        assert!(
+            (c.changes[0].after / want - 1.0).abs() < 1e-9,
+            "{:?}",
+            c.changes
+        );
+        assert!(c.toml.contains("added_mass_per_length = "), "{}", c.toml);
+        // Added mass only lowers f: a higher frequency is out of reach.
+        let e =
+            calibrate(&text, Path::new("."), &request(1.1 * before, None, &adjust)).unwrap_err();
+        assert!(e.to_string().contains("cannot be matched"), "{e}");
+    }
+
+    #[test]
     fn impossible_calibrations_are_refused() {
-        let e = calibrate(TEXT, Path::new("."), &request(1e8, None, &[Adjust::SecondMoment]))
-            .unwrap_err();
+        let e = calibrate(
+            TEXT,
+            Path::new("."),
+            &request(1e8, None, &[Adjust::SecondMoment]),
+        )
+        .unwrap_err();
         let Error::Input(e) = e else { panic!("{e:?}") };
         assert_eq!(e.field, "frequency");
         assert!(e.message.contains("cannot be matched"), "{e}");
-        let e = calibrate(TEXT, Path::new("."), &request(1.5, None, &[Adjust::Damping]))
-            .unwrap_err();
+        let e = calibrate(
+            TEXT,
+            Path::new("."),
+            &request(1.5, None, &[Adjust::Damping]),
+        )
+        .unwrap_err();
         assert!(e.to_string().contains("damping ratio"), "{e}");
         // Rayleigh with η, β ≥ 0 is convex in ω with its minimum √(ηβ): two ratios falling
         // steeply cannot both be met with β alone; the best fit is η alone.
         let (eta, beta) = fit_damping(0.0, 0.0, &[10.0, 40.0], &[0.02, 0.005]).unwrap();
-        assert!((eta - 0.4).abs() < 1e-12 && beta.abs() < 1e-15, "{eta} {beta}");
+        assert!(
+            (eta - 0.4).abs() < 1e-12 && beta.abs() < 1e-15,
+            "{eta} {beta}"
+        );
     }
 }

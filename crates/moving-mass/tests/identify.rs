@@ -98,7 +98,11 @@ fn identify_text(text: &str, modes: usize) -> Identification {
 fn nearest(id: &Identification, f: f64) -> identify::Mode {
     *id.modes
         .iter()
-        .min_by(|a, b| (a.frequency_hz - f).abs().total_cmp(&(b.frequency_hz - f).abs()))
+        .min_by(|a, b| {
+            (a.frequency_hz - f)
+                .abs()
+                .total_cmp(&(b.frequency_hz - f).abs())
+        })
         .unwrap()
 }
 

@@ -283,7 +283,16 @@ mod tests {
     fn pencil_and_fit_recover_an_exact_two_mode_signal() {
         // Two exact decaying modes and an offset: the pencil finds the poles, the fit keeps them.
         let dt = 1e-3;
-        let truth = [Pole { sigma: 0.3, omega: 20.0 }, Pole { sigma: 1.5, omega: 60.0 }];
+        let truth = [
+            Pole {
+                sigma: 0.3,
+                omega: 20.0,
+            },
+            Pole {
+                sigma: 1.5,
+                omega: 60.0,
+            },
+        ];
         let y: Vec<f64> = (0..3000)
             .map(|i| {
                 let t = i as f64 * dt;
@@ -296,14 +305,27 @@ mod tests {
         for want in truth {
             let got = poles
                 .iter()
-                .min_by(|a, b| (a.omega - want.omega).abs().total_cmp(&(b.omega - want.omega).abs()))
+                .min_by(|a, b| {
+                    (a.omega - want.omega)
+                        .abs()
+                        .total_cmp(&(b.omega - want.omega).abs())
+                })
                 .unwrap();
-            assert!((got.omega - want.omega).abs() < 1e-6 * want.omega, "{got:?}");
+            assert!(
+                (got.omega - want.omega).abs() < 1e-6 * want.omega,
+                "{got:?}"
+            );
             assert!((got.sigma - want.sigma).abs() < 1e-6, "{got:?}");
         }
         let start = [
-            Pole { sigma: 0.25, omega: 20.1 },
-            Pole { sigma: 1.0, omega: 59.5 },
+            Pole {
+                sigma: 0.25,
+                omega: 20.1,
+            },
+            Pole {
+                sigma: 1.0,
+                omega: 59.5,
+            },
         ];
         let f = fit(&y, dt, &start).unwrap();
         assert!((f.offset - 0.2).abs() < 1e-9);

@@ -383,12 +383,18 @@ mod tests {
         assert!(e.message.contains("line 3"), "{e}");
         let e = log("time_s,acceleration_m_s2\n0,1\n0.1,2\n0.1,3\n").unwrap_err();
         assert_eq!(e.field, "time_s");
-        assert!(e.message.contains("line 4") && e.message.contains("increase"), "{e}");
+        assert!(
+            e.message.contains("line 4") && e.message.contains("increase"),
+            "{e}"
+        );
         let e = log("time_s,x\n0,1\n").unwrap_err();
         assert!(e.message.contains("--column"), "{e}");
         let two = log("time_s,acceleration_m_s2\n0,1\n0.1,2\n").unwrap();
         let e = two.window(None, None).unwrap_err();
-        assert!(e.message.contains("at least 16 samples") && e.message.contains("got 2"), "{e}");
+        assert!(
+            e.message.contains("at least 16 samples") && e.message.contains("got 2"),
+            "{e}"
+        );
         let mut text = String::from("time_s,acceleration_m_s2\n");
         for i in 0..100 {
             text.push_str(&format!("{},{}\n", i as f64 * 0.01, 0.5));
@@ -420,6 +426,10 @@ mod tests {
         assert_eq!(r.signal.len(), 201);
         // Linear interpolation between 0.5 and 0.9 at t = 0.7: the mean of the two.
         let want = 0.5 * ((7.0_f64 * 0.5).sin() + (7.0_f64 * 0.9).sin());
-        assert!((r.signal[70] - want).abs() < 1e-12, "{} {want}", r.signal[70]);
+        assert!(
+            (r.signal[70] - want).abs() < 1e-12,
+            "{} {want}",
+            r.signal[70]
+        );
     }
 }

@@ -69,7 +69,10 @@ impl Mode {
     }
     /// ω_d = ω_n √(1 − ζ²), rad/s.
     pub fn damped_omega(&self) -> f64 {
-        self.omega() * (1.0 - self.damping_ratio * self.damping_ratio).max(0.0).sqrt()
+        self.omega()
+            * (1.0 - self.damping_ratio * self.damping_ratio)
+                .max(0.0)
+                .sqrt()
     }
     /// The mode's contribution at `t` s from the record's start.
     pub fn value(&self, t: f64) -> f64 {
@@ -164,7 +167,10 @@ pub fn identify(record: &Record, modes: usize) -> Result<Identification> {
         out = modes_of(&f);
     }
     out.sort_by(|a, b| a.frequency_hz.total_cmp(&b.frequency_hz));
-    if let Some(m) = out.iter().find(|m| !(m.frequency_hz > 0.0 && m.damping_ratio < 1.0)) {
+    if let Some(m) = out
+        .iter()
+        .find(|m| !(m.frequency_hz > 0.0 && m.damping_ratio < 1.0))
+    {
         return Err(Error::numerical(
             format!(
                 "the decaying-sinusoid fit (a mode went to f = {} Hz, ζ = {})",
@@ -190,12 +196,7 @@ pub fn identify(record: &Record, modes: usize) -> Result<Identification> {
 
 /// The pole that starts each peak's mode: the pencil's nearest in frequency, or the peak's
 /// own frequency with ζ = [`START_DAMPING`].
-fn start_poles(
-    y: &[f64],
-    fs: f64,
-    peaks: &[Peak],
-    resolution_hz: f64,
-) -> Result<Vec<fit::Pole>> {
+fn start_poles(y: &[f64], fs: f64, peaks: &[Peak], resolution_hz: f64) -> Result<Vec<fit::Pole>> {
     let f_top = peaks.iter().map(|p| p.frequency_hz).fold(0.0, f64::max);
     let r = ((fs / (fit::SAMPLES_PER_PERIOD * f_top)).floor() as usize)
         .min(y.len() / 60)
@@ -245,8 +246,8 @@ fn modes_of(f: &fit::Fit) -> Vec<Mode> {
                 (g[0] * g[0] * f.cov(o, o)
                     + 2.0 * g[0] * g[1] * f.cov(o, o + 1)
                     + g[1] * g[1] * f.cov(o + 1, o + 1))
-                    .max(0.0)
-                    .sqrt()
+                .max(0.0)
+                .sqrt()
             };
             Mode {
                 frequency_hz: wn / two_pi,
@@ -278,9 +279,16 @@ mod tests {
             .collect();
         let r = Record::new("acceleration_m_s2", 0.0, fs, y).unwrap();
         let id = identify(&r, 3).unwrap();
-        let m = id.modes.iter().max_by(|a, b| a.amplitude.total_cmp(&b.amplitude)).unwrap();
+        let m = id
+            .modes
+            .iter()
+            .max_by(|a, b| a.amplitude.total_cmp(&b.amplitude))
+            .unwrap();
         assert!((m.frequency_hz - f).abs() < 1e-9 * f, "{m:?}");
         assert!((m.damping_ratio - zeta).abs() < 1e-8, "{m:?}");
-        assert!((m.amplitude - 1e-3).abs() < 1e-12 && (m.phase_rad - 0.4).abs() < 1e-8, "{m:?}");
+        assert!(
+            (m.amplitude - 1e-3).abs() < 1e-12 && (m.phase_rad - 0.4).abs() < 1e-8,
+            "{m:?}"
+        );
     }
 }
