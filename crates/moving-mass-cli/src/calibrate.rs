@@ -44,10 +44,11 @@ pub struct CalibrateArgs {
     pub out: Option<PathBuf>,
 }
 
+/// A log's window and what was identified in it.
+type IdentifiedLog = (identify::Record, Identification);
+
 /// The measured modes: from --frequency/--damping-ratio, or identified from the log.
-fn targets(
-    a: &CalibrateArgs,
-) -> Result<(Vec<Target>, Option<(identify::Record, Identification)>), CliError> {
+fn targets(a: &CalibrateArgs) -> Result<(Vec<Target>, Option<IdentifiedLog>), CliError> {
     match (&a.from_log, a.frequency.is_empty()) {
         (Some(_), false) => Err(CliError::Input(
             "give either --frequency or --from-log, not both".into(),
@@ -188,7 +189,7 @@ fn decay(modes: &[Mode], t: f64) -> f64 {
 fn calibration_plot(
     name: &str,
     c: &Calibration,
-    log: Option<&(identify::Record, Identification)>,
+    log: Option<&IdentifiedLog>,
     stem: &Path,
 ) -> anyhow::Result<()> {
     // The measured modes with the model's (f, ζ) before and after.
