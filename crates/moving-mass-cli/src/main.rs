@@ -9,7 +9,9 @@ use std::process::ExitCode;
 
 use clap::{Args, CommandFactory, Parser, Subcommand};
 
+mod calibrate;
 mod format;
+mod identify;
 mod input;
 mod merge;
 mod modal;
@@ -169,6 +171,12 @@ enum Command {
     /// position_m, velocity_m_s, acceleration_m_s2, jerk_m_s3; positions exact, the last row
     /// the stop at rest), or with --format json its segments and peaks.
     Profile(profile::ProfileArgs),
+    /// Identify frequencies, damping ratios and amplitudes of a log's free vibration (a CSV
+    /// with time_s and a signal column; a simulation's own timeseries.csv works too).
+    Identify(identify::IdentifyArgs),
+    /// Adjust a scenario's second_moment, added_mass_per_length or damping so that its modes
+    /// at the load position match measured ones; writes calibrated.toml.
+    Calibrate(calibrate::CalibrateArgs),
     /// Print a built-in scenario's TOML, or list them.
     Example {
         /// Example name; omit to list them.
@@ -225,6 +233,8 @@ fn run(cli: Cli) -> Result<(), CliError> {
         }),
         Command::Tune(args) => tune::run(&args),
         Command::Profile(args) => profile::run(&args),
+        Command::Identify(args) => identify::run(&args),
+        Command::Calibrate(args) => calibrate::run(&args),
         Command::Example { name: None } => {
             for e in moving_mass::scenario::examples::EXAMPLES {
                 println!("{:<16} {}", e.name, e.description);

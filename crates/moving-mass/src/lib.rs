@@ -30,9 +30,11 @@
 pub mod analysis;
 pub mod assembly;
 pub mod banded;
+pub mod calibrate;
 pub mod design;
 pub mod element;
 pub mod error;
+pub mod identify;
 pub mod integrate;
 pub mod modal;
 pub mod modal_scheme;
