@@ -15,6 +15,7 @@ mod modal;
 mod output;
 mod plot;
 mod reproduce;
+mod serve;
 mod simulate;
 mod sweep;
 mod tune;
@@ -146,6 +147,17 @@ enum Command {
     /// with --max-residual, the shortest move under a bound), with the paper's rule and the
     /// unshaped move as references and a robustness band over payload and stop shifts.
     Tune(tune::TuneArgs),
+    /// Serve a web page (and its JSON API) to explore a design with sliders, on loopback by
+    /// default; prints the URL. Ctrl-C stops it.
+    Serve {
+        /// Address to listen on; anything but loopback (127.0.0.1, ::1) is reachable from
+        /// other machines (a warning is printed).
+        #[arg(long, value_name = "HOST", default_value = "127.0.0.1")]
+        host: String,
+        /// Port to listen on (0: any free port, printed in the URL).
+        #[arg(long, value_name = "PORT", default_value_t = 8080)]
+        port: u16,
+    },
     /// Print a built-in scenario's TOML, or list them.
     Example {
         /// Example name; omit to list them.
@@ -194,6 +206,7 @@ fn run(cli: Cli) -> Result<(), CliError> {
             out: out.as_deref(),
         }),
         Command::Tune(args) => tune::run(&args),
+        Command::Serve { host, port } => serve::run(&host, port),
         Command::Example { name: None } => {
             for e in moving_mass::scenario::examples::EXAMPLES {
                 println!("{:<16} {}", e.name, e.description);

@@ -1,0 +1,316 @@
+//! The synchronous endpoints: simulate, modal, sweep and the examples. Each handler reads
+//! its request ([`crate::input`]), makes one library call on the blocking pool
+//! ([`compute`]) and answers JSON with the structure of the command line tool's files.
+
+use std::sync::atomic::AtomicBool;
+
+use axum::Json;
+use axum::body::Bytes;
+use axum::extract::rejection::BytesRejection;
+use axum::extract::{Path, State};
+use axum::http::{StatusCode, header};
+use axum::response::{IntoResponse, Response};
+use moving_mass::analysis;
+use moving_mass::integrate::TimeGrid;
+use moving_mass::modal;
+use moving_mass::model::Model;
+use moving_mass::scenario::{Scenario, Value, examples as builtin};
+use moving_mass::study;
+use serde::Deserialize;
+use serde_json::{Map, Value as Json_, json};
+
+use crate::error::ApiError;
+use crate::input::{self, only, optional};
+use crate::{AppState, OPENAPI};
+
+/// A JSON answer or an error answer.
+pub type Answer = Result<Json<Json_>, ApiError>;
+
+/// The request body as JSON; a body over the cap is 413, one that is not JSON is 400 on `body`.
+pub fn body_json(body: Result<Bytes, BytesRejection>) -> Result<Json_, ApiError> {
+    let bytes = body.map_err(|e| ApiError::status(e.status(), e.body_text()))?;
+    serde_json::from_slice(&bytes)
+        .map_err(|e| ApiError::bad("body", format!("is not valid JSON ({e})")))
+}
+
+/// Runs `f` on the blocking pool once a computation slot is free. A panic inside `f` is a
+/// 500 answer; the server goes on.
+pub async fn compute<T: Send + 'static>(
+    state: &AppState,
+    f: impl FnOnce() -> Result<T, ApiError> + Send + 'static,
+) -> Result<T, ApiError> {
+    let _permit =
+        state.compute.acquire().await.map_err(|_| {
+            ApiError::status(StatusCode::SERVICE_UNAVAILABLE, "the server is stopping")
+        })?;
+    tokio::task::spawn_blocking(f).await.map_err(|e| {
+        ApiError::status(
+            StatusCode::INTERNAL_SERVER_ERROR,
+            if e.is_panic() {
+                "the computation panicked (a bug: please report the request); the server goes on"
+            } else {
+                "the computation was stopped"
+            },
+        )
+    })?
+}
+
+/// Refuses a run of more than `max` work units: time steps × elements × `points`.
+pub fn check_work(model: &Model, points: usize, max: f64) -> Result<(), ApiError> {
+    let steps = TimeGrid::of(model)?.times.len();
+    let elements = model.beam().elements;
+    let work = steps as f64 * elements as f64 * points as f64;
+    if work > max {
+        return Err(ApiError::bad(
+            "scenario",
+            format!(
+                "the run is {steps} time steps × {elements} elements × {points} point(s) = {work:e}; \
+                 the server runs at most {max:e} per request (use the command line tool for longer runs)"
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// A value as JSON (serde_json keeps every f64 exactly, in shortest round-trip form).
+fn to_json<T: serde::Serialize>(value: &T) -> Result<Json_, ApiError> {
+    serde_json::to_value(value).map_err(|e| {
+        ApiError::status(
+            StatusCode::INTERNAL_SERVER_ERROR,
+            format!("cannot write JSON: {e}"),
+        )
+    })
+}
+
+/// A scenario as TOML text, the content of a scenario file.
+pub fn toml_text(s: &Scenario) -> Result<String, ApiError> {
+    toml::to_string(s).map_err(|e| {
+        ApiError::status(
+            StatusCode::INTERNAL_SERVER_ERROR,
+            format!("cannot write TOML: {e}"),
+        )
+    })
+}
+
+/// `POST /api/simulate`: the body is the scenario. Answers `summary` (as `summary.json`),
+/// `timeseries` (column name → values, as `timeseries.csv`), `scenario` (JSON) and
+/// `scenario_toml`.
+pub async fn simulate(
+    State(state): State<AppState>,
+    body: Result<Bytes, BytesRejection>,
+) -> Answer {
+    let body = body_json(body)?;
+    let parsed = input::scenario(&body, "scenario")?;
+    let max = state.config.max_work;
+    let out = compute(&state, move || {
+        let model = parsed.model()?;
+        check_work(&model, 1, max)?;
+        let sim = analysis::simulate(&model)?;
+        let mut columns = Map::new();
+        for (name, column) in sim.columns() {
+            columns.insert(name.to_string(), to_json(&column)?);
+        }
+        Ok(json!({
+            "summary": to_json(&sim.summary)?,
+            "timeseries": columns,
+            "scenario": to_json(&parsed.scenario)?,
+            "scenario_toml": toml_text(&parsed.scenario)?,
+        }))
+    })
+    .await?;
+    Ok(Json(out))
+}
+
+/// Positions of a modal request: a count spread over the travel, or the positions themselves.
+#[derive(Deserialize)]
+#[serde(untagged)]
+enum Positions {
+    Count(usize),
+    List(Vec<f64>),
+}
+
+/// `POST /api/modal`: `{"scenario", "positions" (count, default 21, or a list in m),
+/// "modes" (default 3), "axial" (default false)}` → the structure of `modal --json`.
+pub async fn modal(State(state): State<AppState>, body: Result<Bytes, BytesRejection>) -> Answer {
+    let body = body_json(body)?;
+    only(&body, &["scenario", "positions", "modes", "axial"])?;
+    let parsed = input::scenario_of(&body)?;
+    let positions: Option<Positions> = optional(
+        &body,
+        "positions",
+        "a whole number in [2, 100000] or a list of positions in m",
+    )?;
+    let modes: usize = optional(&body, "modes", "a whole number ≥ 1")?.unwrap_or(3);
+    let axial: bool = optional(&body, "axial", "true or false")?.unwrap_or(false);
+    let out = compute(&state, move || {
+        let model = parsed.model()?;
+        let xs = match positions {
+            None => modal::travel_positions(&model, 21)?,
+            Some(Positions::Count(n)) => modal::travel_positions(&model, n)?,
+            Some(Positions::List(xs)) => xs,
+        };
+        to_json(&modal::frequency_table(&model, &xs, modes, axial)?)
+    })
+    .await?;
+    Ok(Json(out))
+}
+
+/// One axis of a sweep request.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct VaryAxis {
+    key: String,
+    values: Vec<Json_>,
+}
+
+/// One tie of a sweep request.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct TieSpec {
+    key: String,
+    expr: String,
+}
+
+/// A JSON number or string as a scenario value.
+fn value_of(v: &Json_, key: &str) -> Result<Value, ApiError> {
+    match v {
+        Json_::Number(n) if n.is_i64() => Ok(Value::Int(n.as_i64().unwrap_or_default())),
+        Json_::Number(n) => n
+            .as_f64()
+            .map(Value::Num)
+            .ok_or_else(|| ApiError::bad(key, "must be a finite number")),
+        Json_::String(s) => Ok(Value::Text(s.clone())),
+        _ => Err(ApiError::bad(
+            key,
+            "each value must be a number or a string",
+        )),
+    }
+}
+
+/// `POST /api/sweep`: `{"scenario", "vary": [{"key", "values"}…] (the first varies fastest),
+/// "tie": [{"key", "expr"}…]}` → `columns` (the columns of `results.csv`: the varied and tied
+/// keys, the metrics, `error`; a missing number is null) and `order` (their names in order).
+pub async fn sweep(State(state): State<AppState>, body: Result<Bytes, BytesRejection>) -> Answer {
+    let body = body_json(body)?;
+    only(&body, &["scenario", "vary", "tie"])?;
+    let parsed = input::scenario_of(&body)?;
+    let vary: Vec<VaryAxis> = optional(&body, "vary", "a list of {\"key\", \"values\"}")?
+        .ok_or_else(|| ApiError::bad("vary", "is required: a list of {\"key\", \"values\"}"))?;
+    let tie: Vec<TieSpec> =
+        optional(&body, "tie", "a list of {\"key\", \"expr\"}")?.unwrap_or_default();
+    let mut axes = Vec::with_capacity(vary.len());
+    for a in &vary {
+        let values = a
+            .values
+            .iter()
+            .map(|v| value_of(v, &a.key))
+            .collect::<Result<Vec<_>, _>>()?;
+        axes.push(study::Axis::new(&a.key, values)?);
+    }
+    let ties = tie
+        .iter()
+        .map(|t| study::Tie::parse(&format!("{}={}", t.key, t.expr)))
+        .collect::<Result<Vec<_>, _>>()?;
+    let (max_points, max_work) = (state.config.max_sweep_points, state.config.max_work);
+    let out = compute(&state, move || {
+        let plan = study::Plan::new(parsed.scenario, axes, ties)?;
+        if plan.len() > max_points {
+            return Err(ApiError::bad(
+                "vary",
+                format!(
+                    "the grid has {} points; the server runs at most {max_points} (use `moving-mass sweep`)",
+                    plan.len()
+                ),
+            ));
+        }
+        check_work(&plan.model(0)?, plan.len(), max_work)?;
+        let points = study::run_all(&plan, &AtomicBool::new(false));
+        results_columns(&plan, &points)
+    })
+    .await?;
+    Ok(Json(out))
+}
+
+/// The columns of `results.csv` from the points, in grid order.
+fn results_columns(plan: &study::Plan, points: &[study::Point]) -> Result<Json_, ApiError> {
+    let mut columns = Map::new();
+    let mut order = Vec::new();
+    for (j, key) in plan.input_keys().into_iter().enumerate() {
+        let column: Vec<Json_> = points
+            .iter()
+            .map(|p| match &p.inputs[j] {
+                None => Json_::Null,
+                Some(Value::Text(t)) => Json_::String(t.clone()),
+                Some(v) => v.as_f64().map_or(Json_::Null, |x| json!(x)),
+            })
+            .collect();
+        columns.insert(key.to_string(), Json_::Array(column));
+        order.push(key.to_string());
+    }
+    let metrics: Vec<_> = points.iter().map(study::Point::metrics).collect();
+    for (m, name) in study::METRICS.iter().enumerate() {
+        let column: Vec<Option<f64>> = metrics.iter().map(|r| r[m]).collect();
+        columns.insert(name.to_string(), to_json(&column)?);
+        order.push(name.to_string());
+    }
+    let errors: Vec<String> = points
+        .iter()
+        .map(|p| {
+            p.result
+                .as_ref()
+                .err()
+                .map_or(String::new(), |e| e.to_string().replace('\n', " "))
+        })
+        .collect();
+    columns.insert("error".into(), to_json(&errors)?);
+    order.push("error".into());
+    Ok(json!({ "columns": columns, "order": order }))
+}
+
+/// `GET /api/examples`: `[{"name", "description"}…]`.
+pub async fn examples() -> Json<Json_> {
+    Json(Json_::Array(
+        builtin::EXAMPLES
+            .iter()
+            .map(|e| json!({ "name": e.name, "description": e.description }))
+            .collect(),
+    ))
+}
+
+/// `GET /api/examples/{name}`: `{"name", "description", "toml", "scenario"}` (the scenario as
+/// JSON, the shape `POST /api/simulate` takes).
+pub async fn example(Path(name): Path<String>) -> Answer {
+    let e = builtin::EXAMPLES
+        .iter()
+        .find(|e| e.name == name)
+        .ok_or_else(|| {
+            let err = builtin::example_text(&name).err();
+            ApiError::not_found(err.map_or_else(String::new, |e| e.message))
+        })?;
+    let scenario = Scenario::from_toml_str(e.toml)?;
+    Ok(Json(json!({
+        "name": e.name,
+        "description": e.description,
+        "toml": e.toml,
+        "scenario": to_json(&scenario)?,
+    })))
+}
+
+/// `GET /api/openapi.json`.
+pub async fn openapi() -> Response {
+    ([(header::CONTENT_TYPE, "application/json")], OPENAPI).into_response()
+}
+
+/// Any other path: 404 in the API's error shape.
+pub async fn not_found() -> ApiError {
+    ApiError::not_found("no such route (see GET /api/openapi.json)")
+}
+
+/// The answer to a panic in a handler (the catch-panic layer): 500, the server goes on.
+pub fn panicked(_: Box<dyn std::any::Any + Send + 'static>) -> Response {
+    ApiError::status(
+        StatusCode::INTERNAL_SERVER_ERROR,
+        "the request panicked (a bug: please report it); the server goes on",
+    )
+    .into_response()
+}
