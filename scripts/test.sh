@@ -4,6 +4,9 @@
 # compare it with the command line tool built by the first step.
 #
 # Needs cargo, and python3 ≥ 3.9 with the venv module; maturin, pytest and numpy come from PyPI.
+# The page of `moving-mass serve` is tested in Debian's headless Chromium (/usr/bin/chromium,
+# or $CHROMIUM) with Node.js and playwright-core from npm; without them that step is skipped
+# with a notice (in CI, CI=true, it fails instead: .ci/run installs them).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -16,8 +19,21 @@ fail() {
 step "cargo test --release --workspace"
 cargo test --release --workspace
 
-step "the command line tool the Python tests compare against"
+step "the command line tool the Python and browser tests compare against"
 cargo build --release -p moving-mass-cli
+
+step "browser end-to-end test of the moving-mass serve page (headless Chromium)"
+e2e=crates/moving-mass-server/e2e
+chromium=${CHROMIUM:-/usr/bin/chromium}
+if command -v node >/dev/null && command -v npm >/dev/null && [ -x "$chromium" ]; then
+  (cd "$e2e" && npm ci --no-audit --no-fund --loglevel=error) \
+    || fail "npm ci in $e2e failed (playwright-core from the npm registry)"
+  CHROMIUM="$chromium" node "$e2e/e2e.mjs" target/release/moving-mass
+elif [ -n "${CI:-}" ]; then
+  fail "node, npm and $chromium are needed for the browser test (.ci/run installs them)"
+else
+  echo "NOTICE: browser test skipped: it needs node, npm and $chromium (Debian: apt-get install -y chromium nodejs npm)"
+fi
 
 command -v python3 >/dev/null || fail "python3 is not installed (Debian: apt-get install python3 python3-venv)"
 python3 -c 'import sys; sys.exit(0 if sys.version_info >= (3, 9) else 1)' \

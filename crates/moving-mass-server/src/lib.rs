@@ -178,3 +178,22 @@ pub fn start(host: &str, port: u16, config: Config) -> std::io::Result<Running> 
         })?;
     Ok(Running { addr, thread })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn loopback_is_127_and_the_ipv6_one() {
+        for (addr, want) in [
+            ("127.0.0.1:80", true),
+            ("127.3.4.5:80", true),
+            ("[::1]:80", true),
+            ("0.0.0.0:80", false),
+            ("[::]:80", false),
+            ("192.168.1.2:80", false),
+        ] {
+            assert_eq!(is_loopback(&addr.parse().unwrap()), want, "{addr}");
+        }
+    }
+}
