@@ -19,6 +19,7 @@ const state = {
   timer: null,
   slowTimer: null,
   slowSeq: 0,
+  slowAbort: null, // aborts the frequency table and sweep requests of an older design
 };
 
 // ---------- numbers for display ----------
@@ -64,8 +65,8 @@ class ApiError extends Error {
   }
 }
 
-async function api(method, path, body) {
-  const init = { method, headers: {} };
+async function api(method, path, body, signal) {
+  const init = { method, headers: {}, signal };
   if (body !== undefined) {
     init.headers["content-type"] = "application/json";
     init.body = JSON.stringify(body);
@@ -295,9 +296,12 @@ async function update() {
     return;
   }
   state.busy = true;
+  if (state.slowAbort) state.slowAbort.abort();
+  clearTimeout(state.slowTimer);
   const t0 = performance.now();
   try {
     const sim = await api("POST", "/api/simulate", state.scenario);
+    const t1 = performance.now();
     state.current = sim;
     showError(null);
     drawTimePlots();
@@ -308,6 +312,7 @@ async function update() {
     state.updates += 1;
     document.body.dataset.updates = String(state.updates);
     document.body.dataset.lastMs = ms.toFixed(1);
+    document.body.dataset.fetchMs = (t1 - t0).toFixed(1);
     $("status").textContent = `${sim.summary.steps} steps: ${ms.toFixed(0)} ms from request to plots`;
     scheduleSlow();
   } catch (e) {
@@ -322,18 +327,21 @@ async function update() {
   }
 }
 
-// The frequency table and the residual sweep: slower, so they follow once the sliders rest.
+// The frequency table and the residual sweep: slower, so they follow once the sliders rest
+// (300 ms without a change), and a slider that moves again aborts them.
 function scheduleSlow() {
   clearTimeout(state.slowTimer);
-  state.slowTimer = setTimeout(updateSlow, 120);
+  state.slowTimer = setTimeout(updateSlow, 300);
 }
 
 async function updateSlow() {
   const seq = ++state.slowSeq;
+  const abort = new AbortController();
+  state.slowAbort = abort;
   const scenario = JSON.parse(JSON.stringify(state.scenario));
   const s = state.current.summary;
   try {
-    const modal = await api("POST", "/api/modal", { scenario, positions: 21, modes: 1 });
+    const modal = await api("POST", "/api/modal", { scenario, positions: 21, modes: 1 }, abort.signal);
     if (seq !== state.slowSeq) return;
     state.modal = modal;
     drawFrequency();
@@ -349,7 +357,7 @@ async function updateSlow() {
       const sweep = await api("POST", "/api/sweep", {
         scenario,
         vary: [{ key: "profile.decel_time", values }],
-      });
+      }, abort.signal);
       if (seq !== state.slowSeq) return;
       state.sweep = {
         td: sweep.columns["profile.decel_time"],
@@ -362,7 +370,7 @@ async function updateSlow() {
     drawResidual();
     document.body.dataset.slowUpdates = String(seq);
   } catch (e) {
-    if (seq === state.slowSeq) showError(e);
+    if (seq === state.slowSeq && e.name !== "AbortError") showError(e);
   }
 }
 

@@ -141,6 +141,32 @@ try {
     `${plotted.n} points, last ${plotted.last} mm`);
   await page.screenshot({ path: join(shots, "after-slider.png"), fullPage: true });
 
+  // Latency of a slider step for every example: request, answer and redraw of the plots.
+  // The issue asks for 150 ms; the median of 5 steps is held to it (the slowest is printed).
+  const names = await page.$$eval("#example option", (os) => os.map((o) => o.value));
+  for (const name of names) {
+    const k = Number(await page.evaluate(() => document.body.dataset.updates));
+    await page.selectOption("#example", name);
+    let m = await settled(page, k + 1, 250);
+    const ms = [];
+    const fetchMs = [];
+    await page.focus("#slider-profile-move_time");
+    for (let i = 0; i < 5; i++) {
+      await page.keyboard.press("ArrowRight");
+      m = await settled(page, m + 1, 150);
+      ms.push(Number(await page.evaluate(() => document.body.dataset.lastMs)));
+      fetchMs.push(Number(await page.evaluate(() => document.body.dataset.fetchMs)));
+    }
+    ms.sort((a, b) => a - b);
+    fetchMs.sort((a, b) => a - b);
+    check(`${name}: a slider step reaches the plots within 150 ms (median of 5)`, ms[2] < 150,
+      `median ${ms[2]} ms (of which the request ${fetchMs[2]} ms), slowest ${ms[4]} ms`);
+  }
+  await page.selectOption("#example", "table2-shaped");
+  await page.focus("#slider-profile-decel_time");
+  for (let i = 0; i < 20; i++) await page.keyboard.press("ArrowRight");
+  await settled(page, Number(await page.evaluate(() => document.body.dataset.updates)) + 1);
+
   // Tune, searching the trapezoid only (the quickest search), and see the table.
   for (const k of ["s-curve", "shaped", "cycloidal"]) await page.uncheck(`#tune-kinds input[value="${k}"]`);
   await page.click("#tune");

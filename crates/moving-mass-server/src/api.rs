@@ -2,7 +2,9 @@
 //! its request ([`crate::input`]), makes one library call on the blocking pool
 //! ([`compute`]) and answers JSON with the structure of the command line tool's files.
 
-use std::sync::atomic::AtomicBool;
+use std::collections::BTreeMap;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 use axum::Json;
 use axum::body::Bytes;
@@ -16,7 +18,7 @@ use moving_mass::modal;
 use moving_mass::model::Model;
 use moving_mass::scenario::{Scenario, Value, examples as builtin};
 use moving_mass::study;
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 use serde_json::{Map, Value as Json_, json};
 
 use crate::error::ApiError;
@@ -33,17 +35,43 @@ pub fn body_json(body: Result<Bytes, BytesRejection>) -> Result<Json_, ApiError>
         .map_err(|e| ApiError::bad("body", format!("is not valid JSON ({e})")))
 }
 
-/// Runs `f` on the blocking pool once a computation slot is free. A panic inside `f` is a
-/// 500 answer; the server goes on.
+/// Runs `f` on the blocking pool once a computation slot is free. The slot is held by the
+/// computation itself, so a client that goes away cannot make room for more work than
+/// [`crate::Config::compute_slots`]. A panic inside `f` is a 500 answer; the server goes on.
 pub async fn compute<T: Send + 'static>(
     state: &AppState,
     f: impl FnOnce() -> Result<T, ApiError> + Send + 'static,
 ) -> Result<T, ApiError> {
-    let _permit =
-        state.compute.acquire().await.map_err(|_| {
+    compute_cancellable(state, move |_| f()).await
+}
+
+/// Sets its flag when dropped: the request's future was dropped (the client went away).
+struct CancelOnDrop(Arc<AtomicBool>);
+
+impl Drop for CancelOnDrop {
+    fn drop(&mut self) {
+        self.0.store(true, Ordering::Relaxed);
+    }
+}
+
+/// [`compute`] handing `f` a flag that is set once the client has gone away, for library
+/// calls that can stop early (a sweep checks it before each point).
+pub async fn compute_cancellable<T: Send + 'static>(
+    state: &AppState,
+    f: impl FnOnce(&AtomicBool) -> Result<T, ApiError> + Send + 'static,
+) -> Result<T, ApiError> {
+    let permit =
+        state.compute.clone().acquire_owned().await.map_err(|_| {
             ApiError::status(StatusCode::SERVICE_UNAVAILABLE, "the server is stopping")
         })?;
-    tokio::task::spawn_blocking(f).await.map_err(|e| {
+    let cancel = Arc::new(AtomicBool::new(false));
+    let _guard = CancelOnDrop(cancel.clone());
+    tokio::task::spawn_blocking(move || {
+        let _permit = permit;
+        f(&cancel)
+    })
+    .await
+    .map_err(|e| {
         ApiError::status(
             StatusCode::INTERNAL_SERVER_ERROR,
             if e.is_panic() {
@@ -98,27 +126,45 @@ pub fn toml_text(s: &Scenario) -> Result<String, ApiError> {
 pub async fn simulate(
     State(state): State<AppState>,
     body: Result<Bytes, BytesRejection>,
-) -> Answer {
+) -> Result<Response, ApiError> {
     let body = body_json(body)?;
     let parsed = input::scenario(&body, "scenario")?;
     let max = state.config.max_work;
-    let out = compute(&state, move || {
+    compute(&state, move || {
         let model = parsed.model()?;
         check_work(&model, 1, max)?;
         let sim = analysis::simulate(&model)?;
-        let mut columns = Map::new();
-        for (name, column) in sim.columns() {
-            columns.insert(name.to_string(), to_json(&column)?);
-        }
-        Ok(json!({
-            "summary": to_json(&sim.summary)?,
-            "timeseries": columns,
-            "scenario": to_json(&parsed.scenario)?,
-            "scenario_toml": toml_text(&parsed.scenario)?,
-        }))
+        let answer = SimulateAnswer {
+            summary: &sim.summary,
+            timeseries: sim.columns().into_iter().collect(),
+            scenario: &parsed.scenario,
+            scenario_toml: toml_text(&parsed.scenario)?,
+        };
+        // Written straight to bytes (no JSON tree in between): the time series is most of it.
+        json_bytes(&answer)
     })
-    .await?;
-    Ok(Json(out))
+    .await
+}
+
+/// The answer of `POST /api/simulate`.
+#[derive(Serialize)]
+struct SimulateAnswer<'a> {
+    summary: &'a analysis::Summary,
+    /// Column name → values (sorted by name).
+    timeseries: BTreeMap<&'static str, Vec<f64>>,
+    scenario: &'a Scenario,
+    scenario_toml: String,
+}
+
+/// A JSON answer written from a value.
+pub fn json_bytes<T: serde::Serialize>(value: &T) -> Result<Response, ApiError> {
+    let bytes = serde_json::to_vec(value).map_err(|e| {
+        ApiError::status(
+            StatusCode::INTERNAL_SERVER_ERROR,
+            format!("cannot write JSON: {e}"),
+        )
+    })?;
+    Ok(([(header::CONTENT_TYPE, "application/json")], bytes).into_response())
 }
 
 /// Positions of a modal request: a count spread over the travel, or the positions themselves.
@@ -212,7 +258,7 @@ pub async fn sweep(State(state): State<AppState>, body: Result<Bytes, BytesRejec
         .map(|t| study::Tie::parse(&format!("{}={}", t.key, t.expr)))
         .collect::<Result<Vec<_>, _>>()?;
     let (max_points, max_work) = (state.config.max_sweep_points, state.config.max_work);
-    let out = compute(&state, move || {
+    let out = compute_cancellable(&state, move |cancel| {
         let plan = study::Plan::new(parsed.scenario, axes, ties)?;
         if plan.len() > max_points {
             return Err(ApiError::bad(
@@ -224,7 +270,10 @@ pub async fn sweep(State(state): State<AppState>, body: Result<Bytes, BytesRejec
             ));
         }
         check_work(&plan.model(0)?, plan.len(), max_work)?;
-        let points = study::run_all(&plan, &AtomicBool::new(false));
+        let points = study::run_all(&plan, cancel);
+        if cancel.load(Ordering::Relaxed) {
+            return Err(ApiError::status(StatusCode::SERVICE_UNAVAILABLE, "the client went away"));
+        }
         results_columns(&plan, &points)
     })
     .await?;
