@@ -363,3 +363,62 @@ pub fn panicked(_: Box<dyn std::any::Any + Send + 'static>) -> Response {
     )
     .into_response()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Config;
+
+    fn runtime() -> tokio::runtime::Runtime {
+        tokio::runtime::Builder::new_current_thread()
+            .enable_time()
+            .build()
+            .unwrap()
+    }
+
+    #[test]
+    fn a_panicking_computation_is_a_500_and_frees_its_slot() {
+        let state = AppState::new(Config {
+            compute_slots: 1,
+            ..Config::default()
+        });
+        let rt = runtime();
+        let e = rt
+            .block_on(compute(&state, || -> Result<(), ApiError> {
+                panic!("a bug in a computation")
+            }))
+            .unwrap_err();
+        assert_eq!(e.status, StatusCode::INTERNAL_SERVER_ERROR);
+        assert!(e.message.contains("panicked"), "{}", e.message);
+        // The one slot is free again: the next computation runs.
+        assert_eq!(rt.block_on(compute(&state, || Ok(7))).unwrap(), 7);
+        assert_eq!(
+            panicked(Box::new("boom")).status(),
+            StatusCode::INTERNAL_SERVER_ERROR
+        );
+    }
+
+    #[test]
+    fn a_dropped_request_cancels_its_computation() {
+        let state = AppState::new(Config::default());
+        let rt = runtime();
+        let (tx, rx) = std::sync::mpsc::channel();
+        rt.block_on(async {
+            let call = compute_cancellable(&state, move |cancel| {
+                // Wait until the request is dropped, then report the flag.
+                let t0 = std::time::Instant::now();
+                while !cancel.load(Ordering::Relaxed) && t0.elapsed().as_secs() < 10 {
+                    std::thread::sleep(std::time::Duration::from_millis(1));
+                }
+                tx.send(cancel.load(Ordering::Relaxed)).unwrap();
+                Ok(())
+            });
+            // Give up on the request after 50 ms: its future is dropped.
+            let _ = tokio::time::timeout(std::time::Duration::from_millis(50), call).await;
+        });
+        assert!(
+            rx.recv().unwrap(),
+            "the flag was set when the request was dropped"
+        );
+    }
+}
