@@ -652,7 +652,7 @@ fn argument_errors_are_one_line_with_a_pointer_to_help() {
         ),
         (
             &[],
-            "error: a command is required (one of: simulate, sweep, reproduce, modal, tune, example); see 'moving-mass --help'",
+            "error: a command is required (one of: simulate, sweep, reproduce, modal, tune, serve, example); see 'moving-mass --help'",
         ),
         (
             &["sweep", "--example", "example1"],

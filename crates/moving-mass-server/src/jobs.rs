@@ -123,7 +123,9 @@ pub async fn start(
     let opts: Options =
         optional(&body, "options", "an object of tune options")?.unwrap_or_default();
     opts.check()?;
-    parsed.model()?;
+    // Each of the run's simulations is held to the work cap of one simulate, so the time
+    // limit (checked between simulations) can stop it.
+    crate::api::check_work(&parsed.model()?, 1, state.config.max_work)?;
     let jobs = state.jobs.clone();
     let max = state.config.max_jobs;
     if jobs.running.fetch_add(1, Ordering::SeqCst) >= max {
