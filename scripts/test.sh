@@ -35,6 +35,13 @@ else
   echo "NOTICE: browser test skipped: it needs node, npm and $chromium (Debian: apt-get install -y chromium nodejs npm)"
 fi
 
+step "a sharded sweep on a real Slurm job array (scripts/test-slurm.sh)"
+if command -v slurmctld >/dev/null && timeout 20 sinfo -h >/dev/null 2>&1; then
+  scripts/test-slurm.sh
+else
+  echo "skipped: no Slurm cluster answers here (scripts/start-slurm.sh starts a one-node one, as root; .ci/run does)"
+fi
+
 command -v python3 >/dev/null || fail "python3 is not installed (Debian: apt-get install python3 python3-venv)"
 python3 -c 'import sys; sys.exit(0 if sys.version_info >= (3, 9) else 1)' \
   || fail "Python >= 3.9 is needed (found $(python3 --version 2>&1))"

@@ -78,6 +78,12 @@ fn nodal(s: &SolverSection, p: &ProfileSection, g: &GridInputs) -> Result<Scheme
             "by the nodal scheme (its steps follow the mesh; see profile.residual_step)",
         ));
     }
+    if g.beam.camber != crate::model::Camber::None {
+        return Err(InputError::new(
+            "beam.camber",
+            "\"self-weight\" needs solver.scheme = \"continuous\" (the nodal scheme is the paper's model)",
+        ));
+    }
     if g.load.model == LoadModel::MassNoConvective {
         return Err(InputError::new(
             "load.model",
@@ -114,7 +120,12 @@ fn continuous(s: &SolverSection, p: &ProfileSection, g: &GridInputs) -> Result<S
             TimeStepBasis::User,
         ),
         None => {
-            let f = g.beam.bare_frequency(4);
+            let f = crate::modal::bare_bending_frequency(g.beam, 4).map_err(|e| {
+                InputError::new(
+                    "solver.time_step",
+                    format!("cannot be chosen automatically: the bare structure's 4th bending frequency is not found ({e}); give solver.time_step"),
+                )
+            })?;
             (
                 (1.0 / (20.0 * f)).min(tm / 100.0),
                 TimeStepBasis::Automatic { frequency_hz: f },
