@@ -19,6 +19,7 @@ mod output;
 mod plot;
 mod profile;
 mod reproduce;
+mod serve;
 mod simulate;
 mod sweep;
 mod tune;
@@ -177,6 +178,17 @@ enum Command {
     /// Adjust a scenario's second_moment, added_mass_per_length or damping so that its modes
     /// at the load position match measured ones; writes calibrated.toml.
     Calibrate(calibrate::CalibrateArgs),
+    /// Serve a web page (and its JSON API) to explore a design with sliders, on loopback by
+    /// default; prints the URL. Ctrl-C stops it.
+    Serve {
+        /// Address to listen on; anything but loopback (127.0.0.1, ::1) is reachable from
+        /// other machines (a warning is printed).
+        #[arg(long, value_name = "HOST", default_value = "127.0.0.1")]
+        host: String,
+        /// Port to listen on (0: any free port, printed in the URL).
+        #[arg(long, value_name = "PORT", default_value_t = 8080)]
+        port: u16,
+    },
     /// Print a built-in scenario's TOML, or list them.
     Example {
         /// Example name; omit to list them.
@@ -235,6 +247,7 @@ fn run(cli: Cli) -> Result<(), CliError> {
         Command::Profile(args) => profile::run(&args),
         Command::Identify(args) => identify::run(&args),
         Command::Calibrate(args) => calibrate::run(&args),
+        Command::Serve { host, port } => serve::run(&host, port),
         Command::Example { name: None } => {
             for e in moving_mass::scenario::examples::EXAMPLES {
                 println!("{:<16} {}", e.name, e.description);
