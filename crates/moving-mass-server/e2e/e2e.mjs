@@ -162,10 +162,14 @@ try {
     check(`${name}: a slider step reaches the plots within 150 ms (median of 5)`, ms[2] < 150,
       `median ${ms[2]} ms (of which the request ${fetchMs[2]} ms), slowest ${ms[4]} ms`);
   }
+  // Back to table2-shaped with t_d = 0.6 s for the tune (each count read before its action,
+  // so the wait cannot miss an update that was already done).
+  let k = Number(await page.evaluate(() => document.body.dataset.updates));
   await page.selectOption("#example", "table2-shaped");
+  k = await settled(page, k + 1);
   await page.focus("#slider-profile-decel_time");
   for (let i = 0; i < 20; i++) await page.keyboard.press("ArrowRight");
-  await settled(page, Number(await page.evaluate(() => document.body.dataset.updates)) + 1);
+  await settled(page, k + 1);
 
   // Tune, searching the trapezoid only (the quickest search), and see the table.
   for (const k of ["s-curve", "shaped", "cycloidal"]) await page.uncheck(`#tune-kinds input[value="${k}"]`);
