@@ -495,6 +495,84 @@ fn initial_state(
     })
 }
 
+/// The step clock the time-stepping schemes share: the step length Δt (kept when consecutive
+/// steps differ only by rounding of the grid, so that a factorization built for it is reused)
+/// with its Newmark coefficients, and whether an instant is one of the motion's breakpoints
+/// (module docs, kinematic discontinuities).
+pub(crate) struct StepClock {
+    breakpoints: Vec<f64>,
+    next: usize,
+    dt: f64,
+    gamma: f64,
+    coefficients: NewmarkCoefficients,
+}
+
+/// One step of a [`StepClock`].
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Tick {
+    /// Δt of this step, s.
+    pub dt: f64,
+    /// Whether Δt differs from the previous step's (the coefficients were recomputed).
+    pub new_step: bool,
+    /// Whether the step ends at a breakpoint of the motion.
+    pub at_breakpoint: bool,
+}
+
+impl StepClock {
+    /// A clock with these breakpoints (s, increasing, all > 0) and γ.
+    pub(crate) fn new(breakpoints: Vec<f64>, gamma: f64) -> Self {
+        Self {
+            breakpoints,
+            next: 0,
+            dt: f64::NAN,
+            gamma,
+            coefficients: NewmarkCoefficients::new(1.0, gamma),
+        }
+    }
+
+    /// A clock that knows the breakpoints of `motion` after t = 0.
+    pub(crate) fn for_motion(motion: &crate::profile::Motion, gamma: f64) -> Self {
+        let breakpoints = motion
+            .shape()
+            .breakpoints()
+            .into_iter()
+            .filter(|&b| b > 0.0)
+            .collect();
+        Self::new(breakpoints, gamma)
+    }
+
+    /// The step from `t_prev` to `t` (s).
+    pub(crate) fn tick(&mut self, t_prev: f64, t: f64) -> Tick {
+        let mut dt = t - t_prev;
+        // The first step compares with NaN, so it always sets Δt.
+        let same = (dt - self.dt).abs() <= 1e-9 * dt;
+        if same {
+            dt = self.dt;
+        } else {
+            self.dt = dt;
+            self.coefficients = NewmarkCoefficients::new(dt, self.gamma);
+        }
+        let new_step = !same;
+        let bp = &self.breakpoints;
+        while self.next < bp.len() && bp[self.next] < t - 1e-9 * dt {
+            self.next += 1;
+        }
+        let at_breakpoint = bp
+            .get(self.next)
+            .is_some_and(|&b| (b - t).abs() <= 1e-9 * dt);
+        Tick {
+            dt,
+            new_step,
+            at_breakpoint,
+        }
+    }
+
+    /// The Newmark coefficients of the current Δt.
+    pub(crate) fn coefficients(&self) -> &NewmarkCoefficients {
+        &self.coefficients
+    }
+}
+
 /// What a run reports besides its samples.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RunInfo {
@@ -608,43 +686,23 @@ pub fn run_on(
         }
     };
     emit(0, 0.0, kin0, &c0, &bend.state, observer)?;
-    // Breakpoints of the continuous scheme's motion after t = 0, in time order (module doc);
-    // the nodal scheme keeps the paper's plain evaluation at t_{i+1}.
-    let breakpoints: Vec<f64> = match model.scheme() {
-        Scheme::Continuous { .. } => model
-            .motion()
-            .shape()
-            .breakpoints()
-            .into_iter()
-            .filter(|&b| b > 0.0)
-            .collect(),
-        Scheme::Nodal { .. } | Scheme::Modal { .. } => Vec::new(),
+    // The continuous scheme steps across the motion's breakpoints (module doc); the nodal
+    // scheme keeps the paper's plain evaluation at t_{i+1} (no breakpoints).
+    let mut clock = match model.scheme() {
+        Scheme::Continuous { .. } => StepClock::for_motion(model.motion(), model.gamma()),
+        Scheme::Nodal { .. } | Scheme::Modal { .. } => StepClock::new(Vec::new(), model.gamma()),
     };
-    let mut next_breakpoint = 0;
-    let mut dt_prev = f64::NAN;
-    let mut nc = NewmarkCoefficients::new(1.0, model.gamma());
     for i in 1..grid.times.len() {
         let t = grid.times[i];
-        let mut dt = t - grid.times[i - 1];
-        // Steps that differ only by rounding of the grid keep the same Δt, so that the
-        // factorization of the effective matrix is reused.
-        if (dt - dt_prev).abs() <= 1e-9 * dt {
-            dt = dt_prev;
-        } else {
-            dt_prev = dt;
-            nc = NewmarkCoefficients::new(dt, model.gamma());
-        }
+        let tick = clock.tick(grid.times[i - 1], t);
+        let (dt, nc) = (tick.dt, *clock.coefficients());
         let kin = model.motion().at(t);
         let c = contacts(kin);
-        while next_breakpoint < breakpoints.len() && breakpoints[next_breakpoint] < t - 1e-9 * dt {
-            next_breakpoint += 1;
-        }
-        let jump = match breakpoints.get(next_breakpoint) {
-            Some(&b) if (b - t).abs() <= 1e-9 * dt => {
-                let left = contacts(left_limit(model.motion(), t));
-                (left != c).then_some(left)
-            }
-            _ => None,
+        let jump = if tick.at_breakpoint {
+            let left = contacts(left_limit(model.motion(), t));
+            (left != c).then_some(left)
+        } else {
+            None
         };
         match jump {
             None => bend.step(dt, &nc, &c),

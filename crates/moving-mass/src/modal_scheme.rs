@@ -67,7 +67,8 @@ use crate::banded::TwistedFactor;
 use crate::element::Hermite;
 use crate::error::{Error, InputError, Result};
 use crate::integrate::{
-    NewmarkCoefficients, Observer, RunInfo, Sample, TimeGrid, left_limit, non_finite_sample,
+    NewmarkCoefficients, Observer, RunInfo, Sample, StepClock, TimeGrid, left_limit,
+    non_finite_sample,
 };
 use crate::modal::{Family, ModalSolver, family_dofs};
 use crate::model::{Initial, LoadModel, Model};
@@ -732,37 +733,20 @@ pub fn run_with_basis(
     at.set(basis, motion.at(0.0));
     run.start(model.initial(), &at)?;
     emit(run.sample(0, 0.0, &at), observer)?;
-    let breakpoints: Vec<f64> = motion
-        .shape()
-        .breakpoints()
-        .into_iter()
-        .filter(|&b| b > 0.0)
-        .collect();
-    let mut next_breakpoint = 0;
-    let mut dt_prev = f64::NAN;
-    let mut nc = NewmarkCoefficients::new(1.0, model.gamma());
+    let mut clock = StepClock::for_motion(motion, model.gamma());
     for i in 1..grid.times.len() {
         let t = grid.times[i];
-        let mut dt = t - grid.times[i - 1];
-        // the continuous scheme's rule: steps that differ only by rounding keep one Δt
-        if (dt - dt_prev).abs() <= 1e-9 * dt {
-            dt = dt_prev;
-        } else {
-            dt_prev = dt;
-            nc = NewmarkCoefficients::new(dt, model.gamma());
+        let tick = clock.tick(grid.times[i - 1], t);
+        let nc = *clock.coefficients();
+        if tick.new_step {
             run.set_step(&nc);
         }
         at.set(basis, motion.at(t));
-        while next_breakpoint < breakpoints.len() && breakpoints[next_breakpoint] < t - 1e-9 * dt {
-            next_breakpoint += 1;
-        }
-        let jump = match breakpoints.get(next_breakpoint) {
-            Some(&b) if run.convective && (b - t).abs() <= 1e-9 * dt => {
-                let l = left_limit(motion, t);
-                (l.velocity != at.kin.velocity || l.acceleration != at.kin.acceleration)
-                    .then_some(l)
-            }
-            _ => None,
+        let jump = if run.convective && tick.at_breakpoint {
+            let l = left_limit(motion, t);
+            (l.velocity != at.kin.velocity || l.acceleration != at.kin.acceleration).then_some(l)
+        } else {
+            None
         };
         match jump {
             None => run.step(&nc, &at),
