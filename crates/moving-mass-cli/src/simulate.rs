@@ -115,6 +115,39 @@ pub fn print_summary(name: &str, sim: &Simulation) {
         len_or_dash(s.rms.residual.dynamic_deflection_m),
         acc_or_dash(s.rms.residual.acceleration_m_s2)
     );
+    print_stops(s);
+}
+
+/// A cycle's stops, one line each: where and when it arrived, the dwell's rms and largest
+/// dynamic deflection, and the settling time within the band.
+fn print_stops(s: &Summary) {
+    let (Some(stops), Some(cycle)) = (&s.stops, s.cycle_time_s) else {
+        return;
+    };
+    println!(
+        "  cycle                {} stops, cycle time {} s",
+        stops.len(),
+        sig(cycle, FIGURES)
+    );
+    println!(
+        "  stop  at (m)     arrival (s)  dwell (s)  dwell rms      residual max   settles (s)"
+    );
+    for (k, stop) in stops.iter().enumerate() {
+        let settles = match (stop.settling_time_s, stop.dwell_rms_dynamic_deflection_m) {
+            (Some(t), _) => sig(t, FIGURES),
+            (None, Some(_)) => format!("not within {}", format::length(stop.settle_band_m)),
+            (None, None) => "-".into(),
+        };
+        println!(
+            "  {:<4}  {:<10}  {:<11}  {:<9}  {:<13}  {:<13}  {settles}",
+            k + 1,
+            sig(stop.position_m, FIGURES),
+            sig(stop.arrival_time_s, FIGURES),
+            sig(stop.dwell_s, FIGURES),
+            len_or_dash(stop.dwell_rms_dynamic_deflection_m),
+            len_or_dash(stop.residual_amplitude_m),
+        );
+    }
 }
 
 /// Region-1 and Region-2 as shaded spans.
@@ -132,6 +165,19 @@ pub fn region_spans(summary: &Summary) -> Vec<Span> {
         });
     }
     spans
+}
+
+/// A cycle's arrivals as vertical lines (none for one move).
+fn arrival_markers(s: &Summary) -> Vec<Marker> {
+    s.stops
+        .iter()
+        .flatten()
+        .enumerate()
+        .map(|(k, stop)| Marker {
+            x: stop.arrival_time_s,
+            label: format!("arrival {} at {} m", k + 1, sig(stop.position_m, FIGURES)),
+        })
+        .collect()
 }
 
 /// The prefix that the largest finite magnitude among `columns` calls for.
@@ -159,8 +205,8 @@ pub fn response_plot(name: &str, sim: &Simulation, stem: &Path) -> anyhow::Resul
     };
     let s = &sim.summary;
     let spans = region_spans(s);
-    let mut markers = Vec::new();
-    if let Some(t1) = s.t1_stop_s {
+    let mut markers = arrival_markers(s);
+    if let (Some(t1), None) = (s.t1_stop_s, &s.stops) {
         if s.end_time_s > s.move_time_s + t1 {
             markers.push(Marker {
                 x: s.move_time_s + t1,

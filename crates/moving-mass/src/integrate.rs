@@ -78,6 +78,9 @@ pub struct TimeGrid {
     pub times: Vec<f64>,
     /// Index of t_m in `times`: Region-1 is `..=stop_index`, Region-2 `stop_index..`.
     pub stop_index: usize,
+    /// Index of every move's departure and arrival (a cycle's legs in order; one move:
+    /// `[(0, stop_index)]`). The grid lands on each.
+    pub legs: Vec<(usize, usize)>,
 }
 
 impl TimeGrid {
@@ -86,9 +89,19 @@ impl TimeGrid {
     /// t_m + t_r. Continuous: t_m/Δt equal steps, then the same Δt up to t_m + t_r (the last
     /// instant is the first grid point at or after t_m + t_r − Δt/2).
     ///
+    /// A cycle of moves ([`crate::profile::Cycle`]): every move and every dwell up to the
+    /// last arrival t_m is cut into ⌈length/Δt⌉ equal steps (at most Δt, the same Δt where it
+    /// divides the length), so that the grid lands on each departure and arrival; then Δt up
+    /// to t_m + t_r as for one move.
+    ///
     /// Every count is checked in floating point before it is cast, so a grid of more than
     /// [`MAX_STEPS`] steps is an [`Error::Input`] (validation refuses such models first).
     pub fn of(model: &Model) -> Result<Self> {
+        if let (Some(cycle), Some((dt, _))) =
+            (model.motion().as_cycle(), model.scheme().fixed_step())
+        {
+            return Self::of_cycle(cycle, dt, model.residual_time());
+        }
         let tm = model.move_time();
         let (region1, residual_step) = match model.scheme() {
             Scheme::Nodal { residual_step } => {
@@ -126,7 +139,52 @@ impl TimeGrid {
         }
         let stop_index = times.len();
         times.extend((0..=nr).map(|k| tm + k as f64 * residual_step));
-        Ok(Self { times, stop_index })
+        Ok(Self {
+            times,
+            stop_index,
+            legs: vec![(0, stop_index)],
+        })
+    }
+
+    /// The grid of a cycle with the fixed step `dt` (s) and the residual time `residual` (s)
+    /// after its last arrival (see [`TimeGrid::of`]).
+    fn of_cycle(cycle: &crate::profile::Cycle, dt: f64, residual: f64) -> Result<Self> {
+        let field = "solver.time_step";
+        let mut times = vec![0.0];
+        let mut legs = Vec::with_capacity(cycle.legs().len());
+        let extend = |times: &mut Vec<f64>, from: f64, to: f64| -> Result<()> {
+            let ratio = (to - from) / dt;
+            // a length that Δt divides up to rounding keeps Δt
+            let n = step_count((ratio - 1e-9 * ratio.max(1.0)).ceil().max(1.0), field)?;
+            if times.len() + n > MAX_STEPS {
+                return Err(too_many_steps(field).into());
+            }
+            let h = (to - from) / n as f64;
+            times.extend((1..n).map(|k| from + k as f64 * h));
+            times.push(to);
+            Ok(())
+        };
+        let last = cycle.legs().len() - 1;
+        for (k, leg) in cycle.legs().iter().enumerate() {
+            let departure = times.len() - 1;
+            extend(&mut times, leg.departure(), leg.arrival())?;
+            legs.push((departure, times.len() - 1));
+            if k < last && leg.dwell() > 0.0 {
+                extend(&mut times, leg.arrival(), leg.arrival() + leg.dwell())?;
+            }
+        }
+        let stop_index = times.len() - 1;
+        let tm = times[stop_index];
+        let nr = step_count((residual / dt).round(), field)?;
+        if stop_index + nr > MAX_STEPS {
+            return Err(too_many_steps(field).into());
+        }
+        times.extend((1..=nr).map(|k| tm + k as f64 * dt));
+        Ok(Self {
+            times,
+            stop_index,
+            legs,
+        })
     }
 
     /// Number of steps (instants minus one).

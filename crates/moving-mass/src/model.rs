@@ -466,6 +466,9 @@ pub struct ModelParts {
     pub sensor: f64,
     /// The drive's limits (`[drive]`), if stated.
     pub drive: Option<crate::profile::DriveLimits>,
+    /// A cycle's settling band (`output.settle_band_m`), m; `None`: 5 % of each move's peak
+    /// |dynamic deflection|.
+    pub settle_band: Option<f64>,
 }
 
 /// A validated scenario, ready to simulate. Built by [`crate::scenario::Scenario::validate`]
@@ -583,6 +586,11 @@ impl Model {
     /// The drive's limits (`[drive]`), if stated.
     pub fn drive(&self) -> Option<&crate::profile::DriveLimits> {
         self.parts.drive.as_ref()
+    }
+
+    /// A cycle's settling band (`output.settle_band_m`), m, if given.
+    pub fn settle_band(&self) -> Option<f64> {
+        self.parts.settle_band
     }
 
     /// Units-sanity warnings, one line each: E outside 1e8–1e13 Pa, ρ outside

@@ -3,8 +3,15 @@
 //! A run whose samples or summary hold a non-finite value fails with
 //! [`crate::Error::Numerical`]: a returned result is finite throughout, and `None` (`null` in
 //! JSON) only ever means "not applicable" (e.g. Region-2 rms when t_r = 0).
+//!
+//! A cycle of moves (`[[moves]]`): Region-1 is 0 ≤ t ≤ t_m with t_m the last arrival (moves
+//! and the dwells between them), Region-2 the last move's dwell; each arrival is reported in
+//! `stops` ([`stops`]), and `cycle_time_s` is the last arrival plus its dwell.
 
 pub mod reference;
+pub mod stops;
+
+pub use stops::StopReport;
 
 use serde::Serialize;
 
@@ -108,6 +115,12 @@ pub struct Summary {
     /// given).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub damping: Option<DampingReport>,
+    /// A cycle's arrivals, one report each (absent for one move).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub stops: Option<Vec<StopReport>>,
+    /// A cycle's whole time, its last arrival plus its dwell, s (absent for one move).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub cycle_time_s: Option<f64>,
 }
 
 /// The Rayleigh damping of a `damping.ratio`: the η and β used and the modal damping ratio
@@ -169,8 +182,24 @@ impl Summary {
             ("f1_stop_hz", self.f1_stop_hz),
             ("t1_stop_s", self.t1_stop_s),
             ("total_beam_mass_kg", Some(self.total_beam_mass_kg)),
+            ("cycle_time_s", self.cycle_time_s),
         ]
         .into_iter()
+        .chain(self.stops.iter().flatten().flat_map(|s| {
+            [
+                (
+                    "stops.move_peak_dynamic_deflection_m",
+                    Some(s.move_peak_dynamic_deflection_m),
+                ),
+                ("stops.settle_band_m", Some(s.settle_band_m)),
+                (
+                    "stops.dwell_rms_dynamic_deflection_m",
+                    s.dwell_rms_dynamic_deflection_m,
+                ),
+                ("stops.residual_amplitude_m", s.residual_amplitude_m),
+                ("stops.settling_time_s", s.settling_time_s),
+            ]
+        }))
         .find(|(_, v)| v.is_some_and(|v| !v.is_finite()))
         .map(|(key, _)| key)
     }
@@ -198,6 +227,7 @@ pub struct SummaryObserver {
     min: (f64, f64),
     peak1: f64,
     peak2: (f64, f64),
+    stops: Option<stops::StopsObserver>,
 }
 
 impl SummaryObserver {
@@ -212,7 +242,19 @@ impl SummaryObserver {
             min: (f64::INFINITY, 0.0),
             peak1: 0.0,
             peak2: (0.0, 0.0),
+            stops: None,
         }
+    }
+
+    /// The observer for `model` run on `grid`: as [`SummaryObserver::new`], and for a cycle of
+    /// moves also its stops.
+    pub fn for_run(model: &Model, grid: &integrate::TimeGrid) -> Self {
+        let mut s = Self::new(grid.stop_index);
+        s.stops = model
+            .motion()
+            .as_cycle()
+            .map(|c| stops::StopsObserver::new(c, grid, model.settle_band()));
+        s
     }
 
     /// The summary of what was observed.
@@ -265,6 +307,8 @@ impl SummaryObserver {
             span_lengths_m: model.beam().span_lengths(),
             total_beam_mass_kg: model.beam().total_mass(),
             damping: None,
+            stops: self.stops.as_ref().map(stops::StopsObserver::reports),
+            cycle_time_s: model.motion().as_cycle().map(|c| c.cycle_time()),
         }
     }
 }
@@ -272,6 +316,9 @@ impl SummaryObserver {
 impl Observer for SummaryObserver {
     fn observe(&mut self, s: &Sample) {
         let (w, a) = (s.dynamic_deflection(), s.acceleration);
+        if let Some(stops) = &mut self.stops {
+            stops.observe(s);
+        }
         if s.index == 0 {
             self.initial = s.deflection;
         }
@@ -357,7 +404,7 @@ impl Simulation {
 fn run_summarized(model: &Model, each: &mut dyn FnMut(&Sample)) -> Result<(Summary, RunInfo)> {
     let grid = integrate::TimeGrid::of(model)?;
     let matrices = crate::assembly::BeamMatrices::assemble(model.beam(), model.load().gravity);
-    let mut summary = SummaryObserver::new(grid.stop_index);
+    let mut summary = SummaryObserver::for_run(model, &grid);
     let info = integrate::run_on(model, &matrices, &grid, &mut |s: &Sample| {
         summary.observe(s);
         each(s);

@@ -189,7 +189,7 @@ impl DrivePeaks {
     /// breakpoint makes the jerk infinite.
     pub fn of(motion: &Motion, samples: usize) -> Self {
         let shape = motion.shape();
-        let d = (motion.stop() - motion.start()).abs();
+        let d = motion.travel().abs();
         let (v, a) = peak_velocity_and_acceleration(shape, samples);
         let delta = 1e-12 * shape.move_time();
         let velocity_jumps = shape.breakpoints().into_iter().any(|b| {

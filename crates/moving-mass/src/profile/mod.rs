@@ -17,6 +17,9 @@
 //! - [`Limits`]: the time-optimal move under drive limits (velocity, acceleration,
 //!   deceleration, optional jerk), its move time derived.
 //!
+//! A [`Cycle`] (`[[moves]]`) strings several such moves with dwells into one [`Motion`]
+//! (module [`cycle`]); its velocity may change sign.
+//!
 //! [`drive`] samples a motion at a drive's cycle (the table a motion controller runs) and
 //! measures its peaks against [`DriveLimits`].
 //!
@@ -25,6 +28,7 @@
 //! Constructors validate their parameters and return [`ProfileError`] naming the parameter
 //! and its allowed range.
 
+pub mod cycle;
 mod cycloidal;
 pub mod drive;
 mod error;
@@ -39,6 +43,7 @@ mod trapezoidal;
 #[cfg(test)]
 pub(crate) mod testing;
 
+pub use cycle::{Cycle, Leg};
 pub use cycloidal::Cycloidal;
 pub use drive::{DRIVE_COLUMNS, DriveExport, DrivePeaks, DriveSample, sample_drive};
 pub use error::ProfileError;
@@ -115,18 +120,52 @@ pub fn peak_velocity_and_acceleration(shape: &dyn UnitMotion, samples: usize) ->
     (vmax, amax)
 }
 
-/// A motion from `start` to `stop` following a unit motion.
+/// A motion from `start` to `stop` following a unit motion, or a [`Cycle`] of such moves.
 #[derive(Clone, Debug)]
 pub struct Motion {
     start: f64,
     stop: f64,
     shape: std::sync::Arc<dyn UnitMotion>,
+    cycle: Option<std::sync::Arc<Cycle>>,
 }
 
 impl Motion {
     /// A motion from `start` to `stop` (m from A) with the given unit shape.
     pub fn new(start: f64, stop: f64, shape: std::sync::Arc<dyn UnitMotion>) -> Self {
-        Self { start, stop, shape }
+        Self {
+            start,
+            stop,
+            shape,
+            cycle: None,
+        }
+    }
+
+    /// The motion of a cycle of moves: from its first leg's start to its last leg's stop,
+    /// [`Motion::at`] and [`Motion::jerk`] those of the running leg, the shape the cycle as
+    /// a unit motion scaled by [`Motion::travel`].
+    pub fn cycle(cycle: std::sync::Arc<Cycle>) -> Self {
+        let legs = cycle.legs();
+        Self {
+            start: legs[0].from(),
+            stop: legs[legs.len() - 1].to(),
+            shape: cycle.clone(),
+            cycle: Some(cycle),
+        }
+    }
+
+    /// The cycle of moves this motion runs, if it is one.
+    pub fn as_cycle(&self) -> Option<&Cycle> {
+        self.cycle.as_deref()
+    }
+
+    /// The signed distance the unit shape is scaled by, m: stop − start for one move, the
+    /// first leg's distance for a cycle (which may return to its start). Peak |u̇| and |ü| of
+    /// [`Motion::shape`] times its magnitude are the motion's peak speed and acceleration.
+    pub fn travel(&self) -> f64 {
+        match &self.cycle {
+            Some(c) => c.scale(),
+            None => self.stop - self.start,
+        }
     }
 
     /// Start position L_AC, m.
@@ -139,7 +178,7 @@ impl Motion {
         self.stop
     }
 
-    /// Move time t_m, s.
+    /// Move time t_m, s (a cycle's: its last arrival).
     pub fn move_time(&self) -> f64 {
         self.shape.move_time()
     }
@@ -151,6 +190,9 @@ impl Motion {
 
     /// s(t), ṡ(t), s̈(t) at time t (s).
     pub fn at(&self, t: f64) -> Kinematics {
+        if let Some(c) = &self.cycle {
+            return c.at(t);
+        }
         let d = self.stop - self.start;
         let (u, du, ddu) = self.shape.unit_state(t);
         Kinematics {
@@ -162,12 +204,18 @@ impl Motion {
 
     /// The jerk s⃛(t), m/s³ (the right-hand value where it jumps).
     pub fn jerk(&self, t: f64) -> f64 {
+        if let Some(c) = &self.cycle {
+            return c.jerk(t);
+        }
         (self.stop - self.start) * self.shape.unit_jerk(t)
     }
 
     /// The motion's constant-jerk segments in physical units (m, m/s, m/s², m/s³, signed
-    /// along the travel; positions from A), where its kind has them.
+    /// along the travel; positions from A), where its kind has them (not for a cycle).
     pub fn segments(&self) -> Option<Vec<Segment>> {
+        if self.cycle.is_some() {
+            return None;
+        }
         let d = self.stop - self.start;
         self.shape.segments().map(|segs| {
             segs.into_iter()
@@ -184,7 +232,8 @@ impl Motion {
     }
 
     /// The first time (s) at which the mass has covered the fraction `fraction` ∈ [0, 1] of
-    /// its travel, found by bisection on the monotone u(t) to within 1e-14 t_m.
+    /// its travel, found by bisection on the monotone u(t) to within 1e-14 t_m (one move;
+    /// a cycle is not monotone, and the nodal scheme that asks this refuses cycles).
     pub fn time_at_fraction(&self, fraction: f64) -> f64 {
         let tm = self.move_time();
         if fraction <= 0.0 {

@@ -44,6 +44,11 @@ pub const EXAMPLES: &[Example] = &[
         toml: include_str!("../../../../scenarios/crane-clamped.toml"),
     },
     Example {
+        name: "crane-cycle",
+        description: "crane-clamped's trolley out and back (2 m to 12 m and back), limits profiles, 3 s and 4 s dwells",
+        toml: include_str!("../../../../scenarios/crane-cycle.toml"),
+    },
+    Example {
         name: "gantry-cantilever",
         description: "3 m aluminium cantilever gantry arm with a 5 kg tip mass, 20 kg carriage, sensor at the tip",
         toml: include_str!("../../../../scenarios/gantry-cantilever.toml"),
@@ -104,7 +109,7 @@ mod tests {
         assert_eq!(e.field, "example");
         assert_eq!(
             e.message,
-            "unknown example \"nope\\n\" (one of: example1, table2-unshaped, table2-shaped, midspan-stop, crane-clamped, gantry-cantilever, runway-two-span, bridge-two-axle)"
+            "unknown example \"nope\\n\" (one of: example1, table2-unshaped, table2-shaped, midspan-stop, crane-clamped, crane-cycle, gantry-cantilever, runway-two-span, bridge-two-axle)"
         );
     }
 }

@@ -16,6 +16,7 @@ pub use crate::profile::ProfileSpec;
 pub use keys::{KEYS, Key, Value, ValueType};
 
 pub mod examples;
+mod moves;
 mod read;
 
 pub use read::line_of_key;
@@ -60,8 +61,12 @@ pub struct Scenario {
     pub beam: BeamSection,
     /// `[load]`: the moving mass and its travel.
     pub load: LoadSection,
-    /// `[profile]`: how the mass moves in time.
+    /// `[profile]`: how the mass moves in time (left out when `[[moves]]` is given).
+    #[serde(default, skip_serializing_if = "ProfileSection::is_unset")]
     pub profile: ProfileSection,
+    /// `[[moves]]`: a cycle of moves instead of one (exclusive with `[profile]`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub moves: Option<Vec<MoveSection>>,
     /// `[damping]`: Rayleigh coefficients.
     #[serde(default)]
     pub damping: DampingSection,
@@ -209,6 +214,29 @@ pub struct ProfileSection {
     pub residual_step: Option<f64>,
 }
 
+impl ProfileSection {
+    /// Whether nothing is set: the section as left out of a file (a cycle's `[[moves]]`
+    /// carry their own profiles).
+    pub fn is_unset(&self) -> bool {
+        *self == Self::default()
+    }
+}
+
+/// One entry of `[[moves]]`: a rest-to-rest move from where the previous one stopped (the
+/// first from `load.start`) to `to`, then a dwell at rest. The profile keys sit beside `to` and
+/// `dwell` as in `[profile]` (`kind = "limits"`, `max_velocity = ...`), without the section's
+/// `residual_time` / `residual_step`: the last move's dwell is the residual time.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "moves::MoveTable", into = "moves::MoveTable")]
+pub struct MoveSection {
+    /// x_k, where the move stops, m from A.
+    pub to: f64,
+    /// w_k, the time at rest after the arrival, s (default 0).
+    pub dwell: Option<f64>,
+    /// `kind` and the keys of that kind.
+    pub spec: ProfileSpec,
+}
+
 /// `[damping]`: Rayleigh damping C = η M(t) + β K.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -254,13 +282,18 @@ pub struct SolverSection {
     pub initial: Option<String>,
 }
 
-/// `[output]`: the sensor.
+/// `[output]`: the sensor, and a cycle's settling band.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct OutputSection {
     /// `"mid"` (default), `"stop"`, or a position in m from A.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub sensor: Option<SensorSpec>,
+    /// A cycle's settling band, m: a stop has settled once |dynamic deflection| stays within
+    /// it (default 5 % of the peak |dynamic deflection| of the move that arrived there).
+    /// Only with `[[moves]]`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub settle_band_m: Option<f64>,
 }
 
 /// Where the response is read.

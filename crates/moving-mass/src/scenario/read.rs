@@ -24,8 +24,11 @@ use crate::error::{InputError, escape, quote};
 
 /// The sections of a scenario, in file order.
 const SECTIONS: &[&str] = &[
-    "beam", "load", "profile", "damping", "solver", "output", "drive",
+    "beam", "load", "profile", "moves", "damping", "solver", "output", "drive",
 ];
+
+/// The sections written as an array of tables (`[[moves]]`).
+const ARRAY_SECTIONS: &[&str] = &["moves"];
 
 impl Scenario {
     /// Parses a scenario from TOML text. Errors name the key path (`load.mass`, `extra`,
@@ -181,6 +184,14 @@ fn check_sections(text: &str, doc: &DeTable) -> Result<(), InputError> {
             .at_line(line));
         }
         let wrong = match value.get_ref() {
+            DeValue::Array(a)
+                if ARRAY_SECTIONS.contains(&name) && a.iter().all(|v| v.get_ref().is_table()) =>
+            {
+                None
+            }
+            _ if ARRAY_SECTIONS.contains(&name) => Some(format!(
+                "must be an array of tables [[{name}]], one per move"
+            )),
             DeValue::Table(_) => None,
             DeValue::Array(a) if a.iter().all(|v| v.get_ref().is_table()) => Some(format!(
                 "must be a table [{name}], not an array of tables [[{name}]]"
@@ -382,8 +393,19 @@ fn schema_error(
             .unwrap_or_default();
         (path.clone(), format!("must have {expected}"))
     } else if let Some((key, rest)) = named_message(&message) {
-        // A check of the library that already names its key (`profile.jerk_time: ...`).
-        (key_path(key), rest.to_string())
+        // A check of the library that already names its key (`profile.jerk_time: ...`); a
+        // move's (`moves.max_jerk`) is put under the entry it came from (`moves[1].max_jerk`).
+        match (key.strip_prefix("moves."), path.as_slice()) {
+            (Some(name), [Segment::Map { key: section }, Segment::Seq { index }])
+                if section == "moves" =>
+            {
+                (
+                    key_path(&format!("moves[{index}].{name}")),
+                    rest.to_string(),
+                )
+            }
+            _ => (key_path(key), rest.to_string()),
+        }
     } else {
         (path.clone(), message)
     };

@@ -517,7 +517,7 @@ fn evaluate(scenario: &Scenario) -> Result<(Summary, MotionPeaks), Error> {
     }
     let motion = model.motion();
     let (v, a) = crate::profile::peak_velocity_and_acceleration(motion.shape(), PEAK_SAMPLES);
-    let d = (motion.stop() - motion.start()).abs();
+    let d = motion.travel().abs();
     Ok((
         summary,
         MotionPeaks {

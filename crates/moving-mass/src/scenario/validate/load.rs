@@ -21,8 +21,31 @@ pub(super) fn load(
     beam: &Beam,
     nodal: bool,
 ) -> Result<Load, InputError> {
-    let length = beam.length;
     let (start, stop) = travel_ends(l, profile)?;
+    let load = load_between(l, start, stop, beam, nodal)?;
+    if load.start == load.stop {
+        return Err(InputError::new(
+            "load.stop",
+            format!(
+                "must differ from load.start = {} m (the mass must move)",
+                load.start
+            ),
+        ));
+    }
+    Ok(load)
+}
+
+/// The [`Load`] travelling from `start` to `stop` (each checked as `load.start` /
+/// `load.stop` against the scheme's travel range; they may be equal, as for a cycle that
+/// returns to its start).
+pub(super) fn load_between(
+    l: &LoadSection,
+    start: f64,
+    stop: f64,
+    beam: &Beam,
+    nodal: bool,
+) -> Result<Load, InputError> {
+    let length = beam.length;
     let (lo, hi, unit) = travel_range(length, nodal);
     let axles = axles(l, nodal)?;
     let load = Load {
@@ -33,15 +56,6 @@ pub(super) fn load(
         gravity: LOAD_GRAVITY.check("load.gravity", l.gravity.unwrap_or(DEFAULT_GRAVITY))?,
         axles,
     };
-    if load.start == load.stop {
-        return Err(InputError::new(
-            "load.stop",
-            format!(
-                "must differ from load.start = {} m (the mass must move)",
-                load.start
-            ),
-        ));
-    }
     Ok(load)
 }
 

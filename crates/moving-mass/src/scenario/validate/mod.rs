@@ -1,11 +1,13 @@
 //! Turning a [`Scenario`] into a [`Model`]: every range check happens here, once, one short
 //! function per section (`beam`, `load`, `damping`, `solver`, `output`; the profile
-//! in `profile`, which hands the profile keys to [`crate::profile::ProfileSpec::motion`]),
+//! in `profile`, which hands the profile keys to [`crate::profile::ProfileSpec::motion`], or
+//! a cycle of `[[moves]]` in `cycle`),
 //! against the finite ranges of [`ranges`]. The first problem found is returned as an
 //! [`InputError`] naming the scenario
 //! key and the allowed range.
 
 mod beam;
+mod cycle;
 mod damping;
 mod drive;
 mod load;
@@ -77,13 +79,21 @@ impl Scenario {
         if nodal {
             beam::nodal_refuses(&self.beam)?;
         }
-        let load = load::load(&self.load, &self.profile.spec, &beam, nodal)?;
+        let load = match &self.moves {
+            None => load::load(&self.load, &self.profile.spec, &beam, nodal)?,
+            Some(moves) => cycle::load(self, moves, &beam, nodal)?,
+        };
         let damping = damping::damping(&self.damping, &beam)?;
         let gamma = solver::gamma(&self.solver)?;
         let initial = solver::initial(&self.solver)?;
-        profile::check_ranges(&self.profile)?;
-        let motion = profile::motion(&self.profile, &self.solver, &beam, &load, &damping)?;
-        let residual_time = profile::residual_time(&self.profile)?;
+        let (motion, residual_time) = match &self.moves {
+            None => {
+                profile::check_ranges(&self.profile)?;
+                let motion = profile::motion(&self.profile, &self.solver, &beam, &load, &damping)?;
+                (motion, profile::residual_time(&self.profile)?)
+            }
+            Some(moves) => cycle::motion(moves, self, &beam, &load, &damping)?,
+        };
         let grid = solver::GridInputs {
             beam: &beam,
             load: &load,
@@ -93,6 +103,7 @@ impl Scenario {
         let scheme = solver::scheme(&self.solver, &self.profile, &grid)?;
         let sensor = output::sensor(&self.output, &beam, &load)?;
         let drive = drive::drive(self.drive.as_ref())?;
+        let settle_band = cycle::settle_band(&self.output, self.moves.is_some())?;
         Ok(Model::from_validated(ModelParts {
             beam,
             load,
@@ -104,6 +115,7 @@ impl Scenario {
             initial,
             sensor,
             drive,
+            settle_band,
         }))
     }
 }

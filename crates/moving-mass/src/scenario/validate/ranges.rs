@@ -128,6 +128,12 @@ pub const PROFILE_SHAPER_FREQUENCY: Range = Range::new(1e-6, 1e9, "Hz");
 pub const PROFILE_SHAPER_DAMPING: Range = Range::new(0.0, 0.99, "");
 /// Each entry of `profile.times` of a table profile.
 pub const PROFILE_TIMES: Range = Range::new(0.0, 1e6, "s");
+/// The dwell at rest after a move of a cycle (`moves.dwell`), s.
+pub const MOVES_DWELL: Range = Range::new(0.0, 1e6, "s");
+/// The most moves a cycle (`[[moves]]`) may hold.
+pub const MAX_MOVES: usize = 100;
+/// A cycle's settling band (`output.settle_band_m`), m.
+pub const OUTPUT_SETTLE_BAND: Range = Range::new(1e-15, 1e3, "m");
 /// `profile.max_velocity` and `drive.max_velocity`: 1 µm/s to 10 km/s.
 pub const MAX_VELOCITY: Range = Range::new(1e-6, 1e4, "m/s");
 /// `profile.max_acceleration`, `profile.max_deceleration` and their `drive.*` keys.
@@ -183,6 +189,8 @@ pub const RANGES: &[(&str, Range)] = &[
     ("profile.max_acceleration", MAX_ACCELERATION),
     ("profile.max_jerk", MAX_JERK),
     ("profile.max_deceleration", MAX_ACCELERATION),
+    ("moves.dwell", MOVES_DWELL),
+    ("output.settle_band_m", OUTPUT_SETTLE_BAND),
     ("drive.max_velocity", MAX_VELOCITY),
     ("drive.max_acceleration", MAX_ACCELERATION),
     ("drive.max_deceleration", MAX_ACCELERATION),
