@@ -691,6 +691,10 @@ async function loadExample(name) {
 }
 
 function useScenario(s) {
+  if (!s.profile) {
+    showError({ field: "moves", message: "this page explores one move's [profile]; run a cycle of [[moves]] with moving-mass simulate" });
+    return;
+  }
   state.scenario = s;
   state.base = { tm: s.profile.move_time || 1, mass: s.load.mass || 0 };
   rebuild();
@@ -710,7 +714,8 @@ async function applyToml() {
 async function main() {
   const list = await api("GET", "/api/examples");
   const select = $("example");
-  for (const e of list) select.append(new Option(e.name, e.name));
+  // The page explores one move's profile: cycles of [[moves]] are not listed.
+  for (const e of list) if (!e.cycle) select.append(new Option(e.name, e.name));
   select.value = list.some((e) => e.name === "midspan-stop") ? "midspan-stop" : list[0].name;
   select.addEventListener("change", () => loadExample(select.value));
   $("apply-toml").addEventListener("click", applyToml);

@@ -316,12 +316,16 @@ fn results_columns(plan: &study::Plan, points: &[study::Point]) -> Result<Json_,
     Ok(json!({ "columns": columns, "order": order }))
 }
 
-/// `GET /api/examples`: `[{"name", "description"}…]`.
+/// `GET /api/examples`: `[{"name", "description", "cycle"}…]` (`cycle`: a cycle of
+/// `[[moves]]`, which the page does not list).
 pub async fn examples() -> Json<Json_> {
     Json(Json_::Array(
         builtin::EXAMPLES
             .iter()
-            .map(|e| json!({ "name": e.name, "description": e.description }))
+            .map(|e| {
+                let cycle = Scenario::from_toml_str(e.toml).is_ok_and(|s| s.moves.is_some());
+                json!({ "name": e.name, "description": e.description, "cycle": cycle })
+            })
             .collect(),
     ))
 }

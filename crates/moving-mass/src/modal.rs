@@ -463,8 +463,12 @@ pub fn mass_coupling_anywhere(
 /// leaves the beam (a vehicle approaching or gone: only its axles on the beam count).
 fn check_position(field: &str, x: f64, model: &Model) -> Result<(), InputError> {
     let (length, load) = (model.beam().length, model.load());
-    let lo = load.start.min(load.stop).min(0.0);
-    let hi = load.start.max(load.stop).max(length);
+    let (first, last) = match model.motion().as_cycle() {
+        Some(cycle) => cycle.extent(),
+        None => (load.start, load.stop),
+    };
+    let lo = first.min(last).min(0.0);
+    let hi = first.max(last).max(length);
     if x.is_finite() && (lo..=hi).contains(&x) {
         Ok(())
     } else if lo == 0.0 && hi == length {
@@ -619,7 +623,8 @@ pub struct FrequencyTable {
     pub positions: Vec<PositionModes>,
 }
 
-/// `n` positions evenly spread from the start to the stop of the travel, both included.
+/// `n` positions evenly spread from the start to the stop of the travel, both included (a
+/// cycle's: from the least to the greatest position it stops at).
 ///
 /// # Errors
 /// [`InputError`] on `positions` unless 2 ≤ n ≤ [`MAX_TRAVEL_POSITIONS`].
@@ -630,7 +635,10 @@ pub fn travel_positions(model: &Model, n: usize) -> Result<Vec<f64>, InputError>
             format!("must be a whole number in [2, {MAX_TRAVEL_POSITIONS}] (got {n})"),
         ));
     }
-    let (start, stop) = (model.load().start, model.load().stop);
+    let (start, stop) = match model.motion().as_cycle() {
+        Some(cycle) => cycle.extent(),
+        None => (model.load().start, model.load().stop),
+    };
     Ok((0..n)
         .map(|i| start + (stop - start) * i as f64 / (n - 1) as f64)
         .collect())

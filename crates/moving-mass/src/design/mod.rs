@@ -775,6 +775,13 @@ fn run(
     cancel: &AtomicBool,
 ) -> Result<Report> {
     opts.check()?;
+    if scenario.moves.is_some() {
+        return Err(InputError::new(
+            "moves",
+            "tune designs one move: give the move to tune as [profile] (a cycle's moves are tuned one at a time)",
+        )
+        .into());
+    }
     let (base, base_model, tm) = unshaped_base(scenario, opts)?;
     observer(Event::Stage("modal analysis at the stop"));
     let mode = stop_mode(&base_model)?;

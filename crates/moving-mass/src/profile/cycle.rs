@@ -134,6 +134,16 @@ impl Cycle {
         last.arrival() + last.dwell
     }
 
+    /// The least and greatest position the cycle stops at (its start included), m. Each leg
+    /// is a rest-to-rest move that does not overshoot, so the cycle stays within them.
+    pub fn extent(&self) -> (f64, f64) {
+        self.legs
+            .iter()
+            .fold((self.legs[0].from(), self.legs[0].from()), |(lo, hi), l| {
+                (lo.min(l.to()), hi.max(l.to()))
+            })
+    }
+
     /// D_0, the first leg's signed distance, m: the scale of the cycle as a unit motion.
     pub fn scale(&self) -> f64 {
         self.scale

@@ -317,6 +317,22 @@ pub const KEYS: &[Key] = &[
         "in [1e-6, 1e6] (default profile.max_acceleration)",
         Some(LIMITS),
     ),
+    Key {
+        path: "moves.to",
+        value_type: Number,
+        unit: "m",
+        range: "as load.start, not the previous position (each [[moves]] entry; instead of [profile])",
+        kinds: None,
+        sweepable: false,
+    },
+    Key {
+        path: "moves.dwell",
+        value_type: Number,
+        unit: "s",
+        range: "in [0, 1e6] (default 0; the last move's is the residual time)",
+        kinds: None,
+        sweepable: false,
+    },
     key(
         "damping.mass_coefficient",
         Number,
@@ -407,6 +423,13 @@ pub const KEYS: &[Key] = &[
         NumberOrText,
         "m",
         "\"mid\" (default), \"stop\", \"tip\" (a cantilever's free end) or a position in [0, beam.length]",
+        None,
+    ),
+    key(
+        "output.settle_band_m",
+        Number,
+        "m",
+        "in [1e-15, 1000] (default 5 % of each move's peak dynamic deflection), [[moves]] only",
         None,
     ),
 ];
@@ -776,9 +799,11 @@ mod tests {
         assert_eq!(
             sections,
             [
-                "beam", "load", "profile", "damping", "solver", "output", "drive"
+                "beam", "load", "profile", "moves", "damping", "solver", "output", "drive"
             ]
         );
+        // Each [[moves]] entry: `to` and `dwell` beside the profile keys of its kind.
+        schema.extend(["moves.to".to_string(), "moves.dwell".to_string()]);
         let mut ours: Vec<String> = KEYS.iter().map(|k| k.path.to_string()).collect();
         if !schema.contains(&"profile.kind".to_string()) {
             // An internally tagged enum does not list its tag among the fields.

@@ -54,7 +54,7 @@ pub fn read_limited(path: &Path, limit: u64) -> std::io::Result<Vec<u8>> {
 }
 
 /// A whole scenario file.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Scenario {
     /// `[beam]`: geometry, material and mesh.
@@ -62,10 +62,10 @@ pub struct Scenario {
     /// `[load]`: the moving mass and its travel.
     pub load: LoadSection,
     /// `[profile]`: how the mass moves in time (left out when `[[moves]]` is given).
-    #[serde(default, skip_serializing_if = "ProfileSection::is_unset")]
+    #[serde(default)]
     pub profile: ProfileSection,
     /// `[[moves]]`: a cycle of moves instead of one (exclusive with `[profile]`).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(default)]
     pub moves: Option<Vec<MoveSection>>,
     /// `[damping]`: Rayleigh coefficients.
     #[serde(default)]
@@ -77,8 +77,39 @@ pub struct Scenario {
     #[serde(default)]
     pub output: OutputSection,
     /// `[drive]`: what the machine that moves the mass can do (optional).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(default)]
     pub drive: Option<DriveSection>,
+}
+
+/// Written in the order of the file's sections; `[profile]` is left out when `[[moves]]`
+/// replace it (and nothing is set in it), `[[moves]]` and `[drive]` when absent.
+impl Serialize for Scenario {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeStruct;
+        let cycle = self.moves.is_some();
+        let profile = !(cycle && self.profile.is_unset());
+        let n = 5 + usize::from(profile) + usize::from(cycle) + usize::from(self.drive.is_some());
+        let mut s = serializer.serialize_struct("Scenario", n)?;
+        s.serialize_field("beam", &self.beam)?;
+        s.serialize_field("load", &self.load)?;
+        if profile {
+            s.serialize_field("profile", &self.profile)?;
+        } else {
+            s.skip_field("profile")?;
+        }
+        match &self.moves {
+            Some(moves) => s.serialize_field("moves", moves)?,
+            None => s.skip_field("moves")?,
+        }
+        s.serialize_field("damping", &self.damping)?;
+        s.serialize_field("solver", &self.solver)?;
+        s.serialize_field("output", &self.output)?;
+        match &self.drive {
+            Some(drive) => s.serialize_field("drive", drive)?,
+            None => s.skip_field("drive")?,
+        }
+        s.end()
+    }
 }
 
 /// `[drive]`: the limits of the drive that runs the motion. `simulate` warns when the profile

@@ -47,9 +47,18 @@ impl Scenario {
         }
         let doc = DeTable::parse(text).map_err(|e| syntax_error(text, &e))?;
         check_sections(text, doc.get_ref())?;
+        check_profile_or_moves(text, doc.get_ref())?;
         let table: toml::Table = text.parse().map_err(|e| syntax_error(text, &e))?;
-        serde_path_to_error::deserialize(toml::Value::Table(table.clone()))
-            .map_err(|e| schema_error(text, doc.get_ref(), &table, &e))
+        let scenario: Scenario =
+            serde_path_to_error::deserialize(toml::Value::Table(table.clone()))
+                .map_err(|e| schema_error(text, doc.get_ref(), &table, &e))?;
+        if !table.contains_key("profile") && !table.contains_key("moves") {
+            return Err(InputError::new(
+                "profile",
+                "is required in the file (as a section [profile]), or a cycle of [[moves]]",
+            ));
+        }
+        Ok(scenario)
     }
 
     /// Reads the scenario file at `path` (at most [`MAX_SCENARIO_BYTES`], UTF-8) and parses it
@@ -206,6 +215,28 @@ fn check_sections(text: &str, doc: &DeTable) -> Result<(), InputError> {
         }
     }
     Ok(())
+}
+
+/// `[profile]` and `[[moves]]` are exclusive: the first key of `[profile]` is named.
+fn check_profile_or_moves(text: &str, doc: &DeTable) -> Result<(), InputError> {
+    let find = |name: &str| doc.iter().find(|(k, _)| k.get_ref().as_ref() == name);
+    let (Some((key, profile)), Some(_)) = (find("profile"), find("moves")) else {
+        return Ok(());
+    };
+    let first = profile
+        .get_ref()
+        .as_table()
+        .and_then(|t| t.iter().next())
+        .map(|(k, _)| (k.get_ref().to_string(), k.span().start));
+    let (field, at) = match first {
+        Some((name, at)) => (format!("profile.{}", escape(&name)), at),
+        None => ("profile".to_string(), key.span().start),
+    };
+    Err(InputError::new(
+        field,
+        "is not used with [[moves]] (each move has its own kind and keys; the last move's dwell is the residual time); remove [profile]",
+    )
+    .at_line(line_of(text, at)))
 }
 
 /// A user's name for a parsed TOML value.
@@ -495,7 +526,7 @@ mod tests {
         assert_eq!(e.field, "extra");
         assert_eq!(
             e.message,
-            "unknown section or key (allowed sections: beam, load, profile, damping, solver, output, drive)"
+            "unknown section or key (allowed sections: beam, load, profile, moves, damping, solver, output, drive)"
         );
         assert_eq!(e.line, Some(21));
         plain(&e);
@@ -527,7 +558,7 @@ mod tests {
         assert_eq!(e.field, "beam.point_masses[0].mas");
         assert_eq!(e.message, "unknown key (allowed: x, mass)");
         let e = err(&BASE.replace("sensor = \"mid\"", "sensor = \"mid\"\nx = 1"));
-        assert_eq!(e.message, "unknown key (allowed: sensor)");
+        assert_eq!(e.message, "unknown key (allowed: sensor, settle_band_m)");
         assert_eq!(
             allowed_names("unknown field `x`, there are no fields"),
             "none"
