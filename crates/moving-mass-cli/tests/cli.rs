@@ -517,7 +517,14 @@ fn every_shipped_scenario_simulates() {
     for path in &files {
         let text = std::fs::read_to_string(path).unwrap();
         let table: toml::Table = text.parse().unwrap();
-        kinds.insert(table["profile"]["kind"].as_str().unwrap().to_string());
+        // One [profile], or a cycle of [[moves]] each with its kind.
+        let profiles = match table.get("moves").and_then(toml::Value::as_array) {
+            Some(moves) => moves.clone(),
+            None => vec![table["profile"].clone()],
+        };
+        for p in profiles {
+            kinds.insert(p["kind"].as_str().unwrap().to_string());
+        }
         let out = tempfile::tempdir().unwrap();
         let o = cmd()
             .arg("simulate")

@@ -468,3 +468,19 @@ fn the_modal_scheme_runs_the_same_cycle() {
         assert!((rx - ry).abs() <= 3.5e-3 * rx, "{rx} vs {ry}");
     }
 }
+
+#[test]
+fn a_cycle_scenario_is_written_back_and_read_again_unchanged() {
+    let s = Scenario::from_toml_str(include_str!("../../../scenarios/crane-cycle.toml")).unwrap();
+    let text = toml::to_string(&s).unwrap();
+    assert!(!text.contains("[profile]"), "{text}");
+    assert_eq!(text.matches("[[moves]]").count(), 2, "{text}");
+    assert_eq!(Scenario::from_toml_str(&text).unwrap(), s, "{text}");
+    // Through the key table (as a sweep edits it): a beam key set, the moves kept.
+    let mut edited = s.clone();
+    edited
+        .set("beam.elements", moving_mass::scenario::Value::Int(16))
+        .unwrap();
+    assert_eq!(edited.moves, s.moves);
+    assert!(edited.validate().is_ok());
+}

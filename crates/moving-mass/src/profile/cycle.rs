@@ -20,7 +20,7 @@
 
 use std::sync::Arc;
 
-use super::{Kinematics, Motion, ProfileError, UnitMotion};
+use super::{Kinematics, Motion, ProfileError, Segment, UnitMotion};
 
 /// One leg of a cycle: a rest-to-rest move and the dwell after it.
 #[derive(Clone, Debug)]
@@ -168,6 +168,31 @@ impl Cycle {
         leg.motion.jerk(t - leg.departure)
     }
 
+    /// The constant-jerk segments of the whole cycle up to its last arrival (physical units,
+    /// positions from A), where every move has them: each move's shifted to its departure,
+    /// and a zero-jerk segment at rest for each dwell between two moves.
+    pub fn segments(&self) -> Option<Vec<Segment>> {
+        let mut out = Vec::new();
+        let last = self.legs.len() - 1;
+        for (k, leg) in self.legs.iter().enumerate() {
+            out.extend(leg.motion.segments()?.into_iter().map(|s| Segment {
+                start_s: s.start_s + leg.departure,
+                ..s
+            }));
+            if k < last && leg.dwell > 0.0 {
+                out.push(Segment {
+                    start_s: leg.arrival(),
+                    duration_s: leg.dwell,
+                    jerk_m_s3: 0.0,
+                    position_m: leg.to(),
+                    velocity_m_s: 0.0,
+                    acceleration_m_s2: 0.0,
+                });
+            }
+        }
+        Some(out)
+    }
+
     /// The cycle as one [`Motion`] from the first leg's start to the last leg's stop.
     pub fn into_motion(self) -> Motion {
         Motion::cycle(Arc::new(self))
@@ -251,6 +276,27 @@ mod tests {
             c.breakpoints(),
             vec![0.0, 0.5, 1.5, 2.0, 3.0, 4.0, 5.0, 6.0]
         );
+        // Segments: three per trapezoid, the dwell between them at rest, shifted in time.
+        let segs = c.segments().unwrap();
+        let starts: Vec<(f64, f64, f64)> = segs
+            .iter()
+            .map(|s| (s.start_s, s.duration_s, s.position_m))
+            .collect();
+        let want = [
+            (0.0, 0.5, 1.0),
+            (0.5, 1.0, 1.5),
+            (1.5, 0.5, 3.5),
+            (2.0, 1.0, 4.0),
+            (3.0, 1.0, 4.0),
+            (4.0, 1.0, 3.25),
+            (5.0, 1.0, 1.75),
+        ];
+        assert_eq!(starts.len(), want.len());
+        for (g, w) in starts.iter().zip(&want) {
+            let close = (g.0 - w.0).abs() < 1e-12 && (g.1 - w.1).abs() < 1e-12;
+            assert!(close && (g.2 - w.2).abs() < 1e-12, "{g:?} vs {w:?}");
+        }
+        assert!(segs[4].velocity_m_s == 0.0 && segs[4].acceleration_m_s2 < 0.0);
         let e = Cycle::new(vec![
             (trapezoid(1.0, 4.0, 2.0, 0.5, 0.5), 1.0),
             (trapezoid(3.0, 1.0, 3.0, 1.0, 1.0), 0.5),

@@ -211,10 +211,12 @@ impl Motion {
     }
 
     /// The motion's constant-jerk segments in physical units (m, m/s, m/s², m/s³, signed
-    /// along the travel; positions from A), where its kind has them (not for a cycle).
+    /// along the travel; positions from A), where its kind has them (a cycle: where every
+    /// move has them, each shifted to its departure, with a zero-jerk segment at rest for each
+    /// dwell before the last arrival).
     pub fn segments(&self) -> Option<Vec<Segment>> {
-        if self.cycle.is_some() {
-            return None;
+        if let Some(c) = &self.cycle {
+            return c.segments();
         }
         let d = self.stop - self.start;
         self.shape.segments().map(|segs| {
