@@ -38,9 +38,20 @@ pub fn ensure_dir(dir: &Path) -> anyhow::Result<()> {
 /// The `timeseries.csv` of a simulation.
 pub fn timeseries_csv(sim: &Simulation) -> anyhow::Result<Vec<u8>> {
     let mut w = csv::Writer::from_writer(Vec::new());
-    w.write_record(analysis::TIMESERIES_COLUMNS)?;
+    let payload = sim.samples.first().is_some_and(|s| s.payload.is_some());
+    let mut header: Vec<&str> = analysis::TIMESERIES_COLUMNS.to_vec();
+    if payload {
+        header.extend(analysis::PAYLOAD_COLUMNS);
+    }
+    w.write_record(&header)?;
     for s in &sim.samples {
-        w.write_record(analysis::timeseries_row(s).iter().map(|v| v.to_string()))?;
+        let row = analysis::timeseries_row(s);
+        let extra = analysis::payload_row(s).filter(|_| payload);
+        w.write_record(
+            row.iter()
+                .chain(extra.iter().flatten())
+                .map(|v| v.to_string()),
+        )?;
     }
     Ok(w.into_inner()?)
 }

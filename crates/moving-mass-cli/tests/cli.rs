@@ -608,7 +608,7 @@ fn toml_errors_name_the_real_key_and_line() {
         ),
         (
             format!("{base}\n[extra]\nx = 1\n"),
-            "bad.toml:33: extra: unknown section or key (allowed sections: beam, load, profile, damping, solver, output, drive)",
+            "bad.toml:33: extra: unknown section or key (allowed sections: beam, load, profile, damping, solver, output, drive, payload)",
         ),
         (
             base.replace("[beam]", "[[beam]]"),

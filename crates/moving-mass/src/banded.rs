@@ -420,6 +420,34 @@ impl TwistedFactor {
         e: &[f64],
         b: &mut [f64],
     ) -> Result<(), BandError> {
+        let mut red = self.reduce_onto_block(p, e, b)?;
+        let m = red.m;
+        dense_solve(m, &mut red.s, &mut red.rhs, &mut red.scale)
+            .map_err(|k| BandError::Singular { row: p + k })?;
+        b[p..p + m].copy_from_slice(&red.rhs[..m]);
+        self.back_substitute_from_block(p, b);
+        Ok(())
+    }
+
+    /// Steps 1 and 2 of [`solve_with_block_in_place`](Self::solve_with_block_in_place)
+    /// without the solve: eliminates `T` and `R` from `b` (rows outside `B` become the
+    /// intermediate `y_T`, `y_R`) and returns the `m×m` Schur complement `S` with the reduced
+    /// right-hand side `b̃_B`, so that `x_B = S⁻¹ (b̃_B + g)` for any extra load `g` that lives
+    /// on the block only. The caller solves the small system (possibly coupled to unknowns of
+    /// its own), writes `x_B` into `b[p..p+m]` and calls
+    /// [`back_substitute_from_block`](Self::back_substitute_from_block). Cost `O(n·bw)`.
+    ///
+    /// # Errors
+    /// [`BandError::BlockOutOfRange`] if `p + m > n`.
+    ///
+    /// # Panics
+    /// If `e.len() != m²` or `b.len() != n`.
+    pub fn reduce_onto_block(
+        &self,
+        p: usize,
+        e: &[f64],
+        b: &mut [f64],
+    ) -> Result<ReducedBlock, BandError> {
         let (n, bw) = (self.n, self.bw);
         let m = bw + 1;
         assert_eq!(e.len(), m * m, "e must hold m² = {} entries", m * m);
@@ -433,7 +461,7 @@ impl TwistedFactor {
         self.forward_top(p, b);
         self.forward_bottom(p + m, b);
 
-        // 2. Assemble and solve the dense Schur complement S.
+        // 2. Assemble the dense Schur complement S.
         let mut s = [0.0_f64; MAX_BLOCK * MAX_BLOCK];
         let mut rhs = [0.0_f64; MAX_BLOCK];
         // Magnitude of the terms summed into each row of S, so that cancellation shows up as a
@@ -464,14 +492,23 @@ impl TwistedFactor {
                 scale[r + 1] = scale[r + 1].max(u[c].abs());
             }
         }
-        dense_solve(m, &mut s, &mut rhs, &mut scale)
-            .map_err(|k| BandError::Singular { row: p + k })?;
-        b[p..p + m].copy_from_slice(&rhs[..m]);
+        Ok(ReducedBlock {
+            p,
+            m,
+            s,
+            rhs,
+            scale,
+        })
+    }
 
-        // 3. Back-substitute through T (upwards) and R (downwards).
+    /// Step 3 of [`solve_with_block_in_place`](Self::solve_with_block_in_place): with `x_B`
+    /// in `b[p..p+m]` and the rest of `b` as [`reduce_onto_block`](Self::reduce_onto_block)
+    /// left it, back-substitutes through `T` (upwards) and `R` (downwards), so that `b` holds
+    /// the whole solution `x`. Cost `O(n·bw)`.
+    pub fn back_substitute_from_block(&self, p: usize, b: &mut [f64]) {
+        let m = self.bw + 1;
         self.backward_top(p, b);
         self.backward_bottom(p + m, b);
-        Ok(())
     }
 
     /// Solves `(A0 + Σ_k E_k) x = b` in place for several dense `m×m` blocks `E_k` at
@@ -692,10 +729,48 @@ fn band_lu_in_place(
     Ok(inv)
 }
 
-/// Solves the dense `m×m` system stored row-major with row stride [`MAX_BLOCK`] in `s`, right
-/// side `x` (overwritten with the solution), by Gaussian elimination with partial pivoting.
-/// Returns the elimination step of the first bad pivot (judged against `scale[k]`, the magnitude
-/// of the terms that were summed into the pivot's row of `s`; rows and scales swap together).
+/// The `m×m` system left on the block `B = [p, p+m)` by
+/// [`TwistedFactor::reduce_onto_block`]: the Schur complement `S` and the reduced right-hand
+/// side `b̃_B`, so that `x_B = S⁻¹ (b̃_B + g)` for a load `g` on the block.
+#[derive(Clone, Copy, Debug)]
+pub struct ReducedBlock {
+    p: usize,
+    m: usize,
+    s: [f64; MAX_BLOCK * MAX_BLOCK],
+    rhs: [f64; MAX_BLOCK],
+    scale: [f64; MAX_BLOCK],
+}
+
+impl ReducedBlock {
+    /// The block size m.
+    pub fn size(&self) -> usize {
+        self.m
+    }
+
+    /// The reduced right-hand side `b̃_B` (m entries).
+    pub fn rhs(&self) -> &[f64] {
+        &self.rhs[..self.m]
+    }
+
+    /// `S⁻¹ r` for an `m`-vector `r` (Gaussian elimination with partial pivoting on a copy of
+    /// `S`, so the block can be solved for several right-hand sides).
+    ///
+    /// # Errors
+    /// [`BandError::Singular`] as [`TwistedFactor::solve_with_block_in_place`].
+    ///
+    /// # Panics
+    /// If `r.len() != m`.
+    pub fn solve(&self, r: &[f64]) -> Result<[f64; MAX_BLOCK], BandError> {
+        assert_eq!(r.len(), self.m, "r must have length m");
+        let (mut s, mut scale) = (self.s, self.scale);
+        let mut x = [0.0; MAX_BLOCK];
+        x[..self.m].copy_from_slice(r);
+        dense_solve(self.m, &mut s, &mut x, &mut scale)
+            .map_err(|k| BandError::Singular { row: self.p + k })?;
+        Ok(x)
+    }
+}
+
 /// Scratch space of [`TwistedFactor::solve_with_blocks_in_place`], reused between solves so
 /// that a step allocates nothing once it has grown.
 #[derive(Clone, Debug, Default)]
@@ -754,6 +829,10 @@ fn dense_solve_general(r: usize, a: &mut [f64], b: &mut [f64]) -> Result<(), usi
     Ok(())
 }
 
+/// Solves the dense `m×m` system stored row-major with row stride [`MAX_BLOCK`] in `s`, right
+/// side `x` (overwritten with the solution), by Gaussian elimination with partial pivoting.
+/// Returns the elimination step of the first bad pivot (judged against `scale[k]`, the magnitude
+/// of the terms that were summed into the pivot's row of `s`; rows and scales swap together).
 fn dense_solve(
     m: usize,
     s: &mut [f64; MAX_BLOCK * MAX_BLOCK],

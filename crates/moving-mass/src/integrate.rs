@@ -37,11 +37,18 @@
 //! K₀⁻¹ f_sw of the bare structure, so its vertical acceleration is D²(w − w_sw) and its
 //! convective terms act on d − d_sw: the equation gains + Σ_k ΔK_k d_sw on the right (ΔC_k is
 //! unchanged, d_sw being constant), in the step, at a kinematic restart and at t = 0.
+//!
+//! A payload (`[payload]`, [`crate::payload`]) hangs from the one contact: its coordinates are
+//! stepped in the same step, its rope force F enters as N F on the contact's block, and the
+//! step's band solve is split at that block ([`TwistedFactor::reduce_onto_block`]) so that
+//! the small coupled system (block, payload, F) is solved by Newton's method before the back
+//! substitution. Without a payload the step is exactly today's.
 
 use crate::assembly::{BeamMatrices, BlockTerms, Coupling, Subsystem, max_diagonal};
 use crate::banded::{BandMatrix, BlocksWork, TwistedFactor};
 use crate::error::{Error, InputError, Result};
 use crate::model::{Initial, MAX_STEPS, Model, Scheme};
+use crate::payload::{AffineContact, Contact, PayloadSample, PayloadState, Pendulum, slack_check};
 use crate::profile::Kinematics;
 
 /// Newmark constants for one step length.
@@ -168,6 +175,8 @@ pub struct Sample {
     pub velocity: f64,
     /// Transverse acceleration at the sensor, m/s².
     pub acceleration: f64,
+    /// The payload hanging from the load point, if the model has one.
+    pub payload: Option<PayloadSample>,
 }
 
 impl Sample {
@@ -192,6 +201,14 @@ impl Sample {
             ("velocity at the sensor", self.velocity),
         ]
         .into_iter()
+        .chain(self.payload.iter().flat_map(|p| {
+            [
+                ("sway_angle_rad", p.sway_angle),
+                ("payload_x_m", p.x),
+                ("payload_y_m", p.y),
+                ("rope_force_n", p.rope_force),
+            ]
+        }))
         .find(|(_, v)| !v.is_finite())
         .map(|(name, _)| name)
     }
@@ -291,6 +308,116 @@ fn add_camber(terms: &[BlockTerms], reference: Option<&[f64]>, r: &mut [f64]) {
     }
 }
 
+/// A payload hanging from the one contact, stepped with the beam ([`crate::payload`]).
+struct Hanging {
+    pendulum: Pendulum,
+    state: PayloadState,
+    /// The contact of the step being taken (set by the time loop before each solve).
+    contact: Contact,
+}
+
+/// The four entries of `x` on the block at `p` (zeros when there is no `x`).
+fn block_of(x: Option<&[f64]>, p: usize) -> [f64; 4] {
+    x.map_or([0.0; 4], |x| [x[p], x[p + 1], x[p + 2], x[p + 3]])
+}
+
+/// The dense block of `blocks` at `p` (zero if none is there).
+fn block_at(blocks: &[(usize, [f64; 16])], p: usize) -> [f64; 16] {
+    blocks
+        .iter()
+        .find(|(q, _)| *q == p)
+        .map_or([0.0; 16], |(_, e)| *e)
+}
+
+impl Hanging {
+    /// The step's solve with the payload: (A₀ + E) d = r + N F reduced onto the contact's
+    /// block, Newton on the payload and F, back substitution (module docs of
+    /// [`crate::payload`]). `s` is the state at t_i; `r` becomes d_{i+1}.
+    fn step_solve(
+        &mut self,
+        f: &TwistedFactor,
+        blocks: &[(usize, [f64; 16])],
+        r: &mut [f64],
+        s: &State,
+        c: &NewmarkCoefficients,
+        camber: Option<&[f64]>,
+    ) -> Result<()> {
+        let ct = self.contact;
+        let p = ct.start;
+        let red = f.reduce_onto_block(p, &block_at(blocks, p), r)?;
+        let x0 = red.solve(red.rhs())?;
+        let z = red.solve(&ct.shape.n)?;
+        let a = &c.a;
+        let dref = block_of(camber, p);
+        let (mut rel, mut vel, mut acc) = ([0.0; 4], [0.0; 4], [0.0; 4]);
+        let (mut vel1, mut acc1) = ([0.0; 4], [0.0; 4]);
+        for i in 0..4 {
+            let j = p + i;
+            acc[i] = a[0] * (x0[i] - s.d[j]) - a[2] * s.v[j] - a[3] * s.a[j];
+            vel[i] = s.v[j] + a[6] * s.a[j] + a[7] * acc[i];
+            rel[i] = x0[i] - dref[i];
+            acc1[i] = a[0] * z[i];
+            vel1[i] = a[7] * acc1[i];
+        }
+        let m0 = ct.motion(&rel, &vel, &acc);
+        let m1 = ct.motion(&z[..4], &vel1, &acc1);
+        let aff = AffineContact {
+            w: [m0[0], m1[0]],
+            wd: [m0[1], m1[1]],
+            wdd: [m0[2], m1[2]],
+        };
+        self.state = self.pendulum.step(c, &self.state, ct.kin, &aff)?;
+        for i in 0..4 {
+            r[p + i] = x0[i] + z[i] * self.state.force;
+        }
+        f.back_substitute_from_block(p, r);
+        Ok(())
+    }
+
+    /// The accelerations from the equations of motion at known d, ḋ (and payload q, q̇):
+    /// (M₀ + ΔM) d̈ = r + N F with F from the payload's equations; `r` becomes d̈.
+    fn acceleration_solve(
+        &mut self,
+        mf: &TwistedFactor,
+        blocks: &[(usize, [f64; 16])],
+        r: &mut [f64],
+        d: &[f64],
+        v: &[f64],
+        camber: Option<&[f64]>,
+    ) -> Result<()> {
+        let ct = self.contact;
+        let p = ct.start;
+        let red = mf.reduce_onto_block(p, &block_at(blocks, p), r)?;
+        let x0 = red.solve(red.rhs())?;
+        let z = red.solve(&ct.shape.n)?;
+        let dref = block_of(camber, p);
+        let db = block_of(Some(d), p);
+        let rel: [f64; 4] = std::array::from_fn(|i| db[i] - dref[i]);
+        let m0 = ct.motion(&rel, &block_of(Some(v), p), &x0[..4]);
+        let m1 = ct.motion(&[0.0; 4], &[0.0; 4], &z[..4]);
+        let aff = AffineContact {
+            w: [m0[0], 0.0],
+            wd: [m0[1], 0.0],
+            wdd: [m0[2], m1[2]],
+        };
+        self.state = slack_check(&self.pendulum.accelerations(&self.state, ct.kin, &aff))?;
+        for i in 0..4 {
+            r[p + i] = x0[i] + z[i] * self.state.force;
+        }
+        mf.back_substitute_from_block(p, r);
+        Ok(())
+    }
+
+    /// w_c of the contact for the beam state d (the rolling surface: d − d_ref).
+    fn contact_height(&self, d: &[f64], camber: Option<&[f64]>) -> f64 {
+        let p = self.contact.start;
+        let dref = block_of(camber, p);
+        (0..4)
+            .map(|i| self.contact.shape.n[i] * (d[p + i] - dref[i]))
+            .sum()
+    }
+}
+
 /// Steps one subsystem, keeping its effective-matrix factorization while Δt is unchanged.
 struct Stepper<'a> {
     sys: &'a Subsystem,
@@ -307,6 +434,8 @@ struct Stepper<'a> {
     y2: Vec<f64>,
     rhs: Vec<f64>,
     work: BlocksWork,
+    /// The payload on the contact, if any.
+    payload: Option<Hanging>,
 }
 
 impl<'a> Stepper<'a> {
@@ -324,6 +453,7 @@ impl<'a> Stepper<'a> {
             y2: vec![0.0; n],
             rhs: vec![0.0; n],
             work: BlocksWork::default(),
+            payload: None,
         }
     }
 
@@ -377,8 +507,13 @@ impl<'a> Stepper<'a> {
             (a[0] + a[1] * eta) * t.mass[k] + a[1] * t.damping[k] + t.stiffness[k]
         });
         let (_, f) = self.factor.as_ref().expect("factorized above");
-        let size = terms.first().map_or(4, |t| t.size);
-        solve_blocks(f, &blocks, size, &mut self.rhs, &mut self.work)?;
+        match self.payload.as_mut() {
+            None => {
+                let size = terms.first().map_or(4, |t| t.size);
+                solve_blocks(f, &blocks, size, &mut self.rhs, &mut self.work)?;
+            }
+            Some(h) => h.step_solve(f, &blocks, &mut self.rhs, s, c, self.camber.as_deref())?,
+        }
         for i in 0..s.d.len() {
             let dn = self.rhs[i];
             let an = a[0] * (dn - s.d[i]) - a[2] * s.v[i] - a[3] * s.a[i];
@@ -391,6 +526,13 @@ impl<'a> Stepper<'a> {
 }
 
 impl Stepper<'_> {
+    /// Points the payload (if any) at the contact of a trolley with kinematics `kin`.
+    fn set_contact(&mut self, matrices: &BeamMatrices, kin: Kinematics) {
+        if let Some(h) = self.payload.as_mut() {
+            h.contact = Contact::at(matrices, kin);
+        }
+    }
+
     /// Replaces d̈ by the acceleration the equation of motion gives with the contacts' terms
     /// `terms` at the current d and ḋ: (M₀ + ΔM) d̈ = f − (η(M₀ + ΔM) + βK₀ + ΔC) ḋ − (K₀ + ΔK) d
     /// (+ ΔK d_sw with a camber), summed over the contacts (module doc, kinematic
@@ -429,8 +571,13 @@ impl Stepper<'_> {
         }
         let f = self.mass_factor.as_ref().expect("factorized above");
         let blocks = gather_blocks(terms, |t, k| t.mass[k]);
-        let size = terms.first().map_or(4, |t| t.size);
-        solve_blocks(f, &blocks, size, r, &mut self.work)?;
+        match self.payload.as_mut() {
+            None => {
+                let size = terms.first().map_or(4, |t| t.size);
+                solve_blocks(f, &blocks, size, r, &mut self.work)?;
+            }
+            Some(h) => h.acceleration_solve(f, &blocks, r, &s.d, &s.v, self.camber.as_deref())?,
+        }
         s.a.copy_from_slice(r);
         Ok(())
     }
@@ -449,12 +596,17 @@ pub(crate) fn left_limit(motion: &crate::profile::Motion, t: f64) -> Kinematics 
 
 /// Initial state of a subsystem at rest: d₀ from K₀ d₀ = f_weight (static) or 0, and d̈₀ from
 /// M(0) d̈₀ = f(0) − K(0) d₀ (+ ΔK d_sw with a camber), summed over the contacts.
+///
+/// With a payload: the static d₀ carries its weight too (−m_p g N: trolley and payload
+/// hanging at rest), the payload starts at rest at θ₀ ([`Pendulum::at_rest`]) and its
+/// accelerations and d̈₀ are solved together.
 fn initial_state(
     sys: &Subsystem,
     terms: &[BlockTerms],
     initial: Initial,
     k0: &TwistedFactor,
     camber: Option<&[f64]>,
+    mut payload: Option<&mut Hanging>,
 ) -> Result<State> {
     let n = sys.n();
     let mut d = vec![0.0; n];
@@ -465,7 +617,17 @@ fn initial_state(
                 d[t.start + i] += t.weight[i];
             }
         }
+        if let Some(h) = payload.as_deref() {
+            let w = -h.pendulum.payload.mass * h.pendulum.gravity;
+            for i in 0..4 {
+                d[h.contact.start + i] += w * h.contact.shape.n[i];
+            }
+        }
         k0.solve_in_place(&mut d);
+    }
+    if let Some(h) = payload.as_deref_mut() {
+        let wc = h.contact_height(&d, camber);
+        h.state = h.pendulum.at_rest(h.contact.kin.position, wc);
     }
     let mut r = sys.load.clone();
     add_loads(terms, &mut r);
@@ -486,8 +648,13 @@ fn initial_state(
     }
     let mf = TwistedFactor::new(&mass)?;
     let blocks = gather_blocks(terms, |t, k| t.mass[k]);
-    let size = terms.first().map_or(4, |t| t.size);
-    solve_blocks(&mf, &blocks, size, &mut r, &mut BlocksWork::default())?;
+    match payload {
+        None => {
+            let size = terms.first().map_or(4, |t| t.size);
+            solve_blocks(&mf, &blocks, size, &mut r, &mut BlocksWork::default())?;
+        }
+        Some(h) => h.acceleration_solve(&mf, &blocks, &mut r, &d, &vec![0.0; n], camber)?,
+    }
     Ok(State {
         d,
         v: vec![0.0; n],
@@ -645,19 +812,34 @@ pub fn run_on(
         model.damping().mass_coefficient,
         model.damping().stiffness_coefficient,
     );
-    let mut bend = Stepper::new(
+    let mut hanging = model.payload().map(|p| Hanging {
+        pendulum: Pendulum {
+            payload: *p,
+            gravity: load.gravity,
+        },
+        state: PayloadState::default(),
+        contact: Contact::at(matrices, kin0),
+    });
+    let state0 = initial_state(
         &matrices.bending,
-        eta,
-        beta,
-        initial_state(
-            &matrices.bending,
-            &c0,
-            model.initial(),
-            &k0,
-            camber.as_deref(),
-        )?,
-    );
+        &c0,
+        model.initial(),
+        &k0,
+        camber.as_deref(),
+        hanging.as_mut(),
+    )?;
+    let mut bend = Stepper::new(&matrices.bending, eta, beta, state0);
     bend.camber = camber;
+    bend.payload = hanging;
+    // The payload's weight in the static deflection at the sensor (trolley and payload held at
+    // rest at the current position), by the same reciprocity.
+    let static_payload = |h: Option<&Hanging>| {
+        h.map_or(0.0, |h| {
+            let w = -h.pendulum.payload.mass * h.pendulum.gravity;
+            let p = h.contact.start;
+            (0..4).map(|i| z[p + i] * w * h.contact.shape.n[i]).sum()
+        })
+    };
     // The axial subsystem (u) is not stepped: it is decoupled from the bending one (straight
     // beam, module docs of `assembly`) and no sample reads it, so stepping it only cost time
     // (about a third of a step). Every sample is bit-identical without it.
@@ -665,17 +847,23 @@ pub fn run_on(
                 time: f64,
                 kin: Kinematics,
                 terms: &[BlockTerms],
-                s: &State,
+                bend: &Stepper,
                 obs: &mut dyn Observer| {
+        let s = &bend.state;
         let (w, v, a) = sensor(s);
+        let h = bend.payload.as_ref();
         let sample = Sample {
             index,
             time,
             kinematics: kin,
             deflection: w,
-            static_deflection: static_at(terms),
+            static_deflection: static_at(terms) + static_payload(h),
             velocity: v,
             acceleration: a,
+            payload: h.map(|h| {
+                let wc = h.contact_height(&s.d, bend.camber.as_deref());
+                h.pendulum.sample(&h.state, kin.position, wc)
+            }),
         };
         match sample.first_non_finite() {
             Some(column) => Err(non_finite_sample(&sample, column)),
@@ -685,7 +873,7 @@ pub fn run_on(
             }
         }
     };
-    emit(0, 0.0, kin0, &c0, &bend.state, observer)?;
+    emit(0, 0.0, kin0, &c0, &bend, observer)?;
     // The continuous scheme steps across the motion's breakpoints (module doc); the nodal
     // scheme keeps the paper's plain evaluation at t_{i+1} (no breakpoints).
     let mut clock = match model.scheme() {
@@ -698,20 +886,31 @@ pub fn run_on(
         let (dt, nc) = (tick.dt, *clock.coefficients());
         let kin = model.motion().at(t);
         let c = contacts(kin);
+        // A payload feels s̈ itself: it restarts at every kinematic jump, even one that leaves
+        // the contact's terms unchanged (a load model without convective terms).
+        let has_payload = bend.payload.is_some();
         let jump = if tick.at_breakpoint {
-            let left = contacts(left_limit(model.motion(), t));
-            (left != c).then_some(left)
+            let lk = left_limit(model.motion(), t);
+            let left = contacts(lk);
+            (left != c || (has_payload && lk != kin)).then_some((left, lk))
         } else {
             None
         };
         match jump {
-            None => bend.step(dt, &nc, &c),
-            Some(left) => bend
-                .step(dt, &nc, &left)
-                .and_then(|()| bend.restart_acceleration(&c)),
+            None => {
+                bend.set_contact(matrices, kin);
+                bend.step(dt, &nc, &c)
+            }
+            Some((left, lk)) => {
+                bend.set_contact(matrices, lk);
+                bend.step(dt, &nc, &left).and_then(|()| {
+                    bend.set_contact(matrices, kin);
+                    bend.restart_acceleration(&c)
+                })
+            }
         }
         .map_err(|e| e.at_step(i))?;
-        emit(i, t, kin, &c, &bend.state, observer)?;
+        emit(i, t, kin, &c, &bend, observer)?;
     }
     Ok(RunInfo {
         steps: grid.steps(),
@@ -819,6 +1018,111 @@ mod tests {
         }
         let e = 0.5 * quad(&sys.mass, &st.state.v) + 0.5 * quad(&sys.stiffness, &st.state.d);
         assert!(e < e0);
+    }
+
+    /// Total energy of beam, trolley (at rest at x = 3.3 m, off the nodes) and a swinging
+    /// payload: ½ḋᵀ(M₀+ΔM)ḋ + ½dᵀK₀d − fᵀd (f: self-weight and the trolley's weight) +
+    /// ½m_p|v_p|² + m_p g y_p (+ ½k(L − l)² for an elastic rope), with the payload's position
+    /// and velocity written here from its coordinates, not taken from the library.
+    fn payload_energy(st: &Stepper, sys: &Subsystem, terms: &BlockTerms) -> f64 {
+        let s = &st.state;
+        let h = st.payload.as_ref().unwrap();
+        let p = h.pendulum.payload;
+        let g = h.pendulum.gravity;
+        let mut m = sys.mass.clone();
+        m.add_block(terms.start, 4, &terms.mass);
+        let mut e = 0.5 * quad(&m, &s.v) + 0.5 * quad(&sys.stiffness, &s.d);
+        let mut f = sys.load.clone();
+        add_loads(std::slice::from_ref(terms), &mut f);
+        e -= f.iter().zip(&s.d).map(|(a, b)| a * b).sum::<f64>();
+        let n = h.contact.shape.n;
+        let at = |x: &[f64]| (0..4).map(|i| n[i] * x[terms.start + i]).sum::<f64>();
+        let (wc, wcd) = (at(&s.d), at(&s.v));
+        let q = h.state;
+        match p.rope_stiffness {
+            None => {
+                let (th, thd) = (q.q[0], q.qd[0]);
+                let l = p.rope_length;
+                let (xd, yd) = (l * th.cos() * thd, wcd + l * th.sin() * thd);
+                e + 0.5 * p.mass * (xd * xd + yd * yd) + p.mass * g * (wc - l * th.cos())
+            }
+            Some(k) => {
+                let len = (q.q[0] - 3.3).hypot(q.q[1] - wc);
+                e + 0.5 * p.mass * (q.qd[0].powi(2) + q.qd[1].powi(2))
+                    + p.mass * g * q.q[1]
+                    + 0.5 * k * (len - p.rope_length).powi(2)
+            }
+        }
+    }
+
+    /// Undamped (γ = 0, no Rayleigh damping), trolley at rest, payload released at θ₀ = 0.05
+    /// rad: the beam + payload energy stays constant to 1e-8 of the sway energy m_p g l
+    /// (1 − cos θ₀) over 10 000 steps. The linear part is conserved exactly by the average
+    /// acceleration rule; the pendulum's nonlinearity leaves bounded fluctuations of order
+    /// (ωΔt)² θ₀² (measured 5.9e-9 for the rigid rope at Δt = 1 ms). The elastic rope
+    /// (k = 2e5 N/m) also bounces, at ω_b = √(k/m) = 141 rad/s: its geometric nonlinearity
+    /// costs 1.6e-8 at Δt = 1 ms and 4× less at half the step (a second-order effect, not a
+    /// drift), so it is run at Δt = 0.5 ms (ω_bΔt = 0.07).
+    #[test]
+    fn undamped_payload_conserves_energy() {
+        use crate::model::Payload;
+        for (stiffness, dt) in [(None, 1e-3), (Some(2e5), 5e-4)] {
+            let beam = Beam::example1(8);
+            let m = BeamMatrices::assemble(&beam, 9.81);
+            let sys = m.bending.clone();
+            let kin = Kinematics {
+                position: 3.3,
+                velocity: 0.0,
+                acceleration: 0.0,
+            };
+            let c = Coupling::at(
+                &m,
+                crate::model::LoadModel::Mass,
+                crate::assembly::Placement::Continuous,
+                20.0,
+                9.81,
+                kin,
+            );
+            let terms = [c.bending];
+            let payload = Payload {
+                mass: 10.0,
+                rope_length: 1.0,
+                rope_stiffness: stiffness,
+                rope_damping: 0.0,
+                initial_angle: 0.05,
+            };
+            let mut h = Hanging {
+                pendulum: Pendulum {
+                    payload,
+                    gravity: 9.81,
+                },
+                state: PayloadState::default(),
+                contact: Contact::at(&m, kin),
+            };
+            let k0 = TwistedFactor::new(&sys.stiffness).unwrap();
+            let s0 = initial_state(&sys, &terms, Initial::Static, &k0, None, Some(&mut h)).unwrap();
+            let mut st = Stepper::new(&sys, 0.0, 0.0, s0);
+            st.payload = Some(h);
+            let e0 = payload_energy(&st, &sys, &terms[0]);
+            let scale = 10.0 * 9.81 * 1.0 * (1.0 - 0.05f64.cos());
+            let coef = NewmarkCoefficients::new(dt, 0.0);
+            let (mut worst, mut min_angle) = (0.0f64, f64::INFINITY);
+            for _ in 0..10_000 {
+                st.step(dt, &coef, &terms).unwrap();
+                let e = payload_energy(&st, &sys, &terms[0]);
+                worst = worst.max((e - e0).abs() / scale);
+                let q = st.payload.as_ref().unwrap().state.q;
+                let angle = match stiffness {
+                    None => q[0],
+                    Some(_) => (q[0] - 3.3).atan(),
+                };
+                min_angle = min_angle.min(angle);
+            }
+            println!("rope {stiffness:?}: max |E - E0| / (m g l (1 - cos θ0)) = {worst:.3e}");
+            assert!(worst < 1e-8, "{worst}");
+            // the payload really swung through to the other side
+            assert!(min_angle < -0.04, "{min_angle}");
+        }
     }
 
     /// A point load P at mid-span: FE nodal deflections are exact, PL³/(48EI).

@@ -40,6 +40,7 @@ pub mod modal;
 pub mod modal_scheme;
 pub mod model;
 mod parallel;
+pub mod payload;
 pub mod profile;
 pub mod scenario;
 pub mod study;

@@ -456,7 +456,17 @@ pub fn mass_coupling_anywhere(
         velocity: 0.0,
         acceleration: 0.0,
     };
-    Coupling::contacts(matrices, model.load(), model.scheme().placement(), kin)
+    match model.payload() {
+        // A rigid rope hanging at rest moves its payload vertically with the contact (to first
+        // order in the sway angle), so the payload's mass joins the trolley's; its sway, which
+        // does not couple at first order, is the separate f_p = √(g/l)/2π.
+        Some(p) if p.rope_stiffness.is_none() => {
+            let mut load = model.load().clone();
+            load.axles[0].mass += p.mass;
+            Coupling::contacts(matrices, &load, model.scheme().placement(), kin)
+        }
+        _ => Coupling::contacts(matrices, model.load(), model.scheme().placement(), kin),
+    }
 }
 
 /// A reference position is on the beam, [0, L], or within the model's travel where that

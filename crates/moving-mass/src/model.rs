@@ -314,6 +314,29 @@ impl Load {
     }
 }
 
+/// A payload hanging from the load point on a rope, swinging in the beam's plane
+/// (`[payload]`; equations in [`crate::payload`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Payload {
+    /// m_p, kg.
+    pub mass: f64,
+    /// l, the unstretched rope length, m.
+    pub rope_length: f64,
+    /// k, N/m: an elastic rope (the payload has two degrees of freedom); rigid when `None`.
+    pub rope_stiffness: Option<f64>,
+    /// c, N·s/m: the elastic rope's damping (along the rope; unused by a rigid rope).
+    pub rope_damping: f64,
+    /// θ₀, rad from the downward vertical at t = 0 (at rest).
+    pub initial_angle: f64,
+}
+
+impl Payload {
+    /// f_p = √(g/l)/2π, the small-angle frequency of the pendulum on a fixed point, Hz.
+    pub fn pendulum_frequency_hz(&self, gravity: f64) -> f64 {
+        (gravity / self.rope_length).sqrt() / (2.0 * std::f64::consts::PI)
+    }
+}
+
 /// How the mass is carried along the beam in time.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Scheme {
@@ -466,6 +489,8 @@ pub struct ModelParts {
     pub sensor: f64,
     /// The drive's limits (`[drive]`), if stated.
     pub drive: Option<crate::profile::DriveLimits>,
+    /// The payload hanging from the load point (`[payload]`), if any.
+    pub payload: Option<Payload>,
 }
 
 /// A validated scenario, ready to simulate. Built by [`crate::scenario::Scenario::validate`]
@@ -578,6 +603,11 @@ impl Model {
             0.0
         };
         bending + springs
+    }
+
+    /// The payload hanging from the load point (`[payload]`), if any.
+    pub fn payload(&self) -> Option<&Payload> {
+        self.parts.payload.as_ref()
     }
 
     /// The drive's limits (`[drive]`), if stated.

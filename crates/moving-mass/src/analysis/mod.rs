@@ -37,6 +37,9 @@ pub struct RegionLevels {
     pub dynamic_deflection_m: Option<f64>,
     /// rms of the acceleration, m/s².
     pub acceleration_m_s2: Option<f64>,
+    /// rms of the payload's sway angle θ, rad (present with a payload).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sway_angle_rad: Option<f64>,
 }
 
 /// rms levels in Region-1 (0 ≤ t ≤ t_m, the mass moving) and Region-2 (t_m ≤ t ≤ t_m + t_r).
@@ -57,6 +60,9 @@ pub struct Peaks {
     pub residual_acceleration_m_s2: Option<f64>,
     /// max |dynamic deflection| over Region-1, m.
     pub motion_dynamic_deflection_m: f64,
+    /// The largest rope force over the whole run, N (present with a payload).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rope_force_n: Option<f64>,
 }
 
 /// The summary of a run (the `summary.json` of the command line tool).
@@ -95,6 +101,17 @@ pub struct Summary {
     /// The number of bending modes the modal scheme kept (absent for the other schemes).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub modes_used: Option<usize>,
+    /// f_p = √(g/l)/2π, the payload pendulum's small-angle frequency, Hz (present with a
+    /// payload).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub pendulum_frequency_hz: Option<f64>,
+    /// The largest |θ| of the payload over Region-2, rad (present with a payload and t_r > 0).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub residual_sway_amplitude_rad: Option<f64>,
+    /// The largest |x_p − s| (the payload's horizontal offset from the trolley) over Region-2,
+    /// m (present with a payload and t_r > 0).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub residual_sway_amplitude_m: Option<f64>,
     /// Units-sanity warnings about the inputs, one line each (see
     /// [`crate::model::Model::warnings`]); they never change the numbers.
     pub warnings: Vec<String>,
@@ -168,6 +185,15 @@ impl Summary {
             ),
             ("f1_stop_hz", self.f1_stop_hz),
             ("t1_stop_s", self.t1_stop_s),
+            ("rms.motion.sway_angle_rad", r.motion.sway_angle_rad),
+            ("rms.residual.sway_angle_rad", r.residual.sway_angle_rad),
+            ("peak.rope_force_n", p.rope_force_n),
+            ("pendulum_frequency_hz", self.pendulum_frequency_hz),
+            (
+                "residual_sway_amplitude_rad",
+                self.residual_sway_amplitude_rad,
+            ),
+            ("residual_sway_amplitude_m", self.residual_sway_amplitude_m),
             ("total_beam_mass_kg", Some(self.total_beam_mass_kg)),
         ]
         .into_iter()
@@ -198,6 +224,43 @@ pub struct SummaryObserver {
     min: (f64, f64),
     peak1: f64,
     peak2: (f64, f64),
+    sway: SwayObserver,
+}
+
+/// The payload's part of a [`SummaryObserver`]: sway rms by region, residual amplitudes and
+/// the peak rope force.
+#[derive(Clone, Debug, Default)]
+struct SwayObserver {
+    seen: bool,
+    r1: RmsAccumulator,
+    r2: RmsAccumulator,
+    /// Region-2 max |θ| and max |x_p − s|.
+    residual: (f64, f64),
+    rope_force: f64,
+}
+
+impl SwayObserver {
+    fn observe(&mut self, s: &Sample, last: Option<&Sample>, stop_index: usize) {
+        let Some(p) = s.payload else { return };
+        self.seen = true;
+        self.rope_force = self.rope_force.max(p.rope_force.abs());
+        if s.index >= stop_index {
+            let offset = (p.x - s.kinematics.position).abs();
+            self.residual = (
+                self.residual.0.max(p.sway_angle.abs()),
+                self.residual.1.max(offset),
+            );
+        }
+        if let Some(q) = last.and_then(|l| l.payload.map(|q| (l.time, q))) {
+            let dt = s.time - q.0;
+            let acc = if s.index <= stop_index {
+                &mut self.r1
+            } else {
+                &mut self.r2
+            };
+            acc.add(q.1.sway_angle, p.sway_angle, dt);
+        }
+    }
 }
 
 impl SummaryObserver {
@@ -212,6 +275,7 @@ impl SummaryObserver {
             min: (f64::INFINITY, 0.0),
             peak1: 0.0,
             peak2: (0.0, 0.0),
+            sway: SwayObserver::default(),
         }
     }
 
@@ -230,6 +294,8 @@ impl SummaryObserver {
             ),
         };
         let has_r2 = self.r2.0.duration > 0.0;
+        let sway = &self.sway;
+        let sway_r2 = |v: f64| (sway.seen && has_r2).then_some(v);
         Summary {
             sensor_position_m: model.sensor(),
             steps: info.steps,
@@ -246,20 +312,28 @@ impl SummaryObserver {
                 motion: RegionLevels {
                     dynamic_deflection_m: self.r1.0.value(),
                     acceleration_m_s2: self.r1.1.value(),
+                    sway_angle_rad: sway.r1.value().filter(|_| sway.seen),
                 },
                 residual: RegionLevels {
                     dynamic_deflection_m: self.r2.0.value(),
                     acceleration_m_s2: self.r2.1.value(),
+                    sway_angle_rad: sway.r2.value().filter(|_| sway.seen),
                 },
             },
             peak: Peaks {
                 residual_dynamic_deflection_m: has_r2.then_some(self.peak2.0),
                 residual_acceleration_m_s2: has_r2.then_some(self.peak2.1),
                 motion_dynamic_deflection_m: self.peak1,
+                rope_force_n: sway.seen.then_some(sway.rope_force),
             },
             f1_stop_hz: None,
             t1_stop_s: None,
             modes_used: info.modes_used,
+            pendulum_frequency_hz: model
+                .payload()
+                .map(|p| p.pendulum_frequency_hz(model.load().gravity)),
+            residual_sway_amplitude_rad: sway_r2(sway.residual.0),
+            residual_sway_amplitude_m: sway_r2(sway.residual.1),
             warnings: model.warnings(),
             supports: model.beam().supports.name(),
             span_lengths_m: model.beam().span_lengths(),
@@ -284,6 +358,7 @@ impl Observer for SummaryObserver {
         if s.index >= self.stop_index {
             self.peak2 = (self.peak2.0.max(w.abs()), self.peak2.1.max(a.abs()));
         }
+        self.sway.observe(s, self.last.as_ref(), self.stop_index);
         if let Some(p) = self.last {
             let dt = s.time - p.time;
             let (pw, pa) = (p.dynamic_deflection(), p.acceleration);
@@ -311,7 +386,7 @@ pub struct Simulation {
 }
 
 /// The columns of the time series (`timeseries.csv`), units in the names; see
-/// [`timeseries_row`] for the values.
+/// [`timeseries_row`] for the values. A model with a payload adds [`PAYLOAD_COLUMNS`].
 pub const TIMESERIES_COLUMNS: [&str; 8] = [
     "time_s",
     "mass_position_m",
@@ -322,6 +397,21 @@ pub const TIMESERIES_COLUMNS: [&str; 8] = [
     "dynamic_deflection_m",
     "acceleration_m_s2",
 ];
+
+/// The payload's columns of the time series, after [`TIMESERIES_COLUMNS`] when the model has
+/// a payload (see [`payload_row`]).
+pub const PAYLOAD_COLUMNS: [&str; 4] = [
+    "sway_angle_rad",
+    "payload_x_m",
+    "payload_y_m",
+    "rope_force_n",
+];
+
+/// The payload's part of a row, in the order of [`PAYLOAD_COLUMNS`]: θ, x_p, y_p and the rope
+/// force; `None` without a payload.
+pub fn payload_row(s: &Sample) -> Option<[f64; 4]> {
+    s.payload.map(|p| [p.sway_angle, p.x, p.y, p.rope_force])
+}
 
 /// One sample as a row of the time series, in the order of [`TIMESERIES_COLUMNS`]: t, s(t),
 /// ṡ(t), s̈(t), then the deflection, static and dynamic deflection and acceleration at the sensor.
@@ -344,11 +434,21 @@ impl Simulation {
     /// [`TIMESERIES_COLUMNS`].
     pub fn columns(&self) -> Vec<(&'static str, Vec<f64>)> {
         let rows: Vec<[f64; 8]> = self.samples.iter().map(timeseries_row).collect();
-        TIMESERIES_COLUMNS
+        let mut out: Vec<(&'static str, Vec<f64>)> = TIMESERIES_COLUMNS
             .iter()
             .enumerate()
             .map(|(j, &name)| (name, rows.iter().map(|r| r[j]).collect()))
-            .collect()
+            .collect();
+        let payload: Option<Vec<[f64; 4]>> = self.samples.iter().map(payload_row).collect();
+        if let Some(rows) = payload.filter(|r| !r.is_empty()) {
+            out.extend(
+                PAYLOAD_COLUMNS
+                    .iter()
+                    .enumerate()
+                    .map(|(j, &name)| (name, rows.iter().map(|r| r[j]).collect())),
+            );
+        }
+        out
     }
 }
 

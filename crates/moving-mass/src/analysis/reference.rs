@@ -161,6 +161,7 @@ pub fn plain_rms(sim: &Simulation) -> Levels {
     let region = |s: &[Sample]| RegionLevels {
         dynamic_deflection_m: sample_rms(s, Sample::dynamic_deflection),
         acceleration_m_s2: sample_rms(s, |x| x.acceleration),
+        sway_angle_rad: None,
     };
     Levels {
         motion: region(r1),

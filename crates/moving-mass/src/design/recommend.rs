@@ -60,6 +60,7 @@ mod tests {
         let region = RegionLevels {
             dynamic_deflection_m: Some(rms),
             acceleration_m_s2: Some(0.01),
+            ..Default::default()
         };
         Row {
             label: "trapezoidal".into(),

@@ -58,6 +58,11 @@ pub const EXAMPLES: &[Example] = &[
         description: "a 2 × 3.5 t two-axle vehicle drives onto a 20 m concrete span at 20 m/s and off again: continuous, axles, off-beam travel",
         toml: include_str!("../../../../scenarios/bridge-two-axle.toml"),
     },
+    Example {
+        name: "crane-payload",
+        description: "the 16 m clamped crane girder with a 3 t trolley and a 2 t payload swinging on 4 m of rope, damping ratio 1 %",
+        toml: include_str!("../../../../scenarios/crane-payload.toml"),
+    },
 ];
 
 /// The TOML text of the example `name`; an unknown name is an error on `example` listing the
@@ -104,7 +109,7 @@ mod tests {
         assert_eq!(e.field, "example");
         assert_eq!(
             e.message,
-            "unknown example \"nope\\n\" (one of: example1, table2-unshaped, table2-shaped, midspan-stop, crane-clamped, gantry-cantilever, runway-two-span, bridge-two-axle)"
+            "unknown example \"nope\\n\" (one of: example1, table2-unshaped, table2-shaped, midspan-stop, crane-clamped, gantry-cantilever, runway-two-span, bridge-two-axle, crane-payload)"
         );
     }
 }

@@ -409,6 +409,41 @@ pub const KEYS: &[Key] = &[
         "\"mid\" (default), \"stop\", \"tip\" (a cantilever's free end) or a position in [0, beam.length]",
         None,
     ),
+    key(
+        "payload.mass",
+        Number,
+        "kg",
+        "in [1e-6, 1e7] (required in [payload])",
+        None,
+    ),
+    key(
+        "payload.rope_length",
+        Number,
+        "m",
+        "in [1e-3, 1e3] (required in [payload])",
+        None,
+    ),
+    key(
+        "payload.rope_stiffness",
+        Number,
+        "N/m",
+        "in [1e-3, 1e13] (default: a rigid rope)",
+        None,
+    ),
+    key(
+        "payload.rope_damping",
+        Number,
+        "N s/m",
+        "in [0, 1e9] (default 0; with payload.rope_stiffness only)",
+        None,
+    ),
+    key(
+        "payload.initial_angle",
+        Number,
+        "rad",
+        "in [-1.5, 1.5] (default 0)",
+        None,
+    ),
 ];
 
 /// The key of a path, or an error naming it.
@@ -746,7 +781,7 @@ mod tests {
         let mut schema: Vec<String> = Vec::new();
         for kind in PROFILE_KINDS {
             for section in [
-                "beam", "load", "profile", "damping", "solver", "output", "drive",
+                "beam", "load", "profile", "damping", "solver", "output", "drive", "payload",
             ] {
                 let mut t = example(kind);
                 let s = t
@@ -776,7 +811,7 @@ mod tests {
         assert_eq!(
             sections,
             [
-                "beam", "load", "profile", "damping", "solver", "output", "drive"
+                "beam", "load", "profile", "damping", "solver", "output", "drive", "payload"
             ]
         );
         let mut ours: Vec<String> = KEYS.iter().map(|k| k.path.to_string()).collect();

@@ -74,6 +74,32 @@ pub struct Scenario {
     /// `[drive]`: what the machine that moves the mass can do (optional).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub drive: Option<DriveSection>,
+    /// `[payload]`: a mass hanging from the load point on a rope (optional).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub payload: Option<PayloadSection>,
+}
+
+/// `[payload]`: a payload hanging from the load point on a rope, swinging in the beam's plane
+/// ([`crate::payload`]). `mass` and `rope_length` are required; the rope is rigid unless
+/// `rope_stiffness` is given.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PayloadSection {
+    /// m_p, kg (required).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mass: Option<f64>,
+    /// l, m (required): the unstretched rope length, constant (no hoisting).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rope_length: Option<f64>,
+    /// k, N/m: an elastic rope (default: rigid).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rope_stiffness: Option<f64>,
+    /// c, N·s/m: damping along an elastic rope (default 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rope_damping: Option<f64>,
+    /// θ₀, rad from the downward vertical (default 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub initial_angle: Option<f64>,
 }
 
 /// `[drive]`: the limits of the drive that runs the motion. `simulate` warns when the profile

@@ -24,7 +24,7 @@ use crate::error::{InputError, escape, quote};
 
 /// The sections of a scenario, in file order.
 const SECTIONS: &[&str] = &[
-    "beam", "load", "profile", "damping", "solver", "output", "drive",
+    "beam", "load", "profile", "damping", "solver", "output", "drive", "payload",
 ];
 
 impl Scenario {
@@ -473,7 +473,7 @@ mod tests {
         assert_eq!(e.field, "extra");
         assert_eq!(
             e.message,
-            "unknown section or key (allowed sections: beam, load, profile, damping, solver, output, drive)"
+            "unknown section or key (allowed sections: beam, load, profile, damping, solver, output, drive, payload)"
         );
         assert_eq!(e.line, Some(21));
         plain(&e);

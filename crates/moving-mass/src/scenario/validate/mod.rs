@@ -1,5 +1,5 @@
 //! Turning a [`Scenario`] into a [`Model`]: every range check happens here, once, one short
-//! function per section (`beam`, `load`, `damping`, `solver`, `output`; the profile
+//! function per section (`beam`, `load`, `damping`, `solver`, `output`, `payload`; the profile
 //! in `profile`, which hands the profile keys to [`crate::profile::ProfileSpec::motion`]),
 //! against the finite ranges of [`ranges`]. The first problem found is returned as an
 //! [`InputError`] naming the scenario
@@ -10,6 +10,7 @@ mod damping;
 mod drive;
 mod load;
 mod output;
+mod payload;
 mod profile;
 pub mod ranges;
 mod solver;
@@ -93,6 +94,12 @@ impl Scenario {
         let scheme = solver::scheme(&self.solver, &self.profile, &grid)?;
         let sensor = output::sensor(&self.output, &beam, &load)?;
         let drive = drive::drive(self.drive.as_ref())?;
+        let payload = payload::payload(
+            self.payload.as_ref(),
+            solver::scheme_name(&self.solver),
+            &load,
+            &beam,
+        )?;
         Ok(Model::from_validated(ModelParts {
             beam,
             load,
@@ -104,6 +111,7 @@ impl Scenario {
             initial,
             sensor,
             drive,
+            payload,
         }))
     }
 }

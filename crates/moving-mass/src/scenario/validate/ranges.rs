@@ -149,6 +149,17 @@ pub const SOLVER_TIME_STEP: Range = Range::new(1e-12, 1e4, "s");
 /// `solver.modes`, K of the modal scheme (a whole number, also at most the free bending DOFs,
 /// 2 n_fe for the simply supported beam).
 pub const SOLVER_MODES: Range = Range::new(1.0, 10_000.0, "");
+/// `payload.mass`, m_p: 1 mg to 10 000 t.
+pub const PAYLOAD_MASS: Range = Range::new(1e-6, 1e7, "kg");
+/// `payload.rope_length`, l: 1 mm to 1 km.
+pub const PAYLOAD_ROPE_LENGTH: Range = Range::new(1e-3, 1e3, "m");
+/// `payload.rope_stiffness`, k: a rubber band to far stiffer than any steel rope.
+pub const PAYLOAD_ROPE_STIFFNESS: Range = Range::new(1e-3, 1e13, "N/m");
+/// `payload.rope_damping`, c.
+pub const PAYLOAD_ROPE_DAMPING: Range = Range::new(0.0, 1e9, "N s/m");
+/// `payload.initial_angle`, θ₀: within ±1.5 rad of the downward vertical, so that the rope
+/// is in tension at rest (m_p g cos θ₀ > 0).
+pub const PAYLOAD_INITIAL_ANGLE: Range = Range::new(-1.5, 1.5, "rad");
 
 /// E of structural materials, Pa: outside it the summary warns about units.
 pub const PLAUSIBLE_YOUNGS_MODULUS: Range = Range::new(1e8, 1e13, "Pa");
@@ -197,6 +208,11 @@ pub const RANGES: &[(&str, Range)] = &[
     ("solver.gamma", SOLVER_GAMMA),
     ("solver.time_step", SOLVER_TIME_STEP),
     ("solver.modes", SOLVER_MODES),
+    ("payload.mass", PAYLOAD_MASS),
+    ("payload.rope_length", PAYLOAD_ROPE_LENGTH),
+    ("payload.rope_stiffness", PAYLOAD_ROPE_STIFFNESS),
+    ("payload.rope_damping", PAYLOAD_ROPE_DAMPING),
+    ("payload.initial_angle", PAYLOAD_INITIAL_ANGLE),
 ];
 
 /// The fixed range of a scenario key, if it has one (keys whose range depends on other inputs,
