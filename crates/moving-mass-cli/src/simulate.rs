@@ -115,6 +115,27 @@ pub fn print_summary(name: &str, sim: &Simulation) {
         len_or_dash(s.rms.residual.dynamic_deflection_m),
         acc_or_dash(s.rms.residual.acceleration_m_s2)
     );
+    print_sway(s);
+}
+
+/// The payload's lines of the summary (none without a payload).
+fn print_sway(s: &Summary) {
+    let Some(fp) = s.pendulum_frequency_hz else {
+        return;
+    };
+    println!(
+        "  payload              f_p = {} Hz, T_p = {} s; peak rope force {} N",
+        sig(fp, PAPER_FIGURES),
+        sig(1.0 / fp, FIGURES),
+        s.peak.rope_force_n.map_or("–".into(), |f| sig(f, FIGURES))
+    );
+    if let (Some(rad), Some(m)) = (s.residual_sway_amplitude_rad, s.residual_sway_amplitude_m) {
+        println!(
+            "  sway after stopping  {} rad, {} (largest |θ| and offset from the trolley)",
+            sig(rad, FIGURES),
+            format::length(m)
+        );
+    }
 }
 
 /// Region-1 and Region-2 as shaded spans.
@@ -243,9 +264,45 @@ pub fn response_plot(name: &str, sim: &Simulation, stem: &Path) -> anyhow::Resul
         s.scheme, s.load_model
     );
     let mut panels = vec![deflection, dynamic, accel, mass];
+    panels.extend(sway_panel(sim, &panel));
     panels.extend(residual_spectrum(sim));
     crate::plot::write_figure(&Figure::new(title, panels), stem)?;
     Ok(())
+}
+
+/// The payload's sway angle θ and its horizontal offset from the trolley x_p − s against time;
+/// none without a payload.
+fn sway_panel(
+    sim: &Simulation,
+    panel: &dyn Fn(String, String, Vec<Series>) -> Panel,
+) -> Option<Panel> {
+    let rows: Vec<(f64, f64, f64)> = sim
+        .samples
+        .iter()
+        .map(|s| {
+            s.payload
+                .map(|p| (s.time, p.sway_angle, p.x - s.kinematics.position))
+        })
+        .collect::<Option<_>>()?;
+    let t: Vec<f64> = rows.iter().map(|r| r.0).collect();
+    Some(panel(
+        "Payload sway".into(),
+        "sway angle (rad), offset from the trolley (m)".into(),
+        vec![
+            Series::new(
+                "sway angle θ (rad)",
+                t.clone(),
+                rows.iter().map(|r| r.1).collect(),
+                LineStyle::solid(6),
+            ),
+            Series::new(
+                "payload offset x_p − s (m)",
+                t,
+                rows.iter().map(|r| r.2).collect(),
+                LineStyle::dashed(7),
+            ),
+        ],
+    ))
 }
 
 /// The PSD (Welch, [`moving_mass::identify::spectrum`]) of the acceleration at the sensor

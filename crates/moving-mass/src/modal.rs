@@ -443,6 +443,10 @@ pub fn mass_coupling(
 
 /// As [`mass_coupling`] for any reference position, on the beam or off it (the stop of a
 /// vehicle that has left the beam: then only the axles still on it, perhaps none).
+/// A payload on a rigid rope ([`crate::model::Payload`]) adds its mass to the contact's:
+/// hanging at rest it moves vertically with the trolley; its sway is the separate
+/// f_p = √(g/l)/2π. An elastic rope's payload (a bounce degree of freedom of its own) is not
+/// added.
 pub fn mass_coupling_anywhere(
     model: &Model,
     matrices: &BeamMatrices,
