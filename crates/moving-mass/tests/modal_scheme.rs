@@ -50,9 +50,9 @@ fn modal_matches_continuous_400_within_half_percent_on_every_example() {
     for e in examples::EXAMPLES {
         let modal_scenario = scenario(e.name, "modal", 400);
         if let Err(err) = modal_scenario.validate() {
-            // several axles or camber: refused by the modal scheme (tested below)
+            // several axles, camber or a payload: refused by the modal scheme (tested below)
             assert!(
-                ["load.axles", "beam.camber"].contains(&err.field.as_str()),
+                ["load.axles", "beam.camber", "payload"].contains(&err.field.as_str()),
                 "{err}"
             );
             println!(

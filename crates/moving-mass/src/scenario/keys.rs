@@ -420,14 +420,14 @@ pub const KEYS: &[Key] = &[
         "payload.rope_length",
         Number,
         "m",
-        "in [1e-3, 1e3] (required in [payload])",
+        "in [0.001, 1000] (required in [payload])",
         None,
     ),
     key(
         "payload.rope_stiffness",
         Number,
         "N/m",
-        "in [1e-3, 1e13] (default: a rigid rope)",
+        "in [0.001, 1e13] (default: a rigid rope)",
         None,
     ),
     key(
