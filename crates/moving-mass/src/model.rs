@@ -314,6 +314,29 @@ impl Load {
     }
 }
 
+/// A payload hanging from the load point on a rope, swinging in the beam's plane
+/// (`[payload]`; equations in [`crate::payload`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Payload {
+    /// m_p, kg.
+    pub mass: f64,
+    /// l, the unstretched rope length, m.
+    pub rope_length: f64,
+    /// k, N/m: an elastic rope (the payload has two degrees of freedom); rigid when `None`.
+    pub rope_stiffness: Option<f64>,
+    /// c, N·s/m: the elastic rope's damping (along the rope; unused by a rigid rope).
+    pub rope_damping: f64,
+    /// θ₀, rad from the downward vertical at t = 0 (at rest).
+    pub initial_angle: f64,
+}
+
+impl Payload {
+    /// f_p = √(g/l)/2π, the small-angle frequency of the pendulum on a fixed point, Hz.
+    pub fn pendulum_frequency_hz(&self, gravity: f64) -> f64 {
+        (gravity / self.rope_length).sqrt() / (2.0 * std::f64::consts::PI)
+    }
+}
+
 /// How the mass is carried along the beam in time.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Scheme {
@@ -469,6 +492,8 @@ pub struct ModelParts {
     /// A cycle's settling band (`output.settle_band_m`), m; `None`: 5 % of each move's peak
     /// |dynamic deflection|.
     pub settle_band: Option<f64>,
+    /// The payload hanging from the load point (`[payload]`), if any.
+    pub payload: Option<Payload>,
 }
 
 /// A validated scenario, ready to simulate. Built by [`crate::scenario::Scenario::validate`]
@@ -581,6 +606,11 @@ impl Model {
             0.0
         };
         bending + springs
+    }
+
+    /// The payload hanging from the load point (`[payload]`), if any.
+    pub fn payload(&self) -> Option<&Payload> {
+        self.parts.payload.as_ref()
     }
 
     /// The drive's limits (`[drive]`), if stated.

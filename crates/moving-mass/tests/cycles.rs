@@ -484,3 +484,38 @@ fn a_cycle_scenario_is_written_back_and_read_again_unchanged() {
     assert_eq!(edited.moves, s.moves);
     assert!(edited.validate().is_ok());
 }
+
+#[test]
+fn a_payload_cycle_reports_each_stops_sway() {
+    // crane-payload's one move as a cycle of one move: the stop's sway is the summary's.
+    let text = include_str!("../../../scenarios/crane-payload.toml");
+    let start = text.find("[profile]").unwrap();
+    let end = text.find("[damping]").unwrap();
+    let one = format!(
+        "{}[[moves]]\nto = 12.0\ndwell = 8.0\nkind = \"trapezoidal\"\nmove_time = 8.0\n\
+         accel_time = 1.0\ndecel_time = 1.0\n\n{}",
+        &text[..start],
+        &text[end..]
+    );
+    let (single, cycle) = (simulate(text), simulate(&one));
+    assert!(single.samples == cycle.samples, "samples differ");
+    let stop = &cycle.summary.stops.as_ref().unwrap()[0];
+    println!(
+        "payload stop: sway {:?} rad, summary {:?} rad",
+        stop.residual_sway_amplitude_rad, single.summary.residual_sway_amplitude_rad
+    );
+    assert!(single.summary.residual_sway_amplitude_rad.is_some());
+    assert_eq!(
+        stop.residual_sway_amplitude_rad,
+        single.summary.residual_sway_amplitude_rad
+    );
+    // A stop off the beam is refused with a payload.
+    let off = one
+        .replace("to = 12.0", "to = 17.0")
+        .replace("stop = 12.0\n", "");
+    let e = Scenario::from_toml_str(&off)
+        .unwrap()
+        .validate()
+        .unwrap_err();
+    assert_eq!(e.field, "moves[0].to", "{e}");
+}

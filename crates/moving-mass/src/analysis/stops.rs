@@ -12,6 +12,8 @@
 //!   arrival α_k; `None` when the dwell's last sample is outside the band (it does not settle
 //!   within the dwell).
 //!
+//! - with a payload, its largest |sway angle| over the dwell.
+//!
 //! A stop with no dwell (the move departs again at once) has no dwell values (`None`).
 
 use serde::Serialize;
@@ -43,7 +45,8 @@ pub struct StopReport {
     /// Time after the arrival from which |dynamic deflection| stays within the band, s (None
     /// without a dwell, or when it does not settle within the dwell).
     pub settling_time_s: Option<f64>,
-    /// The payload's largest sway over the dwell, rad, when the scenario has a payload.
+    /// The payload's largest |sway angle| over the dwell, rad, when the scenario has a payload
+    /// (and the stop a dwell).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub residual_sway_amplitude_rad: Option<f64>,
 }
@@ -62,11 +65,13 @@ struct LegTrack {
     rms: RmsAccumulator,
     amplitude: f64,
     settled_at: Option<f64>,
+    sway: Option<f64>,
 }
 
 impl LegTrack {
-    /// Sample `i` at time `t` with dynamic deflection `w`; `previous` the sample before it.
-    fn see(&mut self, i: usize, t: f64, w: f64, previous: Option<(f64, f64)>) {
+    /// Sample `i` at time `t` with dynamic deflection `w` and the payload's sway angle `sway`
+    /// (rad, when there is a payload); `previous` the sample before it.
+    fn see(&mut self, i: usize, t: f64, w: f64, sway: Option<f64>, previous: Option<(f64, f64)>) {
         if i < self.departure || i > self.end {
             return;
         }
@@ -80,6 +85,9 @@ impl LegTrack {
             self.rms.add(w0, w, t - t0);
         }
         self.amplitude = self.amplitude.max(w.abs());
+        if let Some(theta) = sway {
+            self.sway = Some(self.sway.unwrap_or(0.0).max(theta.abs()));
+        }
         if w.abs() > self.band() {
             self.settled_at = None;
         } else if self.settled_at.is_none() {
@@ -106,7 +114,7 @@ impl LegTrack {
             } else {
                 None
             },
-            residual_sway_amplitude_rad: None,
+            residual_sway_amplitude_rad: self.sway,
         }
     }
 }
@@ -140,6 +148,7 @@ impl StopsObserver {
                 rms: RmsAccumulator::default(),
                 amplitude: 0.0,
                 settled_at: None,
+                sway: None,
             })
             .collect();
         Self {
@@ -156,10 +165,11 @@ impl StopsObserver {
             self.current += 1;
         }
         let w = s.dynamic_deflection();
+        let sway = s.payload.map(|p| p.sway_angle);
         // The instant that ends one dwell starts the next move.
         let upto = (self.current + 2).min(self.legs.len());
         for leg in &mut self.legs[self.current..upto] {
-            leg.see(i, s.time, w, self.previous);
+            leg.see(i, s.time, w, sway, self.previous);
         }
         self.previous = Some((s.time, w));
     }

@@ -79,16 +79,46 @@ pub struct Scenario {
     /// `[drive]`: what the machine that moves the mass can do (optional).
     #[serde(default)]
     pub drive: Option<DriveSection>,
+    /// `[payload]`: a mass hanging from the load point on a rope (optional).
+    #[serde(default)]
+    pub payload: Option<PayloadSection>,
+}
+
+/// `[payload]`: a payload hanging from the load point on a rope, swinging in the beam's plane
+/// ([`crate::payload`]). `mass` and `rope_length` are required; the rope is rigid unless
+/// `rope_stiffness` is given.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PayloadSection {
+    /// m_p, kg (required).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mass: Option<f64>,
+    /// l, m (required): the unstretched rope length, constant (no hoisting).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rope_length: Option<f64>,
+    /// k, N/m: an elastic rope (default: rigid).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rope_stiffness: Option<f64>,
+    /// c, N·s/m: damping along an elastic rope (default 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rope_damping: Option<f64>,
+    /// θ₀, rad from the downward vertical (default 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub initial_angle: Option<f64>,
 }
 
 /// Written in the order of the file's sections; `[profile]` is left out when `[[moves]]`
-/// replace it (and nothing is set in it), `[[moves]]` and `[drive]` when absent.
+/// replace it (and nothing is set in it), `[[moves]]`, `[drive]` and `[payload]` when absent.
 impl Serialize for Scenario {
     fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
         use serde::ser::SerializeStruct;
         let cycle = self.moves.is_some();
         let profile = !(cycle && self.profile.is_unset());
-        let n = 5 + usize::from(profile) + usize::from(cycle) + usize::from(self.drive.is_some());
+        let n = 5
+            + usize::from(profile)
+            + usize::from(cycle)
+            + usize::from(self.drive.is_some())
+            + usize::from(self.payload.is_some());
         let mut s = serializer.serialize_struct("Scenario", n)?;
         s.serialize_field("beam", &self.beam)?;
         s.serialize_field("load", &self.load)?;
@@ -107,6 +137,10 @@ impl Serialize for Scenario {
         match &self.drive {
             Some(drive) => s.serialize_field("drive", drive)?,
             None => s.skip_field("drive")?,
+        }
+        match &self.payload {
+            Some(payload) => s.serialize_field("payload", payload)?,
+            None => s.skip_field("payload")?,
         }
         s.end()
     }

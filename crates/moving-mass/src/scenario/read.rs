@@ -24,7 +24,7 @@ use crate::error::{InputError, escape, quote};
 
 /// The sections of a scenario, in file order.
 const SECTIONS: &[&str] = &[
-    "beam", "load", "profile", "moves", "damping", "solver", "output", "drive",
+    "beam", "load", "profile", "moves", "damping", "solver", "output", "drive", "payload",
 ];
 
 /// The sections written as an array of tables (`[[moves]]`).
@@ -526,7 +526,7 @@ mod tests {
         assert_eq!(e.field, "extra");
         assert_eq!(
             e.message,
-            "unknown section or key (allowed sections: beam, load, profile, moves, damping, solver, output, drive)"
+            "unknown section or key (allowed sections: beam, load, profile, moves, damping, solver, output, drive, payload)"
         );
         assert_eq!(e.line, Some(21));
         plain(&e);

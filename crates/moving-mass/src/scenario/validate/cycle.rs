@@ -155,3 +155,20 @@ pub(super) fn settle_band(o: &OutputSection, cycle: bool) -> Result<Option<f64>,
             .map(Some),
     }
 }
+
+/// With a payload every stop of a cycle lies on the beam, as `load.start` and `load.stop` must
+/// (the trolley holding the rope stays on it).
+pub(super) fn on_beam_with_payload(moves: &[MoveSection], beam: &Beam) -> Result<(), InputError> {
+    for (i, m) in moves.iter().enumerate() {
+        if !(0.0..=beam.length).contains(&m.to) {
+            return Err(InputError::new(
+                format!("moves[{i}].to"),
+                format!(
+                    "must be in [0, {}] m with [payload] (the trolley holding the rope stays on the beam; got {} m)",
+                    beam.length, m.to
+                ),
+            ));
+        }
+    }
+    Ok(())
+}

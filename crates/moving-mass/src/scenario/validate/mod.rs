@@ -1,5 +1,5 @@
 //! Turning a [`Scenario`] into a [`Model`]: every range check happens here, once, one short
-//! function per section (`beam`, `load`, `damping`, `solver`, `output`; the profile
+//! function per section (`beam`, `load`, `damping`, `solver`, `output`, `payload`; the profile
 //! in `profile`, which hands the profile keys to [`crate::profile::ProfileSpec::motion`], or
 //! a cycle of `[[moves]]` in `cycle`),
 //! against the finite ranges of [`ranges`]. The first problem found is returned as an
@@ -12,6 +12,7 @@ mod damping;
 mod drive;
 mod load;
 mod output;
+mod payload;
 mod profile;
 pub mod ranges;
 mod solver;
@@ -104,6 +105,15 @@ impl Scenario {
         let sensor = output::sensor(&self.output, &beam, &load)?;
         let drive = drive::drive(self.drive.as_ref())?;
         let settle_band = cycle::settle_band(&self.output, self.moves.is_some())?;
+        let payload = payload::payload(
+            self.payload.as_ref(),
+            solver::scheme_name(&self.solver),
+            &load,
+            &beam,
+        )?;
+        if let (Some(_), Some(moves)) = (&payload, &self.moves) {
+            cycle::on_beam_with_payload(moves, &beam)?;
+        }
         Ok(Model::from_validated(ModelParts {
             beam,
             load,
@@ -116,6 +126,7 @@ impl Scenario {
             sensor,
             drive,
             settle_band,
+            payload,
         }))
     }
 }
