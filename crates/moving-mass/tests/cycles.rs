@@ -509,10 +509,11 @@ fn a_payload_cycle_reports_each_stops_sway() {
         stop.residual_sway_amplitude_rad,
         single.summary.residual_sway_amplitude_rad
     );
-    // A stop off the beam is refused with a payload.
-    let off = one
-        .replace("to = 12.0", "to = 17.0")
-        .replace("stop = 12.0\n", "");
+    // A stop off the beam (here an intermediate one, at 17 m of 16) is refused with a payload.
+    let off = one.replace(
+        "[[moves]]\nto = 12.0",
+        "[[moves]]\nto = 17.0\ndwell = 1.0\nkind = \"cycloidal\"\nmove_time = 2.0\n\n[[moves]]\nto = 12.0",
+    );
     let e = Scenario::from_toml_str(&off)
         .unwrap()
         .validate()
