@@ -38,9 +38,16 @@ pub fn ensure_dir(dir: &Path) -> anyhow::Result<()> {
 /// The `timeseries.csv` of a simulation.
 pub fn timeseries_csv(sim: &Simulation) -> anyhow::Result<Vec<u8>> {
     let mut w = csv::Writer::from_writer(Vec::new());
-    w.write_record(analysis::TIMESERIES_COLUMNS)?;
+    let extra = sim
+        .samples
+        .first()
+        .map(analysis::timeseries_extra_columns)
+        .unwrap_or_default();
+    w.write_record(analysis::TIMESERIES_COLUMNS.iter().chain(&extra))?;
     for s in &sim.samples {
-        w.write_record(analysis::timeseries_row(s).iter().map(|v| v.to_string()))?;
+        let row = analysis::timeseries_row(s);
+        let more = analysis::timeseries_extra_values(s);
+        w.write_record(row.iter().chain(&more).map(|v| v.to_string()))?;
     }
     Ok(w.into_inner()?)
 }

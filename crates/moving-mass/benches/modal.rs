@@ -34,6 +34,7 @@ fn model() -> Model {
             gravity: None,
             model: None,
             axles: None,
+            suspension: None,
         },
         profile: ProfileSection {
             spec: ProfileSpec::Trapezoidal {

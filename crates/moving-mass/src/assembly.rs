@@ -306,6 +306,22 @@ impl Coupling {
         gravity: f64,
         kin: Kinematics,
     ) -> Self {
+        Self::at_masses(matrices, model, placement, [mass, mass], gravity, kin)
+    }
+
+    /// As [`Coupling::at`] for an axle whose mass in contact differs from its whole mass,
+    /// `[contact, total]` (kg): a suspended axle ([`crate::suspension`]), whose unsprung mass
+    /// m_u = `contact` carries the bending inertia and convective terms while the weight
+    /// −(m_u + m_b) g N and the axial terms (the whole vehicle is driven along the beam) take
+    /// `total`. With equal masses it is [`Coupling::at`], bit for bit.
+    pub fn at_masses(
+        matrices: &BeamMatrices,
+        model: LoadModel,
+        placement: Placement,
+        [mass, total]: [f64; 2],
+        gravity: f64,
+        kin: Kinematics,
+    ) -> Self {
         let mesh = &matrices.mesh;
         let (e, xi) = match placement {
             Placement::Continuous => mesh.locate(kin.position),
@@ -340,7 +356,7 @@ impl Coupling {
             ..Default::default()
         };
         for i in 0..4 {
-            bending.weight[i] = -mass * gravity * nb.n[i];
+            bending.weight[i] = -total * gravity * nb.n[i];
             for j in 0..4 {
                 if inertial {
                     bending.mass[4 * i + j] = mass * nb.n[i] * nb.n[j];
@@ -359,9 +375,9 @@ impl Coupling {
         };
         if inertial {
             for i in 0..2 {
-                axial.inertia[i] = -mass * a * na[i];
+                axial.inertia[i] = -total * a * na[i];
                 for j in 0..2 {
-                    axial.mass[2 * i + j] = mass * na[i] * na[j];
+                    axial.mass[2 * i + j] = total * na[i] * na[j];
                 }
             }
         }
@@ -386,7 +402,8 @@ pub fn on_beam(x: f64, mesh: &Mesh) -> bool {
 impl Coupling {
     /// The couplings of every axle of `load` that is on the beam when the reference point has
     /// kinematics `kin`: axle k at s + offset_k with the same velocity and acceleration, of its
-    /// own mass, in axle order. Axles off the beam add nothing (entering and leaving at a
+    /// own mass (a suspended axle: [`Coupling::at_masses`] with its unsprung and whole
+    /// masses), in axle order. Axles off the beam add nothing (entering and leaving at a
     /// support, where every shape function of a pinned end vanishes, the terms switch on and
     /// off continuously).
     pub fn contacts(
@@ -403,7 +420,8 @@ impl Coupling {
                     ..kin
                 };
                 on_beam(at.position, &matrices.mesh).then(|| {
-                    Coupling::at(matrices, load.model, placement, axle.mass, load.gravity, at)
+                    let masses = [axle.contact_mass(), axle.total_mass()];
+                    Coupling::at_masses(matrices, load.model, placement, masses, load.gravity, at)
                 })
             })
             .collect()

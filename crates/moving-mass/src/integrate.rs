@@ -43,6 +43,7 @@ use crate::banded::{BandMatrix, BlocksWork, TwistedFactor};
 use crate::error::{Error, InputError, Result};
 use crate::model::{Initial, MAX_STEPS, Model, Scheme};
 use crate::profile::Kinematics;
+use crate::suspension::{self, Bodies, BodySample};
 
 /// Newmark constants for one step length.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -168,6 +169,8 @@ pub struct Sample {
     pub velocity: f64,
     /// Transverse acceleration at the sensor, m/s².
     pub acceleration: f64,
+    /// The suspended axles' bodies and contact forces (None without a suspension).
+    pub body: Option<BodySample>,
 }
 
 impl Sample {
@@ -192,6 +195,16 @@ impl Sample {
             ("velocity at the sensor", self.velocity),
         ]
         .into_iter()
+        .chain(self.body.iter().flat_map(|b| {
+            b.iter().flat_map(|(_, v)| {
+                [
+                    ("body_displacement_m", v.displacement),
+                    ("body velocity", v.velocity),
+                    ("body_acceleration_m_s2", v.acceleration),
+                    ("contact_force_n", v.contact_force),
+                ]
+            })
+        }))
         .find(|(_, v)| !v.is_finite())
         .map(|(name, _)| name)
     }
@@ -303,6 +316,8 @@ struct Stepper<'a> {
     /// act on d − d_sw), or none.
     camber: Option<Vec<f64>>,
     state: State,
+    /// The suspended axles' bodies, stepped with the beam (none: today's step).
+    bodies: Bodies,
     y1: Vec<f64>,
     y2: Vec<f64>,
     rhs: Vec<f64>,
@@ -320,6 +335,7 @@ impl<'a> Stepper<'a> {
             mass_factor: None,
             camber: None,
             state,
+            bodies: Bodies::default(),
             y1: vec![0.0; n],
             y2: vec![0.0; n],
             rhs: vec![0.0; n],
@@ -369,13 +385,17 @@ impl<'a> Stepper<'a> {
             }
         }
         add_camber(terms, self.camber.as_deref(), &mut self.rhs);
+        // the bodies condensed into their contacts' blocks (`crate::suspension`)
+        self.bodies
+            .condense(a, &self.y2, self.camber.as_deref(), &mut self.rhs);
         for &i in &self.sys.fixed {
             self.rhs[i] = 0.0;
         }
-        // effective blocks (a₀ + a₁η) ΔM + a₁ ΔC + ΔK
-        let blocks = gather_blocks(terms, |t, k| {
+        // effective blocks (a₀ + a₁η) ΔM + a₁ ΔC + ΔK (+ the bodies' ρ N gᵀ)
+        let mut blocks = gather_blocks(terms, |t, k| {
             (a[0] + a[1] * eta) * t.mass[k] + a[1] * t.damping[k] + t.stiffness[k]
         });
+        self.bodies.add_blocks(&mut blocks);
         let (_, f) = self.factor.as_ref().expect("factorized above");
         let size = terms.first().map_or(4, |t| t.size);
         solve_blocks(f, &blocks, size, &mut self.rhs, &mut self.work)?;
@@ -386,6 +406,7 @@ impl<'a> Stepper<'a> {
             s.a[i] = an;
             s.d[i] = dn;
         }
+        self.bodies.recover(a, &s.d, &s.v, self.camber.as_deref());
         Ok(())
     }
 }
@@ -424,6 +445,7 @@ impl Stepper<'_> {
             BlockTerms::apply(&minus, m, p, &s.v, r);
         }
         add_camber(terms, self.camber.as_deref(), r);
+        self.bodies.restart(&s.d, &s.v, self.camber.as_deref(), r);
         for &i in &sys.fixed {
             r[i] = 0.0;
         }
@@ -613,6 +635,13 @@ pub fn run_on(
     }
     let placement = model.scheme().placement();
     let load = model.load();
+    if load.has_suspension() && placement != crate::assembly::Placement::Continuous {
+        return Err(InputError::new(
+            "load.suspension",
+            "needs solver.scheme = \"continuous\" (the nodal scheme is the paper's rigid mass)",
+        )
+        .into());
+    }
     let contacts =
         |kin: Kinematics| bending_terms(&Coupling::contacts(matrices, load, placement, kin));
     let k0 = TwistedFactor::new(&matrices.bending.stiffness)?;
@@ -658,6 +687,13 @@ pub fn run_on(
         )?,
     );
     bend.camber = camber;
+    if load.has_suspension() {
+        bend.bodies = Bodies::at_rest(
+            suspension::contacts(matrices, load, kin0),
+            &bend.state.d,
+            bend.camber.as_deref(),
+        );
+    }
     // The axial subsystem (u) is not stepped: it is decoupled from the bending one (straight
     // beam, module docs of `assembly`) and no sample reads it, so stepping it only cost time
     // (about a third of a step). Every sample is bit-identical without it.
@@ -665,8 +701,9 @@ pub fn run_on(
                 time: f64,
                 kin: Kinematics,
                 terms: &[BlockTerms],
-                s: &State,
+                bend: &Stepper,
                 obs: &mut dyn Observer| {
+        let s = &bend.state;
         let (w, v, a) = sensor(s);
         let sample = Sample {
             index,
@@ -676,6 +713,9 @@ pub fn run_on(
             static_deflection: static_at(terms),
             velocity: v,
             acceleration: a,
+            body: bend
+                .bodies
+                .sample(&s.d, &s.v, &s.a, bend.camber.as_deref(), load.gravity),
         };
         match sample.first_non_finite() {
             Some(column) => Err(non_finite_sample(&sample, column)),
@@ -685,7 +725,7 @@ pub fn run_on(
             }
         }
     };
-    emit(0, 0.0, kin0, &c0, &bend.state, observer)?;
+    emit(0, 0.0, kin0, &c0, &bend, observer)?;
     // The continuous scheme steps across the motion's breakpoints (module doc); the nodal
     // scheme keeps the paper's plain evaluation at t_{i+1} (no breakpoints).
     let mut clock = match model.scheme() {
@@ -699,19 +739,34 @@ pub fn run_on(
         let kin = model.motion().at(t);
         let c = contacts(kin);
         let jump = if tick.at_breakpoint {
-            let left = contacts(left_limit(model.motion(), t));
-            (left != c).then_some(left)
+            let left_kin = left_limit(model.motion(), t);
+            let left = contacts(left_kin);
+            (left != c || (kin != left_kin && !bend.bodies.is_empty())).then_some((left, left_kin))
         } else {
             None
         };
+        let bodies_at = |k: Kinematics| suspension::contacts(matrices, load, k);
         match jump {
-            None => bend.step(dt, &nc, &c),
-            Some(left) => bend
-                .step(dt, &nc, &left)
-                .and_then(|()| bend.restart_acceleration(&c)),
+            None => {
+                if !bend.bodies.is_empty() {
+                    bend.bodies.set_contacts(bodies_at(kin));
+                }
+                bend.step(dt, &nc, &c)
+            }
+            Some((left, left_kin)) => {
+                if !bend.bodies.is_empty() {
+                    bend.bodies.set_contacts(bodies_at(left_kin));
+                }
+                bend.step(dt, &nc, &left).and_then(|()| {
+                    if !bend.bodies.is_empty() {
+                        bend.bodies.set_contacts(bodies_at(kin));
+                    }
+                    bend.restart_acceleration(&c)
+                })
+            }
         }
         .map_err(|e| e.at_step(i))?;
-        emit(i, t, kin, &c, &bend.state, observer)?;
+        emit(i, t, kin, &c, &bend, observer)?;
     }
     Ok(RunInfo {
         steps: grid.steps(),
@@ -789,6 +844,75 @@ mod tests {
         }
         // the energy really moved between strain and kinetic forms
         assert!(min_strain < 0.01);
+    }
+
+    /// A sprung body (k, m_b, unsprung m_u) at rest on the beam at x = 3.7 m, released 10 mm
+    /// above its static height, undamped, γ = 0: beam + body + spring energy
+    /// ½ḋᵀ(M₀ + ΔM)ḋ + ½dᵀK₀d − fᵀd + ½m_b ż² + ½k(z − w_c)² (module docs of
+    /// `crate::suspension`) stays constant over 10 000 steps to 1e-8 of the released energy
+    /// ½k(0.01 m)²: the condensed step is the monolithic Newmark step, which conserves it
+    /// exactly up to rounding.
+    #[test]
+    fn sprung_body_on_the_beam_conserves_energy() {
+        use crate::model::{Axle, Load, LoadModel, Suspension};
+        let m = BeamMatrices::assemble(&Beam::example1(20), 9.81);
+        let sys = &m.bending;
+        let (k, mb, mu) = (2.0e4, 50.0, 5.0);
+        let mut load = Load::single(mb + mu, 3.7, 5.0, 9.81, LoadModel::Mass);
+        load.axles = vec![Axle {
+            suspension: Some(Suspension {
+                stiffness: k,
+                damping: 0.0,
+                unsprung_mass: mu,
+            }),
+            ..Axle::rigid(0.0, mb)
+        }];
+        let kin = Kinematics {
+            position: 3.7,
+            velocity: 0.0,
+            acceleration: 0.0,
+        };
+        let placement = crate::assembly::Placement::Continuous;
+        let terms = bending_terms(&Coupling::contacts(&m, &load, placement, kin));
+        let k0 = TwistedFactor::new(&sys.stiffness).unwrap();
+        let state = initial_state(sys, &terms, Initial::Static, &k0, None).unwrap();
+        let mut st = Stepper::new(sys, 0.0, 0.0, state);
+        st.bodies = Bodies::at_rest(suspension::contacts(&m, &load, kin), &st.state.d, None);
+        st.bodies.states_mut()[0].z += 0.01;
+        st.restart_acceleration(&terms).unwrap();
+        let t = terms[0];
+        let mut f = sys.load.clone();
+        add_loads(&terms, &mut f);
+        let (p, n) = m.sensor_shape(3.7);
+        let energy = |st: &Stepper| {
+            let s = &st.state;
+            let mut mv = vec![0.0; s.v.len()];
+            sys.mass.mul_vec(&s.v, &mut mv);
+            BlockTerms::apply(&t.mass, 4, t.start, &s.v, &mut mv);
+            let kinetic: f64 = s.v.iter().zip(&mv).map(|(a, b)| a * b).sum();
+            let potential = quad(&sys.stiffness, &s.d)
+                - 2.0 * s.d.iter().zip(&f).map(|(a, b)| a * b).sum::<f64>();
+            let w: f64 = (0..4).map(|i| n[i] * s.d[p + i]).sum();
+            let b = st.bodies.clone().states_mut()[0];
+            0.5 * (kinetic + potential + mb * b.v * b.v + k * (b.z - w).powi(2))
+        };
+        let e0 = energy(&st);
+        let released = 0.5 * k * 0.01 * 0.01;
+        let dt = 1e-3;
+        let c = NewmarkCoefficients::new(dt, 0.0);
+        let (mut worst, mut body_kinetic) = (0.0_f64, 0.0_f64);
+        for _ in 0..10_000 {
+            st.step(dt, &c, &terms).unwrap();
+            worst = worst.max((energy(&st) - e0).abs() / released);
+            let b = st.bodies.clone().states_mut()[0];
+            body_kinetic = body_kinetic.max(0.5 * mb * b.v * b.v / released);
+        }
+        println!(
+            "energy drift {worst:.3e} of the released energy; body kinetic up to {body_kinetic:.3}"
+        );
+        assert!(worst < 1e-8, "{worst}");
+        // the energy really moved between the spring and the body's motion
+        assert!(body_kinetic > 0.5, "{body_kinetic}");
     }
 
     /// With γ > 0 the scheme dissipates: the energy must decrease, not grow.

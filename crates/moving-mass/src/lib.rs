@@ -43,6 +43,7 @@ mod parallel;
 pub mod profile;
 pub mod scenario;
 pub mod study;
+pub mod suspension;
 
 pub use error::{Error, InputError, Result};
 pub use scenario::validate;

@@ -518,6 +518,7 @@ impl<'a> ModalRun<'a> {
             static_deflection: self.static_self_weight + weight,
             velocity: s[3],
             acceleration: s[4],
+            body: None,
         }
     }
 }

@@ -278,14 +278,54 @@ impl LoadModel {
 pub struct Axle {
     /// Offset from the reference point, m (0 for the leading axle, negative behind it).
     pub offset: f64,
-    /// Mass of the axle, kg.
+    /// Mass of the axle, kg; with a suspension, the sprung body's mass m_b only (the
+    /// unsprung mass is [`Suspension::unsprung_mass`], in addition).
     pub mass: f64,
+    /// The spring-damper the body rides on, if any (`[load.suspension]`, `load.axles[i].suspension`):
+    /// see [`crate::suspension`].
+    pub suspension: Option<Suspension>,
+}
+
+impl Axle {
+    /// A rigid axle (no suspension) of `mass` kg at `offset` m.
+    pub fn rigid(offset: f64, mass: f64) -> Self {
+        Self {
+            offset,
+            mass,
+            suspension: None,
+        }
+    }
+
+    /// The mass in contact with the beam, kg: the whole axle, or the unsprung mass m_u when
+    /// it has a suspension.
+    pub fn contact_mass(&self) -> f64 {
+        self.suspension.map_or(self.mass, |s| s.unsprung_mass)
+    }
+
+    /// The axle's whole mass, kg: m_b + m_u with a suspension, else `mass`.
+    pub fn total_mass(&self) -> f64 {
+        self.mass + self.suspension.map_or(0.0, |s| s.unsprung_mass)
+    }
+}
+
+/// A vehicle suspension: the axle's body (sprung mass m_b) rides on a linear spring k and a
+/// viscous damper c above the unsprung mass m_u, which stays in contact with the beam and
+/// follows its deflection (module docs of [`crate::suspension`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Suspension {
+    /// k, N/m.
+    pub stiffness: f64,
+    /// c, N·s/m.
+    pub damping: f64,
+    /// m_u, kg: in contact with the beam (the moving-mass terms act with it).
+    pub unsprung_mass: f64,
 }
 
 /// The moving load and its travel.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Load {
-    /// m, kg: the total moving mass (the sum of the axles').
+    /// m, kg: the total moving mass, the sum of the axles' [`Axle::total_mass`] (sprung and
+    /// unsprung masses of suspended axles both count).
     pub mass: f64,
     /// L_AC, m from A.
     pub start: f64,
@@ -309,8 +349,13 @@ impl Load {
             stop,
             gravity,
             model,
-            axles: vec![Axle { offset: 0.0, mass }],
+            axles: vec![Axle::rigid(0.0, mass)],
         }
+    }
+
+    /// Whether any axle rides on a suspension.
+    pub fn has_suspension(&self) -> bool {
+        self.axles.iter().any(|a| a.suspension.is_some())
     }
 }
 

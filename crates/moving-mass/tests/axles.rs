@@ -63,10 +63,12 @@ fn crossing_on(
         AxleSection {
             offset: 0.0,
             mass: masses[0],
+            suspension: None,
         },
         AxleSection {
             offset: -SPACING,
             mass: masses[1],
+            suspension: None,
         },
     ]);
     (s, v)

@@ -49,6 +49,7 @@ fn model(length: f64, elements: u64, mass: f64, scheme: &str, load_model: Option
             gravity: None,
             model: load_model.map(String::from),
             axles: None,
+            suspension: None,
         },
         profile: ProfileSection {
             spec: ProfileSpec::Trapezoidal {

@@ -174,6 +174,7 @@ fn a_singular_solve_carries_the_band_row() {
             gravity: Some(100.0),
             model: None,
             axles: None,
+            suspension: None,
         },
         profile: common::constant_speed_crossing(20, 70.0, 1e-6, 0.0, "mass", 1e-3).profile,
         ..Default::default()

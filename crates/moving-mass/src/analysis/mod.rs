@@ -57,6 +57,14 @@ pub struct Peaks {
     pub residual_acceleration_m_s2: Option<f64>,
     /// max |dynamic deflection| over Region-1, m.
     pub motion_dynamic_deflection_m: f64,
+    /// max |z̈| of the suspended bodies over the whole run, m/s² (absent without a
+    /// suspension).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub body_acceleration_m_s2: Option<f64>,
+    /// Largest contact force P of the suspended axles over the whole run (pressing down
+    /// positive), N (absent without a suspension).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub contact_force_n: Option<f64>,
 }
 
 /// The summary of a run (the `summary.json` of the command line tool).
@@ -166,6 +174,8 @@ impl Summary {
                 "peak.motion_dynamic_deflection_m",
                 Some(p.motion_dynamic_deflection_m),
             ),
+            ("peak.body_acceleration_m_s2", p.body_acceleration_m_s2),
+            ("peak.contact_force_n", p.contact_force_n),
             ("f1_stop_hz", self.f1_stop_hz),
             ("t1_stop_s", self.t1_stop_s),
             ("total_beam_mass_kg", Some(self.total_beam_mass_kg)),
@@ -198,6 +208,8 @@ pub struct SummaryObserver {
     min: (f64, f64),
     peak1: f64,
     peak2: (f64, f64),
+    /// max |z̈| and max P of the bodies, if any.
+    body_peaks: Option<(f64, f64)>,
 }
 
 impl SummaryObserver {
@@ -212,6 +224,7 @@ impl SummaryObserver {
             min: (f64::INFINITY, 0.0),
             peak1: 0.0,
             peak2: (0.0, 0.0),
+            body_peaks: None,
         }
     }
 
@@ -256,6 +269,8 @@ impl SummaryObserver {
                 residual_dynamic_deflection_m: has_r2.then_some(self.peak2.0),
                 residual_acceleration_m_s2: has_r2.then_some(self.peak2.1),
                 motion_dynamic_deflection_m: self.peak1,
+                body_acceleration_m_s2: self.body_peaks.map(|p| p.0),
+                contact_force_n: self.body_peaks.map(|p| p.1),
             },
             f1_stop_hz: None,
             t1_stop_s: None,
@@ -283,6 +298,14 @@ impl Observer for SummaryObserver {
         }
         if s.index >= self.stop_index {
             self.peak2 = (self.peak2.0.max(w.abs()), self.peak2.1.max(a.abs()));
+        }
+        if let Some(b) = &s.body {
+            let (mut acc, mut force) = self.body_peaks.unwrap_or((0.0, f64::NEG_INFINITY));
+            for (_, v) in b.iter() {
+                acc = acc.max(v.acceleration.abs());
+                force = force.max(v.contact_force);
+            }
+            self.body_peaks = Some((acc, force));
         }
         if let Some(p) = self.last {
             let dt = s.time - p.time;
@@ -339,16 +362,97 @@ pub fn timeseries_row(s: &Sample) -> [f64; 8] {
     ]
 }
 
+/// The body columns of one suspended axle: `body_displacement_m`, `body_acceleration_m_s2`,
+/// `contact_force_n` when a single axle is suspended; with several, each name gains the axle's
+/// number in `load.axles` counted from 1, `body_displacement_m_1`, `contact_force_n_2`, ...
+const BODY_COLUMNS: [[&str; 3]; 9] = [
+    [
+        "body_displacement_m",
+        "body_acceleration_m_s2",
+        "contact_force_n",
+    ],
+    [
+        "body_displacement_m_1",
+        "body_acceleration_m_s2_1",
+        "contact_force_n_1",
+    ],
+    [
+        "body_displacement_m_2",
+        "body_acceleration_m_s2_2",
+        "contact_force_n_2",
+    ],
+    [
+        "body_displacement_m_3",
+        "body_acceleration_m_s2_3",
+        "contact_force_n_3",
+    ],
+    [
+        "body_displacement_m_4",
+        "body_acceleration_m_s2_4",
+        "contact_force_n_4",
+    ],
+    [
+        "body_displacement_m_5",
+        "body_acceleration_m_s2_5",
+        "contact_force_n_5",
+    ],
+    [
+        "body_displacement_m_6",
+        "body_acceleration_m_s2_6",
+        "contact_force_n_6",
+    ],
+    [
+        "body_displacement_m_7",
+        "body_acceleration_m_s2_7",
+        "contact_force_n_7",
+    ],
+    [
+        "body_displacement_m_8",
+        "body_acceleration_m_s2_8",
+        "contact_force_n_8",
+    ],
+];
+
+/// The columns a sample adds to [`TIMESERIES_COLUMNS`] (none without a suspension, so the
+/// time series of every other run is unchanged): each suspended axle's z, z̈ and contact force
+/// P (names in [`timeseries_extra_values`]'s order: see [`BODY_COLUMNS`]).
+pub fn timeseries_extra_columns(s: &Sample) -> Vec<&'static str> {
+    let Some(b) = &s.body else {
+        return Vec::new();
+    };
+    let several = b.iter().count() > 1;
+    b.iter()
+        .flat_map(|(i, _)| BODY_COLUMNS[if several { i + 1 } else { 0 }])
+        .collect()
+}
+
+/// The values of [`timeseries_extra_columns`] for one sample.
+pub fn timeseries_extra_values(s: &Sample) -> Vec<f64> {
+    s.body
+        .iter()
+        .flat_map(|b| b.iter())
+        .flat_map(|(_, v)| [v.displacement, v.acceleration, v.contact_force])
+        .collect()
+}
+
 impl Simulation {
     /// The time series as named columns (`timeseries.csv` by column), in the order of
-    /// [`TIMESERIES_COLUMNS`].
+    /// [`TIMESERIES_COLUMNS`], then [`timeseries_extra_columns`].
     pub fn columns(&self) -> Vec<(&'static str, Vec<f64>)> {
         let rows: Vec<[f64; 8]> = self.samples.iter().map(timeseries_row).collect();
-        TIMESERIES_COLUMNS
+        let mut out: Vec<(&'static str, Vec<f64>)> = TIMESERIES_COLUMNS
             .iter()
             .enumerate()
             .map(|(j, &name)| (name, rows.iter().map(|r| r[j]).collect()))
-            .collect()
+            .collect();
+        let Some(first) = self.samples.first() else {
+            return out;
+        };
+        let extra: Vec<Vec<f64>> = self.samples.iter().map(timeseries_extra_values).collect();
+        for (j, name) in timeseries_extra_columns(first).into_iter().enumerate() {
+            out.push((name, extra.iter().map(|r| r[j]).collect()));
+        }
+        out
     }
 }
 

@@ -165,7 +165,14 @@ pub const KEYS: &[Key] = &[
         "load.axles",
         TableList,
         "",
-        "1 to 8 tables { offset (m, <= 0), mass (kg) }, first offset 0; instead of load.mass",
+        "1 to 8 tables { offset (m, <= 0), mass (kg), suspension (optional, as load.suspension) }, first offset 0; instead of load.mass",
+        None,
+    ),
+    key(
+        "load.suspension",
+        TableList,
+        "",
+        "{ stiffness (N/m), damping (N*s/m, default 0), unsprung_mass (kg, default 0) }: load.mass rides on it; continuous scheme, load.model = \"mass\"",
         None,
     ),
     key(

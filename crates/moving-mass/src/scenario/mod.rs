@@ -178,6 +178,24 @@ pub struct LoadSection {
     /// `"mass"` (default), `"mass-no-convective"` or `"force"`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub model: Option<String>,
+    /// `[load.suspension]`: `load.mass` is then the sprung body riding on it (with `load.mass`
+    /// only; each of `load.axles` takes its own).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub suspension: Option<SuspensionSection>,
+}
+
+/// `[load.suspension]` or `load.axles[i].suspension`: the spring-damper under the body.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SuspensionSection {
+    /// k, N/m.
+    pub stiffness: f64,
+    /// c, N·s/m (default 0).
+    #[serde(default)]
+    pub damping: f64,
+    /// m_u, kg: in contact with the beam (default 0).
+    #[serde(default)]
+    pub unsprung_mass: f64,
 }
 
 /// One entry of `load.axles`.
@@ -187,8 +205,11 @@ pub struct AxleSection {
     /// Offset from the reference point that follows the profile, m (0: the leading axle;
     /// negative: behind it).
     pub offset: f64,
-    /// Mass, kg.
+    /// Mass, kg (with a suspension: the sprung body's).
     pub mass: f64,
+    /// The axle's suspension, if any.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub suspension: Option<SuspensionSection>,
 }
 
 /// `[profile]`: the motion of the mass. The kind and its keys are one typed value

@@ -60,6 +60,7 @@ pub fn constant_speed_crossing(
             gravity: Some(9.81),
             model: Some(load_model.into()),
             axles: None,
+            suspension: None,
         },
         profile: ProfileSection {
             spec: ProfileSpec::Trapezoidal {

@@ -6,11 +6,14 @@
 //! the beam only while 0 ≤ x ≤ L. The nodal scheme is the paper's model: one mass, travel on
 //! the beam ([0, L]).
 
-use super::ranges::{LOAD_AXLE_OFFSET, LOAD_GRAVITY, LOAD_MASS, MAX_AXLES};
+use super::ranges::{
+    LOAD_AXLE_OFFSET, LOAD_GRAVITY, LOAD_MASS, MAX_AXLES, SUSPENSION_DAMPING, SUSPENSION_STIFFNESS,
+    SUSPENSION_UNSPRUNG_MASS,
+};
 use super::{DEFAULT_GRAVITY, in_range};
 use crate::error::{InputError, quote};
-use crate::model::{Axle, Beam, Load, LoadModel};
-use crate::scenario::{LoadSection, ProfileSpec};
+use crate::model::{Axle, Beam, Load, LoadModel, Suspension};
+use crate::scenario::{LoadSection, ProfileSpec, SuspensionSection};
 
 /// Checks `[load]` against the validated beam and builds the [`Load`]; `profile` gives a
 /// table profile's default travel ([`travel_ends`]); `nodal` whether the scheme is the nodal
@@ -25,9 +28,20 @@ pub(super) fn load(
     let (start, stop) = travel_ends(l, profile)?;
     let (lo, hi, unit) = travel_range(length, nodal);
     let axles = axles(l, nodal)?;
+    let model = load_model(l.model.as_deref())?;
+    let suspended = axles.iter().position(|a| a.suspension.is_some());
+    if let (true, Some(i)) = (model != LoadModel::Mass, suspended) {
+        return Err(InputError::new(
+            suspension_path(l, i),
+            format!(
+                "needs load.model = \"mass\" (the unsprung mass follows the deflection with its convective terms; got {})",
+                quote(model.name())
+            ),
+        ));
+    }
     let load = Load {
-        model: load_model(l.model.as_deref())?,
-        mass: axles.iter().map(|a| a.mass).sum(),
+        model,
+        mass: axles.iter().map(Axle::total_mass).sum(),
         start: in_range("load.start", start, lo, hi, unit)?,
         stop: in_range("load.stop", stop, lo, hi, unit)?,
         gravity: LOAD_GRAVITY.check("load.gravity", l.gravity.unwrap_or(DEFAULT_GRAVITY))?,
@@ -75,13 +89,26 @@ fn axles(l: &LoadSection, nodal: bool) -> Result<Vec<Axle>, InputError> {
             ));
         }
         (Some(m), None) => {
+            let mass = LOAD_MASS.check("load.mass", m)?;
+            let suspension = l
+                .suspension
+                .as_ref()
+                .map(|s| suspension("load.suspension", s, "load.mass", mass, nodal))
+                .transpose()?;
             return Ok(vec![Axle {
                 offset: 0.0,
-                mass: LOAD_MASS.check("load.mass", m)?,
+                mass,
+                suspension,
             }]);
         }
         (None, Some(list)) => list,
     };
+    if l.suspension.is_some() {
+        return Err(InputError::new(
+            "load.suspension",
+            "applies to load.mass; with load.axles give each axle its own (load.axles[i].suspension)",
+        ));
+    }
     if nodal {
         return Err(InputError::new(
             "load.axles",
@@ -105,8 +132,63 @@ fn axles(l: &LoadSection, nodal: bool) -> Result<Vec<Axle>, InputError> {
                 ),
             ));
         }
-        let mass = LOAD_MASS.check(&format!("load.axles[{i}].mass"), a.mass)?;
-        out.push(Axle { offset, mass });
+        let mass_path = format!("load.axles[{i}].mass");
+        let mass = LOAD_MASS.check(&mass_path, a.mass)?;
+        let suspension = a
+            .suspension
+            .as_ref()
+            .map(|s| {
+                let path = format!("load.axles[{i}].suspension");
+                suspension(&path, s, &mass_path, mass, nodal)
+            })
+            .transpose()?;
+        out.push(Axle {
+            offset,
+            mass,
+            suspension,
+        });
+    }
+    Ok(out)
+}
+
+/// The key path of axle `i`'s suspension as the scenario wrote it.
+fn suspension_path(l: &LoadSection, i: usize) -> String {
+    if l.axles.is_some() {
+        format!("load.axles[{i}].suspension")
+    } else {
+        "load.suspension".to_string()
+    }
+}
+
+/// A suspension at `path` under a body of `body_mass` kg (its key `mass_path`): k, c and m_u in
+/// their ranges, a body of positive mass, and the continuous scheme (the nodal scheme is the
+/// paper's rigid mass).
+fn suspension(
+    path: &str,
+    s: &SuspensionSection,
+    mass_path: &str,
+    body_mass: f64,
+    nodal: bool,
+) -> Result<Suspension, InputError> {
+    if nodal {
+        return Err(InputError::new(
+            path,
+            "needs solver.scheme = \"continuous\" (the nodal scheme is the paper's rigid mass)",
+        ));
+    }
+    let out = Suspension {
+        stiffness: SUSPENSION_STIFFNESS.check(&format!("{path}.stiffness"), s.stiffness)?,
+        damping: SUSPENSION_DAMPING.check(&format!("{path}.damping"), s.damping)?,
+        unsprung_mass: SUSPENSION_UNSPRUNG_MASS
+            .check(&format!("{path}.unsprung_mass"), s.unsprung_mass)?,
+    };
+    if body_mass <= 0.0 {
+        return Err(InputError::new(
+            mass_path,
+            format!(
+                "must be > 0 kg with {path}: it is the sprung body's mass (the unsprung mass is {path}.unsprung_mass) (got {body_mass})"
+            ),
+        ));
     }
     Ok(out)
 }

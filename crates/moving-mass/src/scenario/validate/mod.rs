@@ -192,6 +192,7 @@ mod tests {
             s.load.axles = Some(vec![AxleSection {
                 offset: 0.0,
                 mass: 70.0,
+                suspension: None,
             }]);
             nodal(s)
         });
@@ -199,6 +200,7 @@ mod tests {
             s.load.axles = Some(vec![AxleSection {
                 offset: 0.0,
                 mass: 70.0,
+                suspension: None,
             }])
         });
         rejects("load.axles[1].offset", |s| {
@@ -207,10 +209,12 @@ mod tests {
                 AxleSection {
                     offset: 0.0,
                     mass: 70.0,
+                    suspension: None,
                 },
                 AxleSection {
                     offset: 0.5,
                     mass: 70.0,
+                    suspension: None,
                 },
             ])
         });
@@ -219,6 +223,7 @@ mod tests {
             s.load.axles = Some(vec![AxleSection {
                 offset: -1.0,
                 mass: 70.0,
+                suspension: None,
             }])
         });
         rejects("beam.camber", |s| s.beam.camber = Some("up".into()));

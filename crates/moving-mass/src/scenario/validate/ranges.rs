@@ -111,6 +111,13 @@ pub const LOAD_MASS: Range = Range::new(0.0, 1e7, "kg");
 pub const LOAD_AXLE_OFFSET: Range = Range::new(-1e3, 0.0, "m");
 /// Most axles in `load.axles` (each adds a low-rank correction to a step's solve).
 pub const MAX_AXLES: usize = 8;
+/// `load.suspension.stiffness` (and each axle's), k: a soft seat to far stiffer than any
+/// tyre (the rigid-axle limit).
+pub const SUSPENSION_STIFFNESS: Range = Range::new(1e-3, 1e15, "N/m");
+/// `load.suspension.damping` (and each axle's), c.
+pub const SUSPENSION_DAMPING: Range = Range::new(0.0, 1e12, "N*s/m");
+/// `load.suspension.unsprung_mass` (and each axle's), m_u: none to 10 000 t.
+pub const SUSPENSION_UNSPRUNG_MASS: Range = Range::new(0.0, 1e7, "kg");
 /// `load.gravity`, g: none to about 10 g₀.
 pub const LOAD_GRAVITY: Range = Range::new(0.0, 100.0, "m/s^2");
 /// `profile.move_time`, t_m: 1 µs to about 11 days.
@@ -169,6 +176,15 @@ pub const RANGES: &[(&str, Range)] = &[
     ("load.mass", LOAD_MASS),
     ("load.axles.offset", LOAD_AXLE_OFFSET),
     ("load.axles.mass", LOAD_MASS),
+    ("load.suspension.stiffness", SUSPENSION_STIFFNESS),
+    ("load.suspension.damping", SUSPENSION_DAMPING),
+    ("load.suspension.unsprung_mass", SUSPENSION_UNSPRUNG_MASS),
+    ("load.axles.suspension.stiffness", SUSPENSION_STIFFNESS),
+    ("load.axles.suspension.damping", SUSPENSION_DAMPING),
+    (
+        "load.axles.suspension.unsprung_mass",
+        SUSPENSION_UNSPRUNG_MASS,
+    ),
     ("load.gravity", LOAD_GRAVITY),
     ("profile.move_time", PROFILE_MOVE_TIME),
     ("profile.accel_time", PROFILE_CORNER_TIME),

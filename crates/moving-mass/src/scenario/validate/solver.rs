@@ -98,6 +98,17 @@ fn modal(s: &SolverSection, p: &ProfileSection, g: &GridInputs) -> Result<Scheme
             "several axles need solver.scheme = \"continuous\" (the modal scheme carries one mass at the reference point; use load.mass)",
         ));
     }
+    if let Some(i) = g.load.axles.iter().position(|a| a.suspension.is_some()) {
+        let path = if g.load.axles.len() > 1 {
+            format!("load.axles[{i}].suspension")
+        } else {
+            "load.suspension".to_string()
+        };
+        return Err(InputError::new(
+            path,
+            "needs solver.scheme = \"continuous\" (the modal scheme has no body degree of freedom; remove the suspension or change the scheme)",
+        ));
+    }
     if g.beam.camber != crate::model::Camber::None {
         return Err(InputError::new(
             "beam.camber",
