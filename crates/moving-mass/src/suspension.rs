@@ -41,7 +41,7 @@
 //! z_{n+1} = (m_b y₁ + c y₂ + c ẇ_c + k w_c) / D,    D = m_b a₀ + c a₁ + k,
 //! S_{n+1} = m_b y₁ − m_b a₀ z_{n+1} = S₀ − ρ gᵀ d_{n+1},    ρ = m_b a₀ / D,
 //! g = (c a₁ + k) N + c v N′,
-//! S₀ = m_b (1 − ρ) y₁ − ρ c y₂ + ρ c N y₂ᵇᵉᵃᵐ + ρ gᵀ d_sw.
+//! S₀ = m_b (1 − ρ) y₁ − ρ c y₂ + ρ c N y₂ᵇᵉᵃᵐ + ρ (k N + c v N′) d_sw.
 //! ```
 //!
 //! The beam's effective matrix gains the rank-one block ρ N gᵀ in the contact's element block
@@ -292,7 +292,9 @@ impl Bodies {
             }
             let mut s0 = m * (1.0 - rho) * y1 - rho * cd * yz2 + rho * cd * sh.dot(&sh.n, y2);
             if let Some(r) = camber {
-                s0 += rho * sh.dot(&g, r);
+                // w_c and the convective part of ẇ_c act on d − d_sw, ḋ does not
+                let h: [f64; 4] = std::array::from_fn(|j| k * sh.n[j] + cd * c.velocity * sh.dn[j]);
+                s0 += rho * sh.dot(&h, r);
             }
             for i in 0..4 {
                 rhs[sh.start + i] += sh.n[i] * s0;
