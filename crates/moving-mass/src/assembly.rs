@@ -278,6 +278,24 @@ pub struct Coupling {
     pub bending: BlockTerms,
     /// Axial terms.
     pub axial: BlockTerms,
+    /// The sprung body of a suspended axle, for the modal analysis (its own DOF z on the spring
+    /// k to the contact point; the time step takes it from [`crate::suspension`]).
+    pub body: Option<SprungBody>,
+}
+
+/// A suspended axle's body at rest on its spring over the contact: the extra DOF z of the
+/// modal analysis, with stiffness k (z − w_c)² / 2 and kinetic energy m_b ż² / 2,
+/// w_c = N·d on the bending block at `start`.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct SprungBody {
+    /// First DOF of the contact's bending block.
+    pub start: usize,
+    /// N at the contact (zero on fixed DOFs).
+    pub shape: [f64; 4],
+    /// k, N/m.
+    pub stiffness: f64,
+    /// m_b, kg.
+    pub mass: f64,
 }
 
 /// Where the mass sits on the mesh.
@@ -387,6 +405,7 @@ impl Coupling {
             element: e,
             bending,
             axial,
+            body: None,
         }
     }
 }
@@ -421,7 +440,24 @@ impl Coupling {
                 };
                 on_beam(at.position, &matrices.mesh).then(|| {
                     let masses = [axle.contact_mass(), axle.total_mass()];
-                    Coupling::at_masses(matrices, load.model, placement, masses, load.gravity, at)
+                    let mut c = Coupling::at_masses(
+                        matrices,
+                        load.model,
+                        placement,
+                        masses,
+                        load.gravity,
+                        at,
+                    );
+                    c.body = axle.suspension.map(|s| {
+                        let (start, shape) = matrices.sensor_shape(at.position);
+                        SprungBody {
+                            start,
+                            shape,
+                            stiffness: s.stiffness,
+                            mass: axle.mass,
+                        }
+                    });
+                    c
                 })
             })
             .collect()

@@ -60,13 +60,23 @@
 //! 0.45 and 1.0 at 2 000, 5 000, 10 000 and 20 000 elements for mode 1); a mode whose residual
 //! exceeds [`RESIDUAL_LIMIT`] is refused with an [`Error::Numerical`] rather than returned.
 //!
+//! # Suspended bodies
+//!
+//! A suspended axle ([`crate::suspension`]) on the beam adds its body's DOF z to the bending
+//! problem, after the beam's: kinetic energy m_b ż²/2 and the spring's k (z − N·d)²/2 with N
+//! the contact's shape functions, while ΔM holds the unsprung mass only. The operator keeps
+//! its cost: K x = r gives z = N·d + r_z/k from the spring rows, and then the beam rows are
+//! K₀ d = r_d + Σ N r_z (the springs cancel), one solve with the factorization of K₀. On a
+//! rigid support the bounce mode is √(k/m_b)/2π; modes mostly in the bodies are marked by
+//! [`Mode::body_share`].
+//!
 //! The mass with [`LoadModel::Force`] adds no inertia, so its modes are those of the bare
 //! beam.
 
 use crate::parallel::*;
 use serde::Serialize;
 
-use crate::assembly::{BeamMatrices, BlockTerms, Coupling, Mesh, Subsystem};
+use crate::assembly::{BeamMatrices, BlockTerms, Coupling, Mesh, SprungBody, Subsystem};
 use crate::banded::{BandMatrix, TwistedFactor};
 use crate::element::{self, Hermite};
 use crate::error::{Error, InputError, Result};
@@ -117,13 +127,17 @@ pub struct Mode {
     pub angular: f64,
     /// f = ω / 2π, Hz.
     pub frequency_hz: f64,
-    /// φ: the DOF vector of its subsystem (fixed DOFs included, and 0). Bending modes are
-    /// scaled to max |v_i| = 1 and axial ones to max |u_i| = 1, the entry of largest magnitude
+    /// φ: the DOF vector of its subsystem (fixed DOFs included, and 0), then one entry z per
+    /// suspended body on the beam (bending only, in axle order). Bending modes are
+    /// scaled to max |v_i|, |z| = 1 and axial ones to max |u_i| = 1, the entry of largest magnitude
     /// positive (the first one on a tie). A bending mode with no free v (one element) is scaled
     /// to max |φ| = 1 instead. Metres on displacements, rad on rotations, per unit amplitude.
     pub shape: Vec<f64>,
     /// Modal mass φᵀ (M₀ + ΔM) φ of the scaled shape, kg.
     pub modal_mass: f64,
+    /// Share of the modal mass in the suspended bodies' DOFs (0 without a suspension): above
+    /// 1/2 the mode is the bounce of a body on its suspension rather than a beam mode.
+    pub body_share: f64,
     /// ‖Kφ − ω²Mφ‖₂ / ‖Kφ‖₂, at most [`RESIDUAL_LIMIT`]. Its rounding floor grows like
     /// n_fe⁴ (module docs); [`Mode::backward_error`] is the scale-free convergence check.
     pub residual: f64,
@@ -337,10 +351,15 @@ impl<'a> ModalSolver<'a> {
                 coupling.iter().map(|c| &c.axial).collect(),
             ),
         };
+        let bodies = match family {
+            Family::Bending => coupling.iter().filter_map(|c| c.body).collect(),
+            Family::Axial => Vec::new(),
+        };
         Problem {
             sys,
             f,
             added,
+            bodies,
             family,
             mesh: m.mesh,
         }
@@ -375,16 +394,20 @@ pub fn natural_modes(
 }
 
 /// Mode 1 of the beam: the lowest bending mode among the lowest three of [`natural_modes`]
-/// (the axial modes of a beam are far higher; this looks past one or two in odd cases). This is
-/// the f_1m of every summary, of shaper design and of `tune`.
+/// (the axial modes of a beam are far higher; this looks past one or two in odd cases), past
+/// the bounce modes of suspended bodies (modes with [`Mode::body_share`] above 1/2; one more
+/// mode is searched per body). This is the f_1m of every summary, of shaper design and of
+/// `tune`.
 ///
 /// # Errors
 /// As [`natural_modes`]; [`Error::Numerical`] if none of the three is a bending mode.
 pub fn first_bending(matrices: &BeamMatrices, coupling: &[Coupling]) -> Result<Mode> {
-    let count = 3.min(free_dofs(matrices));
+    // each suspended body adds a bounce mode below or among the beam's: look past those too
+    let bodies = coupling.iter().filter(|c| c.body.is_some()).count();
+    let count = (3 + bodies).min(free_dofs(matrices));
     natural_modes(matrices, coupling, count)?
         .into_iter()
-        .find(|m| m.family == Family::Bending)
+        .find(|m| m.family == Family::Bending && m.body_share < 0.5)
         .ok_or_else(|| {
             Error::numerical(
                 "modal analysis: no bending mode among the lowest three",
@@ -672,17 +695,69 @@ struct Problem<'s> {
     sys: &'s Subsystem,
     f: &'s Factored,
     added: Vec<&'s BlockTerms>,
+    /// Suspended bodies: one DOF each, after the subsystem's (bending only).
+    bodies: Vec<SprungBody>,
     family: Family,
     mesh: Mesh,
 }
 
 impl Problem<'_> {
-    /// y = (M₀ + ΔM) x.
+    /// Number of DOFs: the subsystem's and one per body.
+    fn n(&self) -> usize {
+        self.sys.n() + self.bodies.len()
+    }
+
+    /// Number of free DOFs (each body's is free).
+    fn free(&self) -> usize {
+        free(self.sys) + self.bodies.len()
+    }
+
+    /// y = (M₀ + ΔM) x, and m_b z on each body's DOF.
     fn mass_mul(&self, x: &[f64], y: &mut [f64]) {
-        self.sys.mass.mul_vec(x, y);
+        let n = self.sys.n();
+        self.sys.mass.mul_vec(&x[..n], &mut y[..n]);
         for b in &self.added {
             BlockTerms::apply(&b.mass, b.size, b.start, x, y);
         }
+        for (i, b) in self.bodies.iter().enumerate() {
+            y[n + i] = b.mass * x[n + i];
+        }
+    }
+
+    /// y = K x with each body's spring k (z − N·d) coupling its DOF to the contact.
+    fn stiffness_mul(&self, x: &[f64], y: &mut [f64]) {
+        let n = self.sys.n();
+        self.sys.stiffness.mul_vec(&x[..n], &mut y[..n]);
+        for (i, b) in self.bodies.iter().enumerate() {
+            let stretch = x[n + i] - (0..4).map(|j| b.shape[j] * x[b.start + j]).sum::<f64>();
+            for j in 0..4 {
+                y[b.start + j] -= b.stiffness * stretch * b.shape[j];
+            }
+            y[n + i] = b.stiffness * stretch;
+        }
+    }
+
+    /// x ← K⁻¹ x with the bodies: the spring rows give z = N·d + r_z / k, so the beam part
+    /// solves K₀ d = r_d + Σ N r_z (the springs cancel) with the factorization of K₀.
+    fn stiffness_solve(&self, x: &mut [f64]) {
+        let n = self.sys.n();
+        for (i, b) in self.bodies.iter().enumerate() {
+            for j in 0..4 {
+                x[b.start + j] += b.shape[j] * x[n + i];
+            }
+        }
+        self.f.factor.solve_in_place(&mut x[..n]);
+        for (i, b) in self.bodies.iter().enumerate() {
+            let w: f64 = (0..4).map(|j| b.shape[j] * x[b.start + j]).sum();
+            x[n + i] = w + x[n + i] / b.stiffness;
+        }
+    }
+
+    /// Share of φᵀMφ in the bodies' DOFs.
+    fn body_share(&self, phi: &[f64], mphi: &[f64]) -> f64 {
+        let n = self.sys.n();
+        let body: f64 = (n..self.n()).map(|i| phi[i] * mphi[i]).sum();
+        body / dot(phi, mphi)
     }
 
     /// ‖M₀ + ΔM‖∞, bounded by ‖M₀‖∞ + ‖ΔM‖∞.
@@ -700,7 +775,18 @@ impl Problem<'_> {
                     .fold(0.0, f64::max)
             })
             .sum();
-        self.f.m_norm + added
+        let bodies = self.bodies.iter().map(|b| b.mass).fold(0.0, f64::max);
+        self.f.m_norm + added + bodies
+    }
+
+    /// ‖K‖∞ with the bodies' springs, bounded by ‖K₀‖∞ + Σ k (1 + ‖N‖₁)².
+    fn stiffness_norm(&self) -> f64 {
+        let springs: f64 = self
+            .bodies
+            .iter()
+            .map(|b| b.stiffness * (1.0 + b.shape.iter().map(|v| v.abs()).sum::<f64>()).powi(2))
+            .sum();
+        self.f.k_norm + springs
     }
 
     fn numerical(&self, what: String) -> Error {
@@ -717,14 +803,14 @@ impl Problem<'_> {
         mq: &[Vec<f64>],
         rng: &mut SplitMix64,
     ) -> Result<(Vec<f64>, Vec<f64>)> {
-        let n = self.sys.n();
+        let n = self.n();
         let mut x = vec![0.0; n];
         let mut v = vec![0.0; n];
         let mut mv = vec![0.0; n];
         for _ in 0..8 {
             x.iter_mut().for_each(|xi| *xi = rng.next_signed());
             self.mass_mul(&x, &mut v);
-            self.f.factor.solve_in_place(&mut v);
+            self.stiffness_solve(&mut v);
             self.mass_mul(&v, &mut mv);
             let before = dot(&v, &mv).sqrt();
             reorthogonalize(q, mq, &mut v);
@@ -749,12 +835,12 @@ impl Problem<'_> {
 
     /// The lowest `count` (capped at the free DOFs) modes, ascending.
     fn lowest(&self, count: usize) -> Result<Vec<Mode>> {
-        let nfree = free(self.sys);
+        let nfree = self.free();
         let count = count.min(nfree);
         if count == 0 {
             return Ok(Vec::new());
         }
-        let n = self.sys.n();
+        let n = self.n();
         let seed = SEED
             ^ match self.family {
                 Family::Bending => 0,
@@ -771,7 +857,7 @@ impl Problem<'_> {
         loop {
             let j = q.len() - 1;
             let mut w = mq[j].clone();
-            self.f.factor.solve_in_place(&mut w);
+            self.stiffness_solve(&mut w);
             let a = dot(&mq[j], &w);
             axpy(-a, &q[j], &mut w);
             if j > 0 {
@@ -863,7 +949,7 @@ impl Problem<'_> {
         count: usize,
     ) -> Result<Vec<Mode>> {
         let m = alpha.len();
-        let n = self.sys.n();
+        let n = self.n();
         let mut d = alpha.to_vec();
         let mut e = beta[..m - 1].to_vec();
         e.push(0.0);
@@ -874,6 +960,7 @@ impl Problem<'_> {
         tql2(&mut d, &mut e, &mut z)
             .map_err(|_| self.numerical("QL iteration on the Lanczos tridiagonal failed".into()))?;
         let m_norm = self.mass_norm();
+        let k_norm = self.stiffness_norm();
         let mut modes = Vec::with_capacity(count);
         let mut kphi = vec![0.0; n];
         let mut mphi = vec![0.0; n];
@@ -888,7 +975,7 @@ impl Problem<'_> {
             }
             self.normalize(&mut phi);
             let omega2 = 1.0 / theta;
-            self.sys.stiffness.mul_vec(&phi, &mut kphi);
+            self.stiffness_mul(&phi, &mut kphi);
             self.mass_mul(&phi, &mut mphi);
             let modal_mass = dot(&phi, &mphi);
             let res: f64 = kphi
@@ -898,7 +985,7 @@ impl Problem<'_> {
                 .sum::<f64>()
                 .sqrt();
             let residual = res / norm2(&kphi);
-            let backward_error = res / ((self.f.k_norm + omega2 * m_norm) * norm2(&phi));
+            let backward_error = res / ((k_norm + omega2 * m_norm) * norm2(&phi));
             if backward_error.is_nan() || backward_error > BACKWARD_ERROR_TOLERANCE {
                 return Err(self.numerical(format!(
                     "mode {} did not converge (backward error {backward_error:.3e} > {BACKWARD_ERROR_TOLERANCE:e})",
@@ -918,6 +1005,7 @@ impl Problem<'_> {
                 order: order + 1,
                 angular,
                 frequency_hz: angular / (2.0 * std::f64::consts::PI),
+                body_share: self.body_share(&phi, &mphi),
                 shape: phi,
                 modal_mass,
                 residual,
@@ -941,7 +1029,14 @@ impl Problem<'_> {
             }
             best
         };
-        let (mut idx, mut mag) = pick(phi, step);
+        let n = self.sys.n();
+        let (mut idx, mut mag) = pick(&phi[..n], step);
+        // a body's z counts as a displacement (a bounce mode on a stiff beam is mostly z)
+        for i in n..phi.len() {
+            if phi[i].abs() > mag {
+                (idx, mag) = (i, phi[i].abs());
+            }
+        }
         if mag == 0.0 {
             (idx, mag) = pick(phi, 1);
         }

@@ -314,3 +314,44 @@ fn a_stiff_suspension_tends_to_the_rigid_moving_mass() {
     }
     assert!(last < 1e-4, "{last}");
 }
+
+/// A sprung body on a (nearly) rigid support: k = 1e3 N/m, m_b = 10 kg on a 2 m steel block
+/// (E I = 2.1e9 N·m², mid-span stiffness 48EI/L³ = 1.26e10 N/m, f_1 = 203 Hz). Its bounce mode,
+/// the lowest natural mode of the model at rest at mid-span, is √(k/m_b)/2π = 1.591549 Hz to
+/// 1e-6: the support's compliance in series with the spring shifts it by k L³/(96 EI) = 4e-8
+/// (the comparison uses that series stiffness, so it is exact to the beam's inertia,
+/// (f/f_1)² ~ 6e-5 of that shift; the eigensolver's tolerance is 1e-13). The unsprung mass does
+/// not move on a rigid support, so it does not enter; the mode is the body's
+/// (`body_share` ≈ 1), and `first_bending` (f_1m) looks past it to the beam's mode.
+#[test]
+fn a_sprung_body_on_a_rigid_support_bounces_at_sqrt_k_over_m() {
+    let (k, mb, l, ei): (f64, f64, f64, f64) = (1e3, 10.0, 2.0, 2.1e11 * 1e-2);
+    let text = format!(
+        "[beam]\nlength = {l}\nelements = 4\nyoungs_modulus = 2.1e11\ndensity = 7850.0\narea = 1.0\nsecond_moment = 1e-2\n\
+         [load]\nmass = {mb}\nstart = 0.5\nstop = 1.0\nsuspension = {{ stiffness = {k}, damping = 0.0, unsprung_mass = 2.0 }}\n\
+         [profile]\nkind = \"trapezoidal\"\nmove_time = 1.0\naccel_time = 0.2\ndecel_time = 0.2\nresidual_time = 0.0\n\
+         [solver]\ntime_step = 0.01\n"
+    );
+    let model = Scenario::from_toml_str(&text).unwrap().validate().unwrap();
+    let two_pi = 2.0 * std::f64::consts::PI;
+    let rigid = (k / mb).sqrt() / two_pi;
+    let series = 1.0 / (1.0 / k + l.powi(3) / (48.0 * ei));
+    let exact = (series / mb).sqrt() / two_pi;
+    let modes = moving_mass::modal::modes_at(&model, 1.0, 2).unwrap();
+    let f = modes[0].frequency_hz;
+    println!(
+        "bounce mode {f:.10} Hz vs sqrt(k/m)/2pi = {rigid:.10} Hz (rel. {:.2e}), with the support in series {exact:.10} Hz (rel. {:.2e}); body share {:.9}; next mode {:.4e} Hz",
+        (f - rigid).abs() / rigid,
+        (f - exact).abs() / exact,
+        modes[0].body_share,
+        modes[1].frequency_hz
+    );
+    assert!((f - rigid).abs() <= 1e-6 * rigid, "{f} vs {rigid}");
+    assert!((f - exact).abs() <= 1e-9 * exact, "{f} vs {exact}");
+    assert!(modes[0].body_share > 0.999_999);
+    let first = moving_mass::analysis::stop_frequency(&model).unwrap().0;
+    assert!(
+        first > 100.0 * rigid,
+        "f_1m {first} is the beam's, not the bounce"
+    );
+}
