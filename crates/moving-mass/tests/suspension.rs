@@ -355,3 +355,140 @@ fn a_sprung_body_on_a_rigid_support_bounces_at_sqrt_k_over_m() {
         "f_1m {first} is the beam's, not the bounce"
     );
 }
+
+/// Bad suspension input is refused with the key path and the allowed range or reason.
+#[test]
+fn bad_suspension_input_names_its_key() {
+    let base = |load: &str, solver: &str| {
+        format!(
+            "[beam]\nlength = 10.0\nelements = 10\nyoungs_modulus = 2.1e11\ndensity = 7850.0\narea = 1e-2\nsecond_moment = 1e-4\n\
+             [load]\nstart = 0.0\nstop = 5.0\n{load}\n\
+             [profile]\nkind = \"trapezoidal\"\nmove_time = 2.0\naccel_time = 0.5\ndecel_time = 0.5\nresidual_time = 0.5\n{solver}"
+        )
+    };
+    let ok =
+        "mass = 1000.0\nsuspension = { stiffness = 1e5, damping = 1e3, unsprung_mass = 100.0 }";
+    let cases = [
+        (
+            base(ok, "[solver]\nscheme = \"nodal\""),
+            "load.suspension",
+            "continuous",
+        ),
+        (
+            base(ok, "[solver]\nscheme = \"modal\""),
+            "load.suspension",
+            "continuous",
+        ),
+        (
+            base(&format!("{ok}\nmodel = \"force\""), ""),
+            "load.suspension",
+            "load.model",
+        ),
+        (
+            base("mass = 1000.0\nsuspension = { stiffness = -1.0 }", ""),
+            "load.suspension.stiffness",
+            "[0.001, 1e15] N/m",
+        ),
+        (
+            base(
+                "mass = 1000.0\nsuspension = { stiffness = 1e5, damping = 1e13 }",
+                "",
+            ),
+            "load.suspension.damping",
+            "[0, 1e12] N*s/m",
+        ),
+        (
+            base("mass = 0.0\nsuspension = { stiffness = 1e5 }", ""),
+            "load.mass",
+            "sprung body",
+        ),
+        (
+            base(
+                "axles = [{ offset = 0.0, mass = 500.0 }, { offset = -1.0, mass = 500.0, suspension = { stiffness = 1e5, unsprung_mass = 2e7 } }]",
+                "",
+            ),
+            "load.axles[1].suspension.unsprung_mass",
+            "[0, 1e7] kg",
+        ),
+        (
+            base(
+                "axles = [{ offset = 0.0, mass = 500.0 }]\nsuspension = { stiffness = 1e5 }",
+                "",
+            ),
+            "load.suspension",
+            "each axle its own",
+        ),
+    ];
+    for (text, field, words) in cases {
+        let e = Scenario::from_toml_str(&text)
+            .and_then(|s| s.validate().map(|_| ()))
+            .expect_err(field);
+        println!("{}: {}", e.field, e.message);
+        assert_eq!(e.field, field, "{e}");
+        assert!(e.message.contains(words), "{e}");
+        assert!(!e.to_string().contains('\n'), "{e}");
+    }
+}
+
+/// Column names: a single suspended axle gets the plain names, several get the axle's number
+/// in `load.axles` (from 1); a run without a suspension keeps exactly today's columns, and the
+/// summary's body peaks appear only with a suspension. At rest at t = 0 (s̈(0) = 0 with
+/// t_a = 0; an accelerating start would add m_u s̈ w′ on the sagged beam's slope) the contact
+/// force is the axle's whole weight (m_b + m_u) g.
+#[test]
+fn body_columns_are_named_per_suspended_axle() {
+    let text = |load: &str| {
+        format!(
+            "[beam]\nlength = 10.0\nelements = 10\nyoungs_modulus = 2.1e11\ndensity = 7850.0\narea = 1e-2\nsecond_moment = 1e-4\n\
+             [load]\nstart = 0.0\nstop = 8.0\n{load}\n\
+             [profile]\nkind = \"trapezoidal\"\nmove_time = 1.0\naccel_time = 0.0\ndecel_time = 0.25\nresidual_time = 0.2\n\
+             [solver]\ntime_step = 0.005\n"
+        )
+    };
+    let sim = |load: &str| {
+        let model = Scenario::from_toml_str(&text(load))
+            .unwrap()
+            .validate()
+            .unwrap();
+        analysis::simulate(&model).unwrap()
+    };
+    let names = |s: &Simulation| -> Vec<&'static str> { s.columns().iter().map(|c| c.0).collect() };
+    let rigid = sim("mass = 1000.0");
+    assert_eq!(names(&rigid), analysis::TIMESERIES_COLUMNS);
+    assert!(rigid.summary.peak.contact_force_n.is_none());
+    let json = serde_json::to_string(&rigid.summary).unwrap();
+    assert!(!json.contains("contact_force_n") && !json.contains("body_acceleration"));
+
+    let one = sim(
+        "mass = 1000.0\nsuspension = { stiffness = 1e5, damping = 1e3, unsprung_mass = 100.0 }",
+    );
+    let n1 = names(&one);
+    assert_eq!(
+        &n1[8..],
+        [
+            "body_displacement_m",
+            "body_acceleration_m_s2",
+            "contact_force_n"
+        ]
+    );
+    let p0 = one.samples[0].body.unwrap().axles[0].unwrap().contact_force;
+    assert!((p0 - 1100.0 * 9.81).abs() <= 1e-9 * p0, "{p0}");
+    assert!(one.summary.peak.contact_force_n.unwrap() >= p0);
+    assert!(one.summary.peak.body_acceleration_m_s2.unwrap() > 0.0);
+
+    let s = "suspension = { stiffness = 1e5, damping = 1e3, unsprung_mass = 50.0 }";
+    let three = sim(&format!(
+        "axles = [{{ offset = 0.0, mass = 500.0, {s} }}, {{ offset = -1.0, mass = 300.0 }}, {{ offset = -2.0, mass = 500.0, {s} }}]"
+    ));
+    assert_eq!(
+        &names(&three)[8..],
+        [
+            "body_displacement_m_1",
+            "body_acceleration_m_s2_1",
+            "contact_force_n_1",
+            "body_displacement_m_3",
+            "body_acceleration_m_s2_3",
+            "contact_force_n_3"
+        ]
+    );
+}
