@@ -199,7 +199,6 @@ impl Sample {
             b.iter().flat_map(|(_, v)| {
                 [
                     ("body_displacement_m", v.displacement),
-                    ("body velocity", v.velocity),
                     ("body_acceleration_m_s2", v.acceleration),
                     ("contact_force_n", v.contact_force),
                 ]

@@ -68,8 +68,6 @@ pub struct BodyValues {
     /// z: the body's vertical displacement from its static height over the undeflected beam,
     /// m (+y up).
     pub displacement: f64,
-    /// ż, m/s.
-    pub velocity: f64,
     /// z̈, m/s².
     pub acceleration: f64,
     /// P = m_u (g + ẅ_c) + m_b (g + z̈): the force the axle presses on the beam with (on the
@@ -77,20 +75,40 @@ pub struct BodyValues {
     pub contact_force: f64,
 }
 
-/// The bodies of every suspended axle at one instant (part of [`crate::integrate::Sample`]).
+// one bit per axle in `BodySample::suspended`
+const _: () = assert!(MAX_AXLES <= 8);
+
+/// The bodies of every suspended axle at one instant (part of [`crate::integrate::Sample`],
+/// kept compact since every sample of a run may be stored: 200 bytes).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct BodySample {
-    /// Entry i is axle i of `load.axles` (0 for `load.mass`), `None` for a rigid axle.
-    pub axles: [Option<BodyValues>; MAX_AXLES],
+    /// Bit i set: axle i of `load.axles` (0 for `load.mass`) is suspended.
+    suspended: u8,
+    /// (z, z̈, P) of axle i, zero for a rigid axle.
+    values: [[f64; 3]; MAX_AXLES],
 }
 
 impl BodySample {
+    /// The values of axle i (in `load.axles`), None for a rigid axle.
+    pub fn axle(&self, i: usize) -> Option<BodyValues> {
+        (i < MAX_AXLES && self.suspended & (1 << i) != 0).then(|| {
+            let [displacement, acceleration, contact_force] = self.values[i];
+            BodyValues {
+                displacement,
+                acceleration,
+                contact_force,
+            }
+        })
+    }
+
     /// The suspended axles' indices (in `load.axles`) and values, in axle order.
-    pub fn iter(&self) -> impl Iterator<Item = (usize, &BodyValues)> {
-        self.axles
-            .iter()
-            .enumerate()
-            .filter_map(|(i, b)| b.as_ref().map(|b| (i, b)))
+    pub fn iter(&self) -> impl Iterator<Item = (usize, BodyValues)> + '_ {
+        (0..MAX_AXLES).filter_map(|i| self.axle(i).map(|b| (i, b)))
+    }
+
+    fn set(&mut self, i: usize, v: BodyValues) {
+        self.suspended |= 1 << i;
+        self.values[i] = [v.displacement, v.acceleration, v.contact_force];
     }
 }
 
@@ -379,12 +397,14 @@ impl Bodies {
             let [_, _, wdd] = c.motion(d, v, a, camber);
             let force =
                 c.suspension.unsprung_mass * (gravity + wdd) + c.body_mass * (gravity + b.a);
-            out.axles[c.axle] = Some(BodyValues {
-                displacement: b.z,
-                velocity: b.v,
-                acceleration: b.a,
-                contact_force: force,
-            });
+            out.set(
+                c.axle,
+                BodyValues {
+                    displacement: b.z,
+                    acceleration: b.a,
+                    contact_force: force,
+                },
+            );
         }
         Some(out)
     }

@@ -202,7 +202,11 @@ fn fe_histories(sim: &Simulation) -> (Vec<f64>, Vec<[f64; 3]>) {
     let values = sim.samples[..stop]
         .iter()
         .map(|s| {
-            let b = s.body.expect("a suspended run has body values").axles[0].unwrap();
+            let b = s
+                .body
+                .expect("a suspended run has body values")
+                .axle(0)
+                .unwrap();
             [s.deflection + sag, b.displacement, b.contact_force]
         })
         .collect();
@@ -471,7 +475,7 @@ fn body_columns_are_named_per_suspended_axle() {
             "contact_force_n"
         ]
     );
-    let p0 = one.samples[0].body.unwrap().axles[0].unwrap().contact_force;
+    let p0 = one.samples[0].body.unwrap().axle(0).unwrap().contact_force;
     assert!((p0 - 1100.0 * 9.81).abs() <= 1e-9 * p0, "{p0}");
     assert!(one.summary.peak.contact_force_n.unwrap() >= p0);
     assert!(one.summary.peak.body_acceleration_m_s2.unwrap() > 0.0);

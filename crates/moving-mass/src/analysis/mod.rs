@@ -415,7 +415,9 @@ const BODY_COLUMNS: [[&str; 3]; 9] = [
 
 /// The columns a sample adds to [`TIMESERIES_COLUMNS`] (none without a suspension, so the
 /// time series of every other run is unchanged): each suspended axle's z, z̈ and contact force
-/// P (names in [`timeseries_extra_values`]'s order: see [`BODY_COLUMNS`]).
+/// P, in the order of [`timeseries_extra_values`]: `body_displacement_m`,
+/// `body_acceleration_m_s2`, `contact_force_n` for a single suspended axle; with several, each
+/// name gains the axle's number in `load.axles` from 1 (`body_displacement_m_1`, ...).
 pub fn timeseries_extra_columns(s: &Sample) -> Vec<&'static str> {
     let Some(b) = &s.body else {
         return Vec::new();
