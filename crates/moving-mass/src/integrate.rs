@@ -33,6 +33,12 @@
 //! between grid instants, a first-order error like an off-grid breakpoint.) The kinematic
 //! breakpoints of the profile apply to all axles at once.
 //!
+//! Suspended axles (`[load.suspension]`, [`crate::suspension`]). An axle's sprung body is one
+//! more DOF, linear and coupled to its contact point only, so each step condenses it exactly
+//! into the contact's element block (a rank-one addition to the block the step already solves
+//! with) and the right-hand side, and recovers it after the solve: the same monolithic Newmark
+//! step, at the same cost. Its contact's unsprung mass carries the terms above.
+//!
 //! Camber (`beam.camber = "self-weight"`). The load rolls on the self-weight shape d_sw =
 //! K₀⁻¹ f_sw of the bare structure, so its vertical acceleration is D²(w − w_sw) and its
 //! convective terms act on d − d_sw: the equation gains + Σ_k ΔK_k d_sw on the right (ΔC_k is
