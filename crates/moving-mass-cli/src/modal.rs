@@ -155,6 +155,7 @@ pub fn run(a: &ModalArgs) -> Result<(), CliError> {
             sig(stop, FIGURES)
         );
     }
+    print_payload(&model);
     if let Some(dir) = a.out {
         println!(
             "wrote {}/modal.csv, modal.json, frequency.svg/.png, mode-shapes.svg/.png",
@@ -162,6 +163,35 @@ pub fn run(a: &ModalArgs) -> Result<(), CliError> {
         );
     }
     Ok(())
+}
+
+/// The payload's line (none without one): how its mass enters the table, and its sway (and an
+/// elastic rope's bounce) frequency on a fixed support.
+fn print_payload(model: &moving_mass::model::Model) {
+    let Some(p) = model.payload() else { return };
+    let g = model.load().gravity;
+    let fp = p.pendulum_frequency_hz(g);
+    let sway = format!(
+        "sway f_p = √(g/l)/2π = {} Hz, T_p = {} s",
+        sig(fp, PAPER_FIGURES),
+        sig(1.0 / fp, FIGURES)
+    );
+    match p.rope_stiffness {
+        None => println!(
+            "payload {} kg on a rigid {} m rope: counted with the trolley's mass above; {sway}",
+            sig(p.mass, FIGURES),
+            sig(p.rope_length, FIGURES)
+        ),
+        Some(k) => println!(
+            "payload {} kg on an elastic {} m rope: not in the table above; {sway}; bounce √(k/m_p)/2π = {} Hz on a fixed support",
+            sig(p.mass, FIGURES),
+            sig(p.rope_length, FIGURES),
+            sig(
+                (k / p.mass).sqrt() / (2.0 * std::f64::consts::PI),
+                PAPER_FIGURES
+            )
+        ),
+    }
 }
 
 fn plots(
