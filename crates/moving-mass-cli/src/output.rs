@@ -38,16 +38,25 @@ pub fn ensure_dir(dir: &Path) -> anyhow::Result<()> {
 /// The `timeseries.csv` of a simulation.
 pub fn timeseries_csv(sim: &Simulation) -> anyhow::Result<Vec<u8>> {
     let mut w = csv::Writer::from_writer(Vec::new());
-    let extra = sim
-        .samples
-        .first()
-        .map(analysis::timeseries_extra_columns)
-        .unwrap_or_default();
-    w.write_record(analysis::TIMESERIES_COLUMNS.iter().chain(&extra))?;
+    let payload = sim.samples.first().is_some_and(|s| s.payload.is_some());
+    let mut header: Vec<&str> = analysis::TIMESERIES_COLUMNS.to_vec();
+    if payload {
+        header.extend(analysis::PAYLOAD_COLUMNS);
+    }
+    if let Some(first) = sim.samples.first() {
+        header.extend(analysis::timeseries_extra_columns(first));
+    }
+    w.write_record(&header)?;
     for s in &sim.samples {
         let row = analysis::timeseries_row(s);
-        let more = analysis::timeseries_extra_values(s);
-        w.write_record(row.iter().chain(&more).map(|v| v.to_string()))?;
+        let extra = analysis::payload_row(s).filter(|_| payload);
+        let bodies = analysis::timeseries_extra_values(s);
+        w.write_record(
+            row.iter()
+                .chain(extra.iter().flatten())
+                .chain(&bodies)
+                .map(|v| v.to_string()),
+        )?;
     }
     Ok(w.into_inner()?)
 }

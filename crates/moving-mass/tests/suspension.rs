@@ -415,6 +415,11 @@ fn bad_suspension_input_names_its_key() {
             "[0, 1e7] kg",
         ),
         (
+            base(ok, "[payload]\nmass = 100.0\nrope_length = 2.0"),
+            "load.suspension",
+            "[payload]",
+        ),
+        (
             base(
                 "axles = [{ offset = 0.0, mass = 500.0 }]\nsuspension = { stiffness = 1e5 }",
                 "",
