@@ -43,13 +43,18 @@ pub fn timeseries_csv(sim: &Simulation) -> anyhow::Result<Vec<u8>> {
     if payload {
         header.extend(analysis::PAYLOAD_COLUMNS);
     }
+    if let Some(first) = sim.samples.first() {
+        header.extend(analysis::timeseries_extra_columns(first));
+    }
     w.write_record(&header)?;
     for s in &sim.samples {
         let row = analysis::timeseries_row(s);
         let extra = analysis::payload_row(s).filter(|_| payload);
+        let bodies = analysis::timeseries_extra_values(s);
         w.write_record(
             row.iter()
                 .chain(extra.iter().flatten())
+                .chain(&bodies)
                 .map(|v| v.to_string()),
         )?;
     }

@@ -33,6 +33,12 @@
 //! between grid instants, a first-order error like an off-grid breakpoint.) The kinematic
 //! breakpoints of the profile apply to all axles at once.
 //!
+//! Suspended axles (`[load.suspension]`, [`crate::suspension`]). An axle's sprung body is one
+//! more DOF, linear and coupled to its contact point only, so each step condenses it exactly
+//! into the contact's element block (a rank-one addition to the block the step already solves
+//! with) and the right-hand side, and recovers it after the solve: the same monolithic Newmark
+//! step, at the same cost. Its contact's unsprung mass carries the terms above.
+//!
 //! Camber (`beam.camber = "self-weight"`). The load rolls on the self-weight shape d_sw =
 //! K₀⁻¹ f_sw of the bare structure, so its vertical acceleration is D²(w − w_sw) and its
 //! convective terms act on d − d_sw: the equation gains + Σ_k ΔK_k d_sw on the right (ΔC_k is
@@ -50,6 +56,7 @@ use crate::error::{Error, InputError, Result};
 use crate::model::{Initial, MAX_STEPS, Model, Scheme};
 use crate::payload::{AffineContact, Contact, PayloadSample, PayloadState, Pendulum, slack_check};
 use crate::profile::Kinematics;
+use crate::suspension::{self, Bodies, BodySample};
 
 /// Newmark constants for one step length.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -235,6 +242,8 @@ pub struct Sample {
     pub acceleration: f64,
     /// The payload hanging from the load point, if the model has one.
     pub payload: Option<PayloadSample>,
+    /// The suspended axles' bodies and contact forces (None without a suspension).
+    pub body: Option<BodySample>,
 }
 
 impl Sample {
@@ -266,6 +275,15 @@ impl Sample {
                 ("payload_y_m", p.y),
                 ("rope_force_n", p.rope_force),
             ]
+        }))
+        .chain(self.body.iter().flat_map(|b| {
+            b.iter().flat_map(|(_, v)| {
+                [
+                    ("body_displacement_m", v.displacement),
+                    ("body_acceleration_m_s2", v.acceleration),
+                    ("contact_force_n", v.contact_force),
+                ]
+            })
         }))
         .find(|(_, v)| !v.is_finite())
         .map(|(name, _)| name)
@@ -488,6 +506,8 @@ struct Stepper<'a> {
     /// act on d − d_sw), or none.
     camber: Option<Vec<f64>>,
     state: State,
+    /// The suspended axles' bodies, stepped with the beam (none: today's step).
+    bodies: Bodies,
     y1: Vec<f64>,
     y2: Vec<f64>,
     rhs: Vec<f64>,
@@ -507,6 +527,7 @@ impl<'a> Stepper<'a> {
             mass_factor: None,
             camber: None,
             state,
+            bodies: Bodies::default(),
             y1: vec![0.0; n],
             y2: vec![0.0; n],
             rhs: vec![0.0; n],
@@ -557,13 +578,17 @@ impl<'a> Stepper<'a> {
             }
         }
         add_camber(terms, self.camber.as_deref(), &mut self.rhs);
+        // the bodies condensed into their contacts' blocks (`crate::suspension`)
+        self.bodies
+            .condense(a, &self.y2, self.camber.as_deref(), &mut self.rhs);
         for &i in &self.sys.fixed {
             self.rhs[i] = 0.0;
         }
-        // effective blocks (a₀ + a₁η) ΔM + a₁ ΔC + ΔK
-        let blocks = gather_blocks(terms, |t, k| {
+        // effective blocks (a₀ + a₁η) ΔM + a₁ ΔC + ΔK (+ the bodies' ρ N gᵀ)
+        let mut blocks = gather_blocks(terms, |t, k| {
             (a[0] + a[1] * eta) * t.mass[k] + a[1] * t.damping[k] + t.stiffness[k]
         });
+        self.bodies.add_blocks(&mut blocks);
         let (_, f) = self.factor.as_ref().expect("factorized above");
         match self.payload.as_mut() {
             None => {
@@ -579,6 +604,7 @@ impl<'a> Stepper<'a> {
             s.a[i] = an;
             s.d[i] = dn;
         }
+        self.bodies.recover(a, &s.d, &s.v, self.camber.as_deref());
         Ok(())
     }
 }
@@ -624,6 +650,7 @@ impl Stepper<'_> {
             BlockTerms::apply(&minus, m, p, &s.v, r);
         }
         add_camber(terms, self.camber.as_deref(), r);
+        self.bodies.restart(&s.d, &s.v, self.camber.as_deref(), r);
         for &i in &sys.fixed {
             r[i] = 0.0;
         }
@@ -838,6 +865,13 @@ pub fn run_on(
     }
     let placement = model.scheme().placement();
     let load = model.load();
+    if load.has_suspension() && placement != crate::assembly::Placement::Continuous {
+        return Err(InputError::new(
+            "load.suspension",
+            "needs solver.scheme = \"continuous\" (the nodal scheme is the paper's rigid mass)",
+        )
+        .into());
+    }
     let contacts =
         |kin: Kinematics| bending_terms(&Coupling::contacts(matrices, load, placement, kin));
     let k0 = TwistedFactor::new(&matrices.bending.stiffness)?;
@@ -888,6 +922,13 @@ pub fn run_on(
     )?;
     let mut bend = Stepper::new(&matrices.bending, eta, beta, state0);
     bend.camber = camber;
+    if load.has_suspension() {
+        bend.bodies = Bodies::at_rest(
+            suspension::contacts(matrices, load, kin0),
+            &bend.state.d,
+            bend.camber.as_deref(),
+        );
+    }
     bend.payload = hanging;
     // The payload's weight in the static deflection at the sensor (trolley and payload held at
     // rest at the current position), by the same reciprocity.
@@ -922,6 +963,9 @@ pub fn run_on(
                 let wc = h.contact_height(&s.d, bend.camber.as_deref());
                 h.pendulum.sample(&h.state, kin.position, wc)
             }),
+            body: bend
+                .bodies
+                .sample(&s.d, &s.v, &s.a, bend.camber.as_deref(), load.gravity),
         };
         match sample.first_non_finite() {
             Some(column) => Err(non_finite_sample(&sample, column)),
@@ -950,19 +994,30 @@ pub fn run_on(
         let jump = if tick.at_breakpoint {
             let lk = left_limit(model.motion(), t);
             let left = contacts(lk);
-            (left != c || (has_payload && lk != kin)).then_some((left, lk))
+            let kinematic = has_payload || !bend.bodies.is_empty();
+            (left != c || (kinematic && lk != kin)).then_some((left, lk))
         } else {
             None
         };
+        let bodies_at = |k: Kinematics| suspension::contacts(matrices, load, k);
         match jump {
             None => {
                 bend.set_contact(matrices, kin);
+                if !bend.bodies.is_empty() {
+                    bend.bodies.set_contacts(bodies_at(kin));
+                }
                 bend.step(dt, &nc, &c)
             }
             Some((left, lk)) => {
                 bend.set_contact(matrices, lk);
+                if !bend.bodies.is_empty() {
+                    bend.bodies.set_contacts(bodies_at(lk));
+                }
                 bend.step(dt, &nc, &left).and_then(|()| {
                     bend.set_contact(matrices, kin);
+                    if !bend.bodies.is_empty() {
+                        bend.bodies.set_contacts(bodies_at(kin));
+                    }
                     bend.restart_acceleration(&c)
                 })
             }
@@ -1046,6 +1101,75 @@ mod tests {
         }
         // the energy really moved between strain and kinetic forms
         assert!(min_strain < 0.01);
+    }
+
+    /// A sprung body (k, m_b, unsprung m_u) at rest on the beam at x = 3.7 m, released 10 mm
+    /// above its static height, undamped, γ = 0: beam + body + spring energy
+    /// ½ḋᵀ(M₀ + ΔM)ḋ + ½dᵀK₀d − fᵀd + ½m_b ż² + ½k(z − w_c)² (module docs of
+    /// `crate::suspension`) stays constant over 10 000 steps to 1e-8 of the released energy
+    /// ½k(0.01 m)²: the condensed step is the monolithic Newmark step, which conserves it
+    /// exactly up to rounding.
+    #[test]
+    fn sprung_body_on_the_beam_conserves_energy() {
+        use crate::model::{Axle, Load, LoadModel, Suspension};
+        let m = BeamMatrices::assemble(&Beam::example1(20), 9.81);
+        let sys = &m.bending;
+        let (k, mb, mu) = (2.0e4, 50.0, 5.0);
+        let mut load = Load::single(mb + mu, 3.7, 5.0, 9.81, LoadModel::Mass);
+        load.axles = vec![Axle {
+            suspension: Some(Suspension {
+                stiffness: k,
+                damping: 0.0,
+                unsprung_mass: mu,
+            }),
+            ..Axle::rigid(0.0, mb)
+        }];
+        let kin = Kinematics {
+            position: 3.7,
+            velocity: 0.0,
+            acceleration: 0.0,
+        };
+        let placement = crate::assembly::Placement::Continuous;
+        let terms = bending_terms(&Coupling::contacts(&m, &load, placement, kin));
+        let k0 = TwistedFactor::new(&sys.stiffness).unwrap();
+        let state = initial_state(sys, &terms, Initial::Static, &k0, None, None).unwrap();
+        let mut st = Stepper::new(sys, 0.0, 0.0, state);
+        st.bodies = Bodies::at_rest(suspension::contacts(&m, &load, kin), &st.state.d, None);
+        st.bodies.states_mut()[0].z += 0.01;
+        st.restart_acceleration(&terms).unwrap();
+        let t = terms[0];
+        let mut f = sys.load.clone();
+        add_loads(&terms, &mut f);
+        let (p, n) = m.sensor_shape(3.7);
+        let energy = |st: &Stepper| {
+            let s = &st.state;
+            let mut mv = vec![0.0; s.v.len()];
+            sys.mass.mul_vec(&s.v, &mut mv);
+            BlockTerms::apply(&t.mass, 4, t.start, &s.v, &mut mv);
+            let kinetic: f64 = s.v.iter().zip(&mv).map(|(a, b)| a * b).sum();
+            let potential = quad(&sys.stiffness, &s.d)
+                - 2.0 * s.d.iter().zip(&f).map(|(a, b)| a * b).sum::<f64>();
+            let w: f64 = (0..4).map(|i| n[i] * s.d[p + i]).sum();
+            let b = st.bodies.clone().states_mut()[0];
+            0.5 * (kinetic + potential + mb * b.v * b.v + k * (b.z - w).powi(2))
+        };
+        let e0 = energy(&st);
+        let released = 0.5 * k * 0.01 * 0.01;
+        let dt = 1e-3;
+        let c = NewmarkCoefficients::new(dt, 0.0);
+        let (mut worst, mut body_kinetic) = (0.0_f64, 0.0_f64);
+        for _ in 0..10_000 {
+            st.step(dt, &c, &terms).unwrap();
+            worst = worst.max((energy(&st) - e0).abs() / released);
+            let b = st.bodies.clone().states_mut()[0];
+            body_kinetic = body_kinetic.max(0.5 * mb * b.v * b.v / released);
+        }
+        println!(
+            "energy drift {worst:.3e} of the released energy; body kinetic up to {body_kinetic:.3}"
+        );
+        assert!(worst < 1e-8, "{worst}");
+        // the energy really moved between the spring and the body's motion
+        assert!(body_kinetic > 0.5, "{body_kinetic}");
     }
 
     /// With γ > 0 the scheme dissipates: the energy must decrease, not grow.

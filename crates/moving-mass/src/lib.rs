@@ -44,6 +44,7 @@ pub mod payload;
 pub mod profile;
 pub mod scenario;
 pub mod study;
+pub mod suspension;
 
 pub use error::{Error, InputError, Result};
 pub use scenario::validate;

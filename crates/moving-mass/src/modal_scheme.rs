@@ -519,6 +519,7 @@ impl<'a> ModalRun<'a> {
             velocity: s[3],
             acceleration: s[4],
             payload: None,
+            body: None,
         }
     }
 }

@@ -289,10 +289,12 @@ fn payload_refusals_name_their_key() {
         moving_mass::scenario::AxleSection {
             offset: 0.0,
             mass: 100.0,
+            suspension: None,
         },
         moving_mass::scenario::AxleSection {
             offset: -0.5,
             mass: 100.0,
+            suspension: None,
         },
     ]);
     refuse(s, "load.axles");

@@ -37,6 +37,12 @@ pub(super) fn payload(
             "cannot carry a [payload]: the rope hangs from one contact (use load.mass)",
         ));
     }
+    if load.has_suspension() {
+        return Err(InputError::new(
+            "load.suspension",
+            "cannot carry a [payload] (not coupled together yet): remove one of them",
+        ));
+    }
     for (key, x) in [("load.start", load.start), ("load.stop", load.stop)] {
         if !(0.0..=beam.length).contains(&x) {
             return Err(InputError::new(
