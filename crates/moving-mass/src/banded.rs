@@ -194,9 +194,36 @@ impl BandMatrix {
     pub fn mul_vec_add(&self, alpha: f64, x: &[f64], y: &mut [f64]) {
         assert_eq!(x.len(), self.n, "x must have length n");
         assert_eq!(y.len(), self.n, "y must have length n");
+        match self.bw {
+            // the bending system's band: interior rows as fixed-size dots (same order, same bits)
+            3 => self.mul_vec_add_fixed::<7>(alpha, x, y),
+            1 => self.mul_vec_add_fixed::<3>(alpha, x, y),
+            _ => {
+                for (i, yi) in y.iter_mut().enumerate() {
+                    let (lo, hi, s) = self.row_range(i);
+                    *yi += alpha * dot(&self.data[s..s + hi - lo], &x[lo..hi]);
+                }
+            }
+        }
+    }
+
+    /// [`BandMatrix::mul_vec_add`] for a band of width `W = 2 bw + 1`: the rows whose band
+    /// lies inside the matrix take a dot product of fixed length `W`, summed in the same order
+    /// as the general path, so the result is bit-identical and the loop unrolls.
+    fn mul_vec_add_fixed<const W: usize>(&self, alpha: f64, x: &[f64], y: &mut [f64]) {
+        let bw = self.bw;
+        debug_assert_eq!(W, 2 * bw + 1);
         for (i, yi) in y.iter_mut().enumerate() {
-            let (lo, hi, s) = self.row_range(i);
-            *yi += alpha * dot(&self.data[s..s + hi - lo], &x[lo..hi]);
+            if i < bw || i + bw >= self.n {
+                let (lo, hi, s) = self.row_range(i);
+                *yi += alpha * dot(&self.data[s..s + hi - lo], &x[lo..hi]);
+            } else {
+                let a: &[f64; W] = self.data[i * W..(i + 1) * W]
+                    .try_into()
+                    .expect("a band row");
+                let b: &[f64; W] = x[i - bw..i - bw + W].try_into().expect("W entries");
+                *yi += alpha * dot(a, b);
+            }
         }
     }
 
@@ -583,7 +610,13 @@ impl TwistedFactor {
         for i in 0..(q + bw).min(n) {
             let lo = i.saturating_sub(bw);
             let hi = i.min(q);
-            if lo < hi {
+            if bw == 3 && hi == lo + 3 {
+                // the bending band's full rows at a fixed length (same order, same bits)
+                let s0 = i * w + lo + bw - i;
+                let a: &[f64; 3] = self.lu[s0..s0 + 3].try_into().expect("3 entries");
+                let x: &[f64; 3] = b[lo..lo + 3].try_into().expect("3 entries");
+                b[i] = sub_dot(b[i], a, x);
+            } else if lo < hi {
                 let s0 = i * w + lo + bw - i;
                 b[i] = sub_dot(b[i], &self.lu[s0..s0 + hi - lo], &b[lo..hi]);
             }
@@ -599,7 +632,14 @@ impl TwistedFactor {
         for i in (0..q).rev() {
             let hi = (i + bw + 1).min(n);
             let s0 = i * w + bw + 1;
-            b[i] = sub_dot_rev(b[i], &self.lu[s0..s0 + hi - i - 1], &b[i + 1..hi]) * self.inv_u[i];
+            b[i] = if bw == 3 && hi == i + 4 {
+                // the bending band's full rows at a fixed length (same order, same bits)
+                let a: &[f64; 3] = self.lu[s0..s0 + 3].try_into().expect("3 entries");
+                let x: &[f64; 3] = b[i + 1..i + 4].try_into().expect("3 entries");
+                sub_dot_rev(b[i], a, x)
+            } else {
+                sub_dot_rev(b[i], &self.lu[s0..s0 + hi - i - 1], &b[i + 1..hi])
+            } * self.inv_u[i];
         }
     }
 
@@ -612,7 +652,13 @@ impl TwistedFactor {
         for i in (q.saturating_sub(bw)..n).rev() {
             let lo = (i + 1).max(q);
             let hi = (i + bw + 1).min(n);
-            if lo < hi {
+            if bw == 3 && hi == lo + 3 {
+                // the bending band's full rows at a fixed length (same order, same bits)
+                let s0 = i * w + lo + bw - i;
+                let a: &[f64; 3] = self.ul[s0..s0 + 3].try_into().expect("3 entries");
+                let x: &[f64; 3] = b[lo..lo + 3].try_into().expect("3 entries");
+                b[i] = sub_dot_rev(b[i], a, x);
+            } else if lo < hi {
                 let s0 = i * w + lo + bw - i;
                 b[i] = sub_dot_rev(b[i], &self.ul[s0..s0 + hi - lo], &b[lo..hi]);
             }
@@ -628,7 +674,14 @@ impl TwistedFactor {
         for i in q..self.n {
             let lo = i.saturating_sub(bw);
             let s0 = i * w + lo + bw - i;
-            b[i] = sub_dot(b[i], &self.ul[s0..s0 + i - lo], &b[lo..i]) * self.inv_l[i];
+            b[i] = if bw == 3 && i == lo + 3 {
+                // the bending band's full rows at a fixed length (same order, same bits)
+                let a: &[f64; 3] = self.ul[s0..s0 + 3].try_into().expect("3 entries");
+                let x: &[f64; 3] = b[lo..i].try_into().expect("3 entries");
+                sub_dot(b[i], a, x)
+            } else {
+                sub_dot(b[i], &self.ul[s0..s0 + i - lo], &b[lo..i])
+            } * self.inv_l[i];
         }
     }
 }

@@ -23,7 +23,14 @@
 //!
 //! with φ = Φᵀ N(s), φ′ = Φᵀ N′(s), φ″ = Φᵀ N″(s) the mode shapes' values, slopes and
 //! curvatures at the mass (Hermite interpolation of the mode vectors). `mass-no-convective`
-//! drops the terms in v and a; `force` drops every term in m but the weight. The modes come
+//! drops the terms in v and a; `force` drops every term in m but the weight.
+//!
+//! Several axles (`load.axles`): every axle c on the beam at x_c = s + offset_c (0 ≤ x_c ≤ L,
+//! as in the continuous scheme; an axle off the beam adds nothing) adds its own terms with its
+//! mass m_c and its φ_c, φ′_c, φ″_c, summed. A cambered beam (`beam.camber = "self-weight"`,
+//! the load rolling on d_sw = K₀⁻¹ f_w) adds the projection of the continuous scheme's
+//! Σ_c ΔK_c d_sw to f_q, Φᵀ ΔK_c d_sw = m_c φ_c (v² N″_cᵀ d_sw + a N′_cᵀ d_sw): two scalars
+//! per axle from the exact FE d_sw. The modes come
 //! from [`crate::modal::ModalSolver`] on the matrices of [`BeamMatrices::assemble`], so they
 //! are those of whatever structure those matrices describe; they are computed once per run.
 //!
@@ -41,6 +48,11 @@
 //!
 //! so a step is solved by the Sherman–Morrison formula
 //! A⁻¹ r = D⁻¹ r − D⁻¹φ · m uᵀD⁻¹r / (1 + m uᵀD⁻¹φ): O(K) work, no factorization per step.
+//! With k axles on the beam A = D + Σ_c m_c φ_c u_cᵀ is a rank-k update, solved by the
+//! Woodbury formula (Golub & Van Loan, *Matrix Computations*, §2.1.4): with W = D⁻¹[φ_c],
+//! G_cd = u_cᵀ W_d and x = D⁻¹ r, (I + M G) f = M Uᵀx, A⁻¹ r = x − W f, M = diag(m_c):
+//! O(K k² + k³) per step. The mode loops run over padded chunks of four modes with four
+//! partial sums combined in a fixed order, so the results do not depend on vectorization.
 //!
 //! # Static correction
 //!
@@ -49,7 +61,8 @@
 //! their share of the deflection is R f with the residual flexibility
 //! R = K₀⁻¹ − Φ Ω⁻² Φᵀ and f = f_w + P N(s), P = −m (g + ẅ_c) the contact force of the mass
 //! (ẅ_c = φᵀq̈ + 2 v φ′ᵀq̇ + (v² φ″ + a φ′)ᵀ q, the acceleration of the beam under it, as far
-//! as the model keeps those terms). At the sensor, with g the sensor's shape vector and
+//! as the model keeps those terms, less v² N″ᵀd_sw + a N′ᵀd_sw on a cambered beam), summed
+//! over the axles. At the sensor, with g the sensor's shape vector and
 //! K₀ z = g, this is zᵀ f_w − Σ_j g_j (Φᵀ f_w)_j / ω_j² + P (zᵀN(s) − Σ_j g_j φ_j / ω_j²),
 //! g_j = (Φᵀ g)_j: O(K) per step. At rest the corrected deflection is the exact FE static one,
 //! and the static deflection column is the continuous scheme's, bit for bit. Velocity and
@@ -99,6 +112,9 @@ pub struct ModalBasis {
     omega: Vec<f64>,
     phi: Vec<f64>,
     mesh: Mesh,
+    /// The factorization of K₀ (the static correction's solves), kept with the basis so that
+    /// a run on a cached basis factorizes nothing.
+    k0: TwistedFactor,
 }
 
 impl ModalBasis {
@@ -131,6 +147,7 @@ impl ModalBasis {
             omega: modes.iter().map(|m| m.angular).collect(),
             phi,
             mesh: matrices.mesh,
+            k0: TwistedFactor::new(&matrices.bending.stiffness)?,
         })
     }
 
@@ -173,6 +190,7 @@ impl ModalBasis {
             omega: self.omega[..k].to_vec(),
             phi,
             mesh: self.mesh,
+            k0: self.k0,
         }
     }
 
@@ -204,42 +222,97 @@ impl ModalBasis {
     }
 }
 
-/// The mode shapes at the mass at one instant.
+/// Lanes of the mode loops: the modal vectors are padded to a multiple of this with zero modes
+/// (ω = 0, φ = 0, q = 0 throughout), and every sum over the modes is accumulated in this many
+/// independent partial sums, combined as (s₀ + s₁) + (s₂ + s₃). The association is fixed, so
+/// the results do not depend on how the compiler vectorizes the loops.
+const LANES: usize = 4;
+
+/// K rounded up to a multiple of [`LANES`].
+fn padded(k: usize) -> usize {
+    k.div_ceil(LANES) * LANES
+}
+
+/// The fixed combination of a lane accumulator.
+fn lane_sum(a: [f64; LANES]) -> f64 {
+    (a[0] + a[1]) + (a[2] + a[3])
+}
+
+/// aᵀb over padded vectors, lane by lane.
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let mut acc = [0.0; LANES];
+    for (x, y) in a.chunks_exact(LANES).zip(b.chunks_exact(LANES)) {
+        for l in 0..LANES {
+            acc[l] += x[l] * y[l];
+        }
+    }
+    lane_sum(acc)
+}
+
+/// Chunk `ch` of a padded vector.
+fn lanes(x: &[f64], ch: usize) -> &[f64; LANES] {
+    x[ch * LANES..(ch + 1) * LANES]
+        .try_into()
+        .expect("a chunk of LANES")
+}
+
+/// Chunk `ch` of a padded vector, mutable.
+fn lanes_mut(x: &mut [f64], ch: usize) -> &mut [f64; LANES] {
+    (&mut x[ch * LANES..(ch + 1) * LANES])
+        .try_into()
+        .expect("a chunk of LANES")
+}
+
+/// The mode shapes at one contact (an axle on the beam) at one instant: φ, φ′, φ″ padded to
+/// [`padded`]`(K)`, the Hermite functions of its element, and its mass.
 #[derive(Clone, Debug)]
-struct AtMass {
-    kin: Kinematics,
-    /// First DOF of the element under the mass.
+struct Contact {
+    /// x, m from A (the bits `set` was last called with).
+    position: f64,
+    /// Mass of the axle, kg.
+    mass: f64,
+    /// First DOF of the element under it.
     start: usize,
-    /// N(s) there.
+    /// N(x) there.
     n: [f64; 4],
-    /// φ, φ′, φ″.
+    /// N′(x) and N″(x), for the camber's slope and curvature.
+    dn: [f64; 4],
+    ddn: [f64; 4],
     phi: Vec<f64>,
     d1: Vec<f64>,
     d2: Vec<f64>,
+    /// N′ᵀ d_sw and N″ᵀ d_sw (zero without a camber).
+    camber_slope: f64,
+    camber_curvature: f64,
 }
 
-impl AtMass {
-    fn new(k: usize) -> Self {
+impl Contact {
+    fn new(kp: usize, mass: f64) -> Self {
         Self {
-            kin: Kinematics {
-                position: 0.0,
-                velocity: 0.0,
-                acceleration: 0.0,
-            },
+            position: f64::NAN,
+            mass,
             start: 0,
             n: [0.0; 4],
-            phi: vec![0.0; k],
-            d1: vec![0.0; k],
-            d2: vec![0.0; k],
+            dn: [0.0; 4],
+            ddn: [0.0; 4],
+            phi: vec![0.0; kp],
+            d1: vec![0.0; kp],
+            d2: vec![0.0; kp],
+            camber_slope: 0.0,
+            camber_curvature: 0.0,
         }
     }
 
-    fn set(&mut self, basis: &ModalBasis, kin: Kinematics) {
-        let (e, xi) = basis.mesh.locate(kin.position);
+    /// Places the contact at x (nothing to do if it is already there).
+    fn set(&mut self, basis: &ModalBasis, x: f64, camber: Option<&[f64]>) {
+        if x.to_bits() == self.position.to_bits() {
+            return;
+        }
+        self.position = x;
+        let (e, xi) = basis.mesh.locate(x);
         let h = Hermite::at(xi, basis.mesh.h);
-        self.kin = kin;
         self.start = 2 * e;
-        self.n = h.n;
+        (self.n, self.dn, self.ddn) = (h.n, h.dn, h.ddn);
         let k = basis.len();
         let p = 2 * e * k;
         let rows = &basis.phi[p..p + 4 * k];
@@ -254,22 +327,89 @@ impl AtMass {
             d1[j] = dn[0] * r[0] + dn[1] * r[1] + dn[2] * r[2] + dn[3] * r[3];
             d2[j] = ddn[0] * r[0] + ddn[1] * r[1] + ddn[2] * r[2] + ddn[3] * r[3];
         }
+        if let Some(d) = camber {
+            let w = &d[self.start..self.start + 4];
+            self.camber_slope = (0..4).map(|i| h.dn[i] * w[i]).sum();
+            self.camber_curvature = (0..4).map(|i| h.ddn[i] * w[i]).sum();
+        }
     }
 }
 
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
+/// The contacts on the beam at one instant, in axle order: `list[..active]` (an axle off the
+/// beam adds nothing, as in the continuous scheme), with the reference point's kinematics.
+#[derive(Clone, Debug)]
+struct Contacts {
+    kin: Kinematics,
+    list: Vec<Contact>,
+    /// The axle of each active contact.
+    axle: Vec<usize>,
+    active: usize,
 }
 
-/// The model's constants in modal coordinates and the stepping state.
+impl Contacts {
+    fn new(kp: usize, model: &Model) -> Self {
+        let axles = &model.load().axles;
+        Self {
+            kin: Kinematics {
+                position: 0.0,
+                velocity: 0.0,
+                acceleration: 0.0,
+            },
+            list: axles.iter().map(|a| Contact::new(kp, a.mass)).collect(),
+            axle: vec![usize::MAX; axles.len()],
+            active: 0,
+        }
+    }
+
+    /// The contacts with the reference point at `kin`: every axle on the beam
+    /// ([`crate::assembly::on_beam`]), each keeping its slot while the set does not change.
+    fn set(&mut self, basis: &ModalBasis, model: &Model, kin: Kinematics, camber: Option<&[f64]>) {
+        self.kin = kin;
+        let mut active = 0;
+        for (a, axle) in model.load().axles.iter().enumerate() {
+            let x = kin.position + axle.offset;
+            if !crate::assembly::on_beam(x, &basis.mesh) {
+                continue;
+            }
+            if self.axle[active] != a {
+                self.axle[active] = a;
+                self.list[active].mass = axle.mass;
+                self.list[active].position = f64::NAN;
+            }
+            self.list[active].set(basis, x, camber);
+            active += 1;
+        }
+        self.active = active;
+    }
+
+    fn on_beam(&self) -> &[Contact] {
+        &self.list[..self.active]
+    }
+}
+
+/// What a step leaves for the sample at its end: g·q, g·q̇, g·q̈ at the sensor and, per
+/// contact, the acceleration of the beam under it, ẅ_c, and Σ_j g_j φ_j / ω_j².
+#[derive(Clone, Copy, Debug, Default)]
+struct Sums {
+    sensor: [f64; 3],
+    under: [f64; MAX_CONTACTS],
+    flex: [f64; MAX_CONTACTS],
+}
+
+/// The most contacts a step handles (the most axles a load may have).
+const MAX_CONTACTS: usize = crate::scenario::validate::ranges::MAX_AXLES;
+
+/// The model's constants in modal coordinates and the stepping state (vectors padded to
+/// [`padded`]`(K)`).
 struct ModalRun<'a> {
     basis: &'a ModalBasis,
-    mass: f64,
     gravity: f64,
     inertial: bool,
     convective: bool,
     eta: f64,
-    beta: f64,
+    /// ω_j², and β ω_j².
+    w2: Vec<f64>,
+    bw2: Vec<f64>,
     /// Φᵀ f_w.
     weight_q: Vec<f64>,
     /// Φᵀ g of the sensor.
@@ -278,6 +418,8 @@ struct ModalRun<'a> {
     sensor_flex: Vec<f64>,
     /// K₀⁻¹ g.
     z: Vec<f64>,
+    /// d_sw of a beam cambered to its self-weight shape, or none.
+    camber: Option<Vec<f64>>,
     /// zᵀ f_w: the static self-weight deflection at the sensor.
     static_self_weight: f64,
     /// zᵀ f_w − Σ (Φᵀ g)_j (Φᵀ f_w)_j / ω_j²: the self weight's static correction.
@@ -288,238 +430,475 @@ struct ModalRun<'a> {
     q: Vec<f64>,
     qd: Vec<f64>,
     qdd: Vec<f64>,
-    y1: Vec<f64>,
-    y2: Vec<f64>,
-    r: Vec<f64>,
+    /// Work vector: D⁻¹ of the base right side of a step.
+    c: Vec<f64>,
+    sums: Sums,
 }
 
 impl<'a> ModalRun<'a> {
     fn new(model: &Model, matrices: &BeamMatrices, basis: &'a ModalBasis) -> Result<Self> {
         let k = basis.len();
+        let kp = padded(k);
         let sys = &matrices.bending;
-        let k0 = TwistedFactor::new(&sys.stiffness)?;
         let (sp, sn) = matrices.sensor_shape(model.sensor());
         let mut g = vec![0.0; sys.n()];
         g[sp..sp + 4].copy_from_slice(&sn);
-        let sensor_q = basis.project(&g);
+        let pad = |mut v: Vec<f64>| {
+            v.resize(kp, 0.0);
+            v
+        };
+        let sensor_q = pad(basis.project(&g));
         let mut z = g;
-        k0.solve_in_place(&mut z);
+        basis.k0.solve_in_place(&mut z);
         let static_self_weight: f64 = z.iter().zip(&sys.load).map(|(a, b)| a * b).sum();
-        let weight_q = basis.project(&sys.load);
-        let sensor_flex: Vec<f64> = sensor_q
-            .iter()
-            .zip(basis.angular())
-            .map(|(g, w)| g / (w * w))
+        let weight_q = pad(basis.project(&sys.load));
+        let w2 = pad(basis.angular().iter().map(|w| w * w).collect());
+        let sensor_flex: Vec<f64> = (0..kp)
+            .map(|j| if j < k { sensor_q[j] / w2[j] } else { 0.0 })
             .collect();
         let self_weight_correction = static_self_weight - dot(&sensor_flex, &weight_q);
+        let camber = model.camber_self_weight().then(|| {
+            let mut d = sys.load.clone();
+            basis.k0.solve_in_place(&mut d);
+            d
+        });
         let load = model.load();
+        let beta = model.damping().stiffness_coefficient;
         Ok(Self {
             basis,
-            mass: load.mass,
             gravity: load.gravity,
             inertial: load.model != LoadModel::Force,
             convective: load.model == LoadModel::Mass,
             eta: model.damping().mass_coefficient,
-            beta: model.damping().stiffness_coefficient,
+            bw2: w2.iter().map(|w| beta * w).collect(),
+            w2,
             weight_q,
             sensor_q,
             sensor_flex,
             z,
+            camber,
             static_self_weight,
             self_weight_correction,
             fixed: (0..sys.n()).map(|i| sys.is_fixed(i)).collect(),
-            dinv: vec![0.0; k],
-            q: vec![0.0; k],
-            qd: vec![0.0; k],
-            qdd: vec![0.0; k],
-            y1: vec![0.0; k],
-            y2: vec![0.0; k],
-            r: vec![0.0; k],
+            dinv: vec![0.0; kp],
+            q: vec![0.0; kp],
+            qd: vec![0.0; kp],
+            qdd: vec![0.0; kp],
+            c: vec![0.0; kp],
+            sums: Sums::default(),
         })
     }
 
-    /// m if the mass adds inertia, else 0.
-    fn inertia(&self) -> f64 {
-        if self.inertial { self.mass } else { 0.0 }
+    /// m_c if the contact adds inertia, else 0.
+    fn inertia(&self, c: &Contact) -> f64 {
+        if self.inertial { c.mass } else { 0.0 }
     }
 
     /// (v, a) of the convective terms, zero unless the model keeps them.
-    fn convection(&self, at: &AtMass) -> (f64, f64) {
+    fn convection(&self, kin: Kinematics) -> (f64, f64) {
         if self.convective {
-            (at.kin.velocity, at.kin.acceleration)
+            (kin.velocity, kin.acceleration)
         } else {
             (0.0, 0.0)
         }
+    }
+
+    /// The force of a contact's weight and camber on its modal load: −m g + m (v² κ_sw + a θ_sw)
+    /// (the convective terms act on d − d_sw; module docs).
+    fn contact_load(&self, c: &Contact, v: f64, acc: f64) -> f64 {
+        let camber = if self.camber.is_some() {
+            self.inertia(c) * (v * v * c.camber_curvature + acc * c.camber_slope)
+        } else {
+            0.0
+        };
+        camber - c.mass * self.gravity
     }
 
     /// D⁻¹ = 1 / (a₀ + a₁η + (1 + a₁β) ω²) for new Newmark constants.
     fn set_step(&mut self, c: &NewmarkCoefficients) {
         let a = &c.a;
-        for (d, w) in self.dinv.iter_mut().zip(self.basis.angular()) {
-            *d = 1.0 / (a[0] + a[1] * self.eta + (1.0 + a[1] * self.beta) * w * w);
+        for ((d, w2), bw2) in self.dinv.iter_mut().zip(&self.w2).zip(&self.bw2) {
+            *d = 1.0 / (a[0] + a[1] * self.eta + w2 + a[1] * bw2);
         }
     }
 
-    /// r = f_q − C_q q̇ − K_q q, the right side of M_q q̈ = r.
-    fn residual_force(&mut self, at: &AtMass) {
-        let m = self.inertia();
-        let (v, acc) = self.convection(at);
-        let mq = m * dot(&at.phi, &self.qd);
-        let coupling = m * v * v * dot(&at.d2, &self.q)
-            + m * acc * dot(&at.d1, &self.q)
-            + 2.0 * m * v * dot(&at.d1, &self.qd)
-            + self.eta * mq;
-        for j in 0..self.q.len() {
-            let w2 = self.basis.omega[j] * self.basis.omega[j];
-            self.r[j] = self.weight_q[j]
-                - self.mass * self.gravity * at.phi[j]
-                - (self.eta + self.beta * w2) * self.qd[j]
-                - w2 * self.q[j]
-                - at.phi[j] * coupling;
+    /// q̈ from M_q q̈ = f_q − C_q q̇ − K_q q (Woodbury on I + Σ m_c φ_c φ_cᵀ), and the sums
+    /// of the sample.
+    fn restart_acceleration(&mut self, cs: &Contacts) -> Result<()> {
+        let on = cs.on_beam();
+        let (v, acc) = self.convection(cs.kin);
+        // r = Φᵀf_w − (η + βω²) q̇ − ω² q − Σ_c φ_c ρ_c, kept in qdd
+        let mut rho = [0.0; MAX_CONTACTS];
+        for (ci, c) in on.iter().enumerate() {
+            let m = self.inertia(c);
+            rho[ci] = m * v * v * dot(&c.d2, &self.q)
+                + m * acc * dot(&c.d1, &self.q)
+                + 2.0 * m * v * dot(&c.d1, &self.qd)
+                + self.eta * m * dot(&c.phi, &self.qd)
+                - self.contact_load(c, v, acc);
         }
-    }
-
-    /// q̈ from M_q q̈ = f_q − C_q q̇ − K_q q, by Sherman–Morrison on I + m φφᵀ.
-    fn restart_acceleration(&mut self, at: &AtMass) -> Result<()> {
-        self.residual_force(at);
-        let m = self.inertia();
-        let denom = 1.0 + m * dot(&at.phi, &at.phi);
-        let s = m * dot(&at.phi, &self.r) / denom;
         for j in 0..self.q.len() {
-            self.qdd[j] = self.r[j] - at.phi[j] * s;
+            let mut r =
+                self.weight_q[j] - (self.eta + self.bw2[j]) * self.qd[j] - self.w2[j] * self.q[j];
+            for (ci, c) in on.iter().enumerate() {
+                r -= c.phi[j] * rho[ci];
+            }
+            self.qdd[j] = r;
         }
+        // (I + P Φ_cᵀ) with P = [m_c φ_c]: solve (I_r + M G) f = M Φ_cᵀ r, G = Φ_cᵀ Φ_c
+        let r = on.len();
+        if r > 0 {
+            let mut sys = [[0.0; MAX_CONTACTS]; MAX_CONTACTS];
+            let mut rhs = [0.0; MAX_CONTACTS];
+            for (a, ca) in on.iter().enumerate() {
+                let m = self.inertia(ca);
+                for (b, cb) in on.iter().enumerate() {
+                    sys[a][b] = m * dot(&ca.phi, &cb.phi) + if a == b { 1.0 } else { 0.0 };
+                }
+                rhs[a] = m * dot(&ca.phi, &self.qdd);
+            }
+            let f = solve_small(&mut sys, &mut rhs, r)?;
+            for (ci, c) in on.iter().enumerate() {
+                for j in 0..self.q.len() {
+                    self.qdd[j] -= c.phi[j] * f[ci];
+                }
+            }
+        }
+        self.sums = self.sensor_sums(cs);
         Ok(())
+    }
+
+    /// The sums of [`Sums`] for the current state, in one pass per contact.
+    fn sensor_sums(&self, cs: &Contacts) -> Sums {
+        let (v, acc) = self.convection(cs.kin);
+        let mut s = Sums {
+            sensor: [
+                dot(&self.sensor_q, &self.q),
+                dot(&self.sensor_q, &self.qd),
+                dot(&self.sensor_q, &self.qdd),
+            ],
+            ..Sums::default()
+        };
+        for (ci, c) in cs.on_beam().iter().enumerate() {
+            let mut acc4 = [0.0; LANES];
+            for j in (0..self.q.len()).step_by(LANES) {
+                for l in 0..LANES {
+                    let i = j + l;
+                    acc4[l] += c.phi[i] * self.qdd[i]
+                        + c.d1[i] * (2.0 * v * self.qd[i] + acc * self.q[i])
+                        + v * v * c.d2[i] * self.q[i];
+                }
+            }
+            s.under[ci] = lane_sum(acc4);
+            s.flex[ci] = dot(&self.sensor_flex, &c.phi);
+        }
+        s
     }
 
     /// The initial state: at rest, q₀ = Ω⁻² f_q(0) (static) or 0, and q̈₀ from the equation
     /// of motion.
-    fn start(&mut self, initial: Initial, at: &AtMass) -> Result<()> {
+    fn start(&mut self, initial: Initial, cs: &Contacts) -> Result<()> {
         if initial == Initial::Static {
-            for j in 0..self.q.len() {
-                let w = self.basis.omega[j];
-                self.q[j] = (self.weight_q[j] - self.mass * self.gravity * at.phi[j]) / (w * w);
+            for j in 0..self.basis.len() {
+                let mut f = self.weight_q[j];
+                for c in cs.on_beam() {
+                    f -= c.mass * self.gravity * c.phi[j];
+                }
+                self.q[j] = f / self.w2[j];
             }
         }
-        self.restart_acceleration(at)
+        self.restart_acceleration(cs)
     }
 
-    /// One Newmark step to the instant where the mass is at `at` (module docs). The loops
-    /// are fused so that their dot products run as independent chains.
-    fn step(&mut self, c: &NewmarkCoefficients, at: &AtMass) -> Result<()> {
-        let a = &c.a;
-        let k = self.q.len();
-        let (q, qd, qdd) = (&mut self.q[..k], &mut self.qd[..k], &mut self.qdd[..k]);
-        let (y1, y2, r) = (&mut self.y1[..k], &mut self.y2[..k], &mut self.r[..k]);
-        let (phi, d1, d2) = (&at.phi[..k], &at.d1[..k], &at.d2[..k]);
-        let (omega, dinv, wq) = (&self.basis.omega[..k], &self.dinv[..k], &self.weight_q[..k]);
-        let (phi_y1, d1_y2) = {
-            let (mut s1, mut s2) = (0.0, 0.0);
-            for j in 0..k {
-                let v2 = a[1] * q[j] + a[4] * qd[j] + a[5] * qdd[j];
-                let v1 = a[0] * q[j] + a[2] * qd[j] + a[3] * qdd[j] + self.eta * v2;
-                y1[j] = v1;
-                y2[j] = v2;
-                s1 += phi[j] * v1;
-                s2 += d1[j] * v2;
+    /// One Newmark step to the instant where the contacts are `cs`, with the kinematics
+    /// `kin` for the coupling terms (the left limit at a breakpoint), dispatched on the
+    /// number of contacts so that the mode loops are unrolled over them.
+    fn step(&mut self, nc: &NewmarkCoefficients, cs: &Contacts, kin: Kinematics) -> Result<()> {
+        let on = cs.on_beam();
+        let (v, acc) = self.convection(kin);
+        if v != 0.0 || acc != 0.0 {
+            match on.len() {
+                0 => self.step_r::<0, true>(nc, on, kin),
+                1 => self.step_r::<1, true>(nc, on, kin),
+                2 => self.step_r::<2, true>(nc, on, kin),
+                3 => self.step_r::<3, true>(nc, on, kin),
+                4 => self.step_r::<4, true>(nc, on, kin),
+                5 => self.step_r::<5, true>(nc, on, kin),
+                6 => self.step_r::<6, true>(nc, on, kin),
+                7 => self.step_r::<7, true>(nc, on, kin),
+                8 => self.step_r::<8, true>(nc, on, kin),
+                _ => Err(too_many_contacts()),
             }
-            (s1, s2)
-        };
-        let m = if self.inertial { self.mass } else { 0.0 };
-        let (v, acc) = if self.convective {
-            (at.kin.velocity, at.kin.acceleration)
         } else {
-            (0.0, 0.0)
+            // at rest (or no convective terms): the terms in φ′ and φ″ vanish
+            match on.len() {
+                0 => self.step_r::<0, false>(nc, on, kin),
+                1 => self.step_r::<1, false>(nc, on, kin),
+                2 => self.step_r::<2, false>(nc, on, kin),
+                3 => self.step_r::<3, false>(nc, on, kin),
+                4 => self.step_r::<4, false>(nc, on, kin),
+                5 => self.step_r::<5, false>(nc, on, kin),
+                6 => self.step_r::<6, false>(nc, on, kin),
+                7 => self.step_r::<7, false>(nc, on, kin),
+                8 => self.step_r::<8, false>(nc, on, kin),
+                _ => Err(too_many_contacts()),
+            }
+        }
+    }
+
+    /// The step with R contacts (module docs): pass A builds the predictors and D⁻¹ of the
+    /// base right side with the sums the contacts need; the R×R capacitance system gives the
+    /// Woodbury correction; pass B updates the state and accumulates the sample's sums. The
+    /// loops run over chunks of [`LANES`] modes (one bounds check per chunk).
+    fn step_r<const R: usize, const MOVING: bool>(
+        &mut self,
+        nc: &NewmarkCoefficients,
+        on: &[Contact],
+        kin: Kinematics,
+    ) -> Result<()> {
+        let a = &nc.a;
+        let kp = self.q.len();
+        let eta = self.eta;
+        let (v, acc) = self.convection(kin);
+        let m: [f64; R] = std::array::from_fn(|c| self.inertia(&on[c]));
+        let load: [f64; R] = std::array::from_fn(|c| self.contact_load(&on[c], v, acc));
+        let phi: [&[f64]; R] = std::array::from_fn(|c| &on[c].phi[..kp]);
+        let d1: [&[f64]; R] = std::array::from_fn(|c| &on[c].d1[..kp]);
+        let d2: [&[f64]; R] = std::array::from_fn(|c| &on[c].d2[..kp]);
+        let (cu0, cu1, cu2) = (a[0] + a[1] * eta, 2.0 * a[1] * v + acc, v * v);
+        // pass A: c = D⁻¹(Φᵀf_w + y1 + βΩ² y2), and per contact φ_c·y1, φ′_c·y2, u_c·c and
+        // u_c·w_d with w_d = D⁻¹φ_d, u_c = cu0 φ_c + cu1 φ′_c + cu2 φ″_c
+        let mut s_phi = [[0.0; LANES]; R];
+        let mut s_d1 = [[0.0; LANES]; R];
+        let mut s_uc = [[0.0; LANES]; R];
+        let mut s_uw = [[[0.0; LANES]; R]; R];
+        for ch in 0..kp / LANES {
+            let q = lanes(&self.q, ch);
+            let qd = lanes(&self.qd, ch);
+            let qdd = lanes(&self.qdd, ch);
+            let dinv = lanes(&self.dinv, ch);
+            let wq = lanes(&self.weight_q, ch);
+            let bw2 = lanes(&self.bw2, ch);
+            let p: [&[f64; LANES]; R] = std::array::from_fn(|c| lanes(phi[c], ch));
+            let p1: [&[f64; LANES]; R] = std::array::from_fn(|c| lanes(d1[c], ch));
+            let p2: [&[f64; LANES]; R] = std::array::from_fn(|c| lanes(d2[c], ch));
+            let cv = lanes_mut(&mut self.c, ch);
+            for l in 0..LANES {
+                let v2 = a[1] * q[l] + a[4] * qd[l] + a[5] * qdd[l];
+                let v1 = a[0] * q[l] + a[2] * qd[l] + a[3] * qdd[l] + eta * v2;
+                let cj = dinv[l] * (wq[l] + v1 + bw2[l] * v2);
+                cv[l] = cj;
+                let mut wj = [0.0; R];
+                let mut uj = [0.0; R];
+                for c in 0..R {
+                    wj[c] = dinv[l] * p[c][l];
+                    uj[c] = cu0 * p[c][l];
+                    s_phi[c][l] += p[c][l] * v1;
+                    if MOVING {
+                        uj[c] += cu1 * p1[c][l] + cu2 * p2[c][l];
+                        s_d1[c][l] += p1[c][l] * v2;
+                    }
+                    s_uc[c][l] += uj[c] * cj;
+                }
+                for c in 0..R {
+                    for d in 0..R {
+                        s_uw[c][d][l] += uj[c] * wj[d];
+                    }
+                }
+            }
+        }
+        // σ_c = m_c (φ_c·y1 + 2 v φ′_c·y2) + load_c; x = c + Σ_c w_c σ_c;
+        // (I + M G) f = M Uᵀx with G_cd = u_c·w_d; q_new = x − Σ w_c f_c = c + Σ w_c (σ_c − f_c)
+        let mut sigma = [0.0; R];
+        for c in 0..R {
+            sigma[c] = m[c] * (lane_sum(s_phi[c]) + 2.0 * v * lane_sum(s_d1[c])) + load[c];
+        }
+        let mut coef = [0.0; R];
+        if R == 1 {
+            let g = lane_sum(s_uw[0][0]);
+            let ux = lane_sum(s_uc[0]) + g * sigma[0];
+            let denom = 1.0 + m[0] * g;
+            if !denom.is_finite() || denom.abs() <= 1e-12 || !ux.is_finite() {
+                return Err(singular_step());
+            }
+            coef[0] = sigma[0] - m[0] * ux / denom;
+        } else if R > 1 {
+            let mut sys = [[0.0; MAX_CONTACTS]; MAX_CONTACTS];
+            let mut rhs = [0.0; MAX_CONTACTS];
+            for c in 0..R {
+                let mut ux = lane_sum(s_uc[c]);
+                for d in 0..R {
+                    let g = lane_sum(s_uw[c][d]);
+                    ux += g * sigma[d];
+                    sys[c][d] = m[c] * g + if c == d { 1.0 } else { 0.0 };
+                }
+                rhs[c] = m[c] * ux;
+            }
+            let f = solve_small(&mut sys, &mut rhs, R)?;
+            for c in 0..R {
+                coef[c] = sigma[c] - f[c];
+            }
+        }
+        // pass B
+        let mut s_g = [[0.0; LANES]; 3];
+        let mut s_under = [[0.0; LANES]; R];
+        let mut s_flex = [[0.0; LANES]; R];
+        for ch in 0..kp / LANES {
+            let cv = lanes(&self.c, ch);
+            let dinv = lanes(&self.dinv, ch);
+            let g = lanes(&self.sensor_q, ch);
+            let flex = lanes(&self.sensor_flex, ch);
+            let p: [&[f64; LANES]; R] = std::array::from_fn(|c| lanes(phi[c], ch));
+            let p1: [&[f64; LANES]; R] = std::array::from_fn(|c| lanes(d1[c], ch));
+            let p2: [&[f64; LANES]; R] = std::array::from_fn(|c| lanes(d2[c], ch));
+            let mut qv = *lanes(&self.q, ch);
+            let mut qdv = *lanes(&self.qd, ch);
+            let qdd = lanes_mut(&mut self.qdd, ch);
+            for l in 0..LANES {
+                let mut qn = cv[l];
+                for c in 0..R {
+                    qn += dinv[l] * p[c][l] * coef[c];
+                }
+                let an = a[0] * (qn - qv[l]) - a[2] * qdv[l] - a[3] * qdd[l];
+                let vn = qdv[l] + a[6] * qdd[l] + a[7] * an;
+                qv[l] = qn;
+                qdv[l] = vn;
+                qdd[l] = an;
+                s_g[0][l] += g[l] * qn;
+                s_g[1][l] += g[l] * vn;
+                s_g[2][l] += g[l] * an;
+                for c in 0..R {
+                    s_under[c][l] += if MOVING {
+                        p[c][l] * an + p1[c][l] * (2.0 * v * vn + acc * qn) + v * v * p2[c][l] * qn
+                    } else {
+                        p[c][l] * an
+                    };
+                    s_flex[c][l] += flex[l] * p[c][l];
+                }
+            }
+            *lanes_mut(&mut self.qd, ch) = qdv;
+            *lanes_mut(&mut self.q, ch) = qv;
+        }
+        let mut sums = Sums {
+            sensor: [lane_sum(s_g[0]), lane_sum(s_g[1]), lane_sum(s_g[2])],
+            ..Sums::default()
         };
-        let s = m * phi_y1 + 2.0 * m * v * d1_y2;
-        let mg = self.mass * self.gravity;
-        let (cu0, cu1, cu2) = (
-            m * (a[0] + a[1] * self.eta),
-            m * (2.0 * a[1] * v + acc),
-            m * v * v,
-        );
-        // x = D⁻¹ rhs (kept in r), w = D⁻¹ φ (kept in y2 once it is used), uᵀx and uᵀw
-        let (mut ux, mut uw) = (0.0, 0.0);
-        for j in 0..k {
-            let w2 = omega[j] * omega[j];
-            let rhs = wq[j] - mg * phi[j] + y1[j] + self.beta * w2 * y2[j] + phi[j] * s;
-            let x = dinv[j] * rhs;
-            let w = dinv[j] * phi[j];
-            r[j] = x;
-            y2[j] = w;
-            let u = cu0 * phi[j] + cu1 * d1[j] + cu2 * d2[j];
-            ux += u * x;
-            uw += u * w;
+        for c in 0..R {
+            sums.under[c] = lane_sum(s_under[c]);
+            sums.flex[c] = lane_sum(s_flex[c]);
         }
-        let denom = 1.0 + uw;
-        if !denom.is_finite() || denom.abs() <= 1e-12 || !ux.is_finite() {
-            return Err(Error::numerical(
-                "modal scheme: the effective matrix of a step is singular",
-                "a mass so large against the beam that the coupled step matrix loses rank",
-            ));
-        }
-        let f = ux / denom;
-        for j in 0..k {
-            let qn = r[j] - y2[j] * f;
-            let an = a[0] * (qn - q[j]) - a[2] * qd[j] - a[3] * qdd[j];
-            qd[j] += a[6] * qdd[j] + a[7] * an;
-            qdd[j] = an;
-            q[j] = qn;
+        self.sums = sums;
+        if !sums.sensor.iter().all(|x| x.is_finite()) {
+            return Err(singular_step());
         }
         Ok(())
     }
 
-    /// zᵀ N(s) and the mass's weight's share of the static deflection, summed as the
+    /// zᵀ N(x) of a contact and its weight's share of the static deflection, summed as the
     /// continuous scheme sums them (so the static column is bit-identical).
-    fn static_weight(&self, at: &AtMass) -> (f64, f64) {
+    fn static_weight(&self, c: &Contact) -> (f64, f64) {
         let mut zn = 0.0;
         let mut weight = 0.0;
         for i in 0..4 {
-            if self.fixed[at.start + i] {
+            if self.fixed[c.start + i] {
                 continue;
             }
-            zn += self.z[at.start + i] * at.n[i];
+            zn += self.z[c.start + i] * c.n[i];
         }
         for i in 0..4 {
-            let w = if self.fixed[at.start + i] {
+            let w = if self.fixed[c.start + i] {
                 0.0
             } else {
-                -self.mass * self.gravity * at.n[i]
+                -c.mass * self.gravity * c.n[i]
             };
-            weight += self.z[at.start + i] * w;
+            weight += self.z[c.start + i] * w;
         }
         (zn, weight)
     }
 
-    /// The sample at the sensor for the current state with the mass at `at`.
-    fn sample(&self, index: usize, time: f64, at: &AtMass) -> Sample {
-        let (zn, weight) = self.static_weight(at);
-        let m = self.inertia();
-        let (v, acc) = self.convection(at);
-        let k = self.q.len();
-        let (q, qd, qdd) = (&self.q[..k], &self.qd[..k], &self.qdd[..k]);
-        let (phi, d1, d2) = (&at.phi[..k], &at.d1[..k], &at.d2[..k]);
-        let (g, flex) = (&self.sensor_q[..k], &self.sensor_flex[..k]);
-        // one pass, independent sums: ẅ_c, Σ g_j φ_j/ω_j², and g·q, g·q̇, g·q̈
-        let mut s = [0.0; 5];
-        for j in 0..k {
-            s[0] += phi[j] * qdd[j] + d1[j] * (2.0 * v * qd[j] + acc * q[j]) + v * v * d2[j] * q[j];
-            s[1] += flex[j] * phi[j];
-            s[2] += g[j] * q[j];
-            s[3] += g[j] * qd[j];
-            s[4] += g[j] * qdd[j];
+    /// The sample at the sensor for the current state and the sums the last step (or
+    /// restart) left, with the contacts at `cs`.
+    fn sample(&self, index: usize, time: f64, cs: &Contacts) -> Sample {
+        let s = &self.sums;
+        let (v, acc) = self.convection(cs.kin);
+        let mut correction = self.self_weight_correction;
+        let mut static_deflection = self.static_self_weight;
+        for (ci, c) in cs.on_beam().iter().enumerate() {
+            let (zn, weight) = self.static_weight(c);
+            // the contact force −m g − m ẅ_c, ẅ_c measured from the camber (if any)
+            let camber = if self.camber.is_some() {
+                v * v * c.camber_curvature + acc * c.camber_slope
+            } else {
+                0.0
+            };
+            let contact = -c.mass * self.gravity - self.inertia(c) * (s.under[ci] - camber);
+            correction += contact * (zn - s.flex[ci]);
+            static_deflection += weight;
         }
-        let contact = -self.mass * self.gravity - m * s[0];
-        let correction = self.self_weight_correction + contact * (zn - s[1]);
         Sample {
             index,
             time,
-            kinematics: at.kin,
-            deflection: s[2] + correction,
-            static_deflection: self.static_self_weight + weight,
-            velocity: s[3],
-            acceleration: s[4],
+            kinematics: cs.kin,
+            deflection: s.sensor[0] + correction,
+            static_deflection,
+            velocity: s.sensor[1],
+            acceleration: s.sensor[2],
         }
     }
+}
+
+fn too_many_contacts() -> Error {
+    InputError::new(
+        "load.axles",
+        format!("the modal scheme carries at most {MAX_CONTACTS} axles on the beam at once"),
+    )
+    .into()
+}
+
+fn singular_step() -> Error {
+    Error::numerical(
+        "modal scheme: the effective matrix of a step is singular",
+        "a mass so large against the beam that the coupled step matrix loses rank",
+    )
+}
+
+/// Solves the leading r×r block of `a` x = b by Gaussian elimination with partial pivoting
+/// (r ≤ [`MAX_CONTACTS`]: the capacitance system of the contacts).
+fn solve_small(
+    a: &mut [[f64; MAX_CONTACTS]; MAX_CONTACTS],
+    b: &mut [f64; MAX_CONTACTS],
+    r: usize,
+) -> Result<[f64; MAX_CONTACTS]> {
+    let scale = (0..r)
+        .flat_map(|i| (0..r).map(move |j| (i, j)))
+        .map(|(i, j)| a[i][j].abs())
+        .fold(0.0, f64::max);
+    for k in 0..r {
+        let p = (k..r)
+            .max_by(|&i, &j| a[i][k].abs().total_cmp(&a[j][k].abs()))
+            .expect("k < r");
+        if !(a[p][k].abs() > 1e-12 * scale) || !b.iter().all(|x| x.is_finite()) {
+            return Err(singular_step());
+        }
+        a.swap(k, p);
+        b.swap(k, p);
+        for i in k + 1..r {
+            let f = a[i][k] / a[k][k];
+            for j in k..r {
+                a[i][j] -= f * a[k][j];
+            }
+            b[i] -= f * b[k];
+        }
+    }
+    let mut x = [0.0; MAX_CONTACTS];
+    for k in (0..r).rev() {
+        let mut s = b[k];
+        for j in k + 1..r {
+            s -= a[k][j] * x[j];
+        }
+        x[k] = s / a[k][k];
+    }
+    Ok(x)
 }
 
 /// The basis a modal run uses: `modes` modes, or every mode below [`default_cutoff_hz`].
@@ -608,20 +987,25 @@ fn remember(matrices: &BeamMatrices, request: Request, basis: Arc<ModalBasis>) {
     });
 }
 
-/// f_1m of the modal model: the first bending frequency (Hz) with the mass at rest at the
-/// stop, from the kept modes and the mass at rest, K_q = Ω², M_q = I + m φφᵀ, with the
-/// modes left out represented by the first two terms of 1/(ω_j² − λ) = 1/ω_j² + λ/ω_j⁴ + …:
-/// ρ = Nᵀ K₀⁻¹ N − Σ_j φ_j² / ω_j² and ρ₂ = Nᵀ K₀⁻¹ M₀ K₀⁻¹ N − Σ_j φ_j² / ω_j⁴ (sums over
-/// the kept modes). Its ω² is the root in (0, ω₁²] of the secular equation
+/// f_1m of the modal model: the first bending frequency (Hz) with the load at rest at the
+/// stop (every axle on the beam there, each a mass m_c at x_c), from the kept modes and the
+/// masses at rest, K_q = Ω², M_q = I + Σ_c m_c φ_c φ_cᵀ, with the modes left out represented
+/// by the first two terms of 1/(ω_j² − λ) = 1/ω_j² + λ/ω_j⁴ + …:
+/// ρ_cd = N_cᵀ K₀⁻¹ N_d − Σ_j φ_cj φ_dj / ω_j² and
+/// ρ₂_cd = N_cᵀ K₀⁻¹ M₀ K₀⁻¹ N_d − Σ_j φ_cj φ_dj / ω_j⁴ (sums over the kept modes). Its ω² is
+/// the least λ in (0, ω₁²] at which the matrix
 ///
 /// ```text
-/// 1 = λ m (Σ_j φ_j² / (ω_j² − λ) + ρ + λ ρ₂)
+/// S(λ) = I − λ M^½ F(λ) M^½,   F_cd(λ) = Σ_j φ_cj φ_dj / (ω_j² − λ) + ρ_cd + λ ρ₂_cd
 /// ```
 ///
-/// (decreasing in λ there; ω₁² itself when the mass sits on a node of mode 1), found by
-/// bisection to the last bit. The truncation error is of order (λ/ω_{K+1}²)² times the share
-/// of ρ, far below the FE's own discretization error; `tests/modal_scheme.rs` compares it with
-/// the FE eigensolution of [`crate::modal::first_bending`].
+/// becomes singular (one mass: the secular equation 1 = λ m F(λ)). λ F(λ) grows with λ there
+/// (in the order of positive semi-definite matrices), so S(λ) stays positive definite below
+/// the root and not above it; the root is found by bisection to the last bit, testing S by a
+/// Cholesky factorization (ω₁² itself when every mass sits on a node of mode 1). The
+/// truncation error is of order (λ/ω_{K+1}²)² times the share of ρ, far below the FE's own
+/// discretization error; `tests/modal_scheme.rs` compares it with the FE eigensolution of
+/// [`crate::modal::first_bending`].
 ///
 /// # Errors
 /// As [`basis_for`].
@@ -633,53 +1017,114 @@ pub fn stop_frequency(model: &Model, matrices: &BeamMatrices, modes: Option<usiz
     let basis = basis_for(matrices, modes, time_step)?;
     let w1 = basis.omega[0];
     let load = model.load();
-    if load.model == LoadModel::Force || load.mass == 0.0 {
-        return Ok(w1 / std::f64::consts::TAU);
-    }
-    let mut at = AtMass::new(basis.len());
-    at.set(
+    let kp = padded(basis.len());
+    let mut cs = Contacts::new(kp, model);
+    cs.set(
         &basis,
+        model,
         Kinematics {
             position: load.stop,
             velocity: 0.0,
             acceleration: 0.0,
         },
+        None,
     );
-    let sys = &matrices.bending;
-    let mut n = vec![0.0; sys.n()];
-    for i in 0..4 {
-        if !sys.is_fixed(at.start + i) {
-            n[at.start + i] = at.n[i];
-        }
+    let on: Vec<&Contact> = cs.on_beam().iter().filter(|c| c.mass > 0.0).collect();
+    if load.model == LoadModel::Force || on.is_empty() {
+        return Ok(w1 / std::f64::consts::TAU);
     }
-    let mut flex = n.clone();
-    TwistedFactor::new(&sys.stiffness)?.solve_in_place(&mut flex);
-    let kept: f64 = at
-        .phi
+    let sys = &matrices.bending;
+    // K₀⁻¹ N_c and M₀ K₀⁻¹ N_c of each contact
+    let flex: Vec<Vec<f64>> = on
         .iter()
-        .zip(&basis.omega)
-        .map(|(p, w)| p * p / (w * w))
-        .sum();
-    let rho = (dot(&n, &flex) - kept).max(0.0);
-    // second order: Σ_left-out φ_j²/ω_j⁴ = (K₀⁻¹N)ᵀ M₀ (K₀⁻¹N) − Σ_kept φ_j²/ω_j⁴
-    let mut m_flex = vec![0.0; sys.n()];
-    sys.mass.mul_vec(&flex, &mut m_flex);
-    let kept2: f64 = at
-        .phi
+        .map(|c| {
+            let mut n = vec![0.0; sys.n()];
+            for i in 0..4 {
+                if !sys.is_fixed(c.start + i) {
+                    n[c.start + i] = c.n[i];
+                }
+            }
+            basis.k0.solve_in_place(&mut n);
+            n
+        })
+        .collect();
+    let m_flex: Vec<Vec<f64>> = flex
         .iter()
-        .zip(&basis.omega)
-        .map(|(p, w)| p * p / (w * w * w * w))
-        .sum();
-    let rho2 = (dot(&flex, &m_flex) - kept2).max(0.0);
-    let m = load.mass;
-    let f = |lambda: f64| {
-        let sum: f64 = at
-            .phi
-            .iter()
-            .zip(&basis.omega)
-            .map(|(p, w)| p * p / (w * w - lambda))
-            .sum();
-        1.0 - lambda * m * (sum + rho + lambda * rho2)
+        .map(|f| {
+            let mut out = vec![0.0; sys.n()];
+            sys.mass.mul_vec(f, &mut out);
+            out
+        })
+        .collect();
+    let plain = |a: &[f64], b: &[f64]| -> f64 { a.iter().zip(b).map(|(x, y)| x * y).sum() };
+    let r = on.len();
+    let k = basis.len();
+    let omega = &basis.omega;
+    let mut rho = [[0.0; MAX_CONTACTS]; MAX_CONTACTS];
+    let mut rho2 = [[0.0; MAX_CONTACTS]; MAX_CONTACTS];
+    for a in 0..r {
+        for b in 0..r {
+            let (pa, pb) = (&on[a].phi[..k], &on[b].phi[..k]);
+            let kept: f64 = (0..k).map(|j| pa[j] * pb[j] / (omega[j] * omega[j])).sum();
+            // the contact's own N solve: N_aᵀ K₀⁻¹ N_b
+            let n_b: f64 = (0..4)
+                .filter(|&i| !sys.is_fixed(on[a].start + i))
+                .map(|i| on[a].n[i] * flex[b][on[a].start + i])
+                .sum();
+            let kept2: f64 = (0..k)
+                .map(|j| pa[j] * pb[j] / (omega[j] * omega[j] * omega[j] * omega[j]))
+                .sum();
+            rho[a][b] = n_b - kept;
+            rho2[a][b] = plain(&flex[a], &m_flex[b]) - kept2;
+        }
+        // the diagonal of a flexibility is non-negative: clip rounding below zero
+        rho[a][a] = rho[a][a].max(0.0);
+        rho2[a][a] = rho2[a][a].max(0.0);
+    }
+    let sqrt_m: Vec<f64> = on.iter().map(|c| c.mass.sqrt()).collect();
+    // whether S(λ) is positive definite (Cholesky of the r×r matrix)
+    let positive = |lambda: f64| -> bool {
+        let mut s = [[0.0; MAX_CONTACTS]; MAX_CONTACTS];
+        for a in 0..r {
+            for b in 0..=a {
+                let (pa, pb) = (&on[a].phi[..k], &on[b].phi[..k]);
+                let sum: f64 = (0..k)
+                    .map(|j| pa[j] * pb[j] / (omega[j] * omega[j] - lambda))
+                    .sum();
+                let f = sum + rho[a][b] + lambda * rho2[a][b];
+                // one mass: 1 − λ m F(λ), the secular equation as written
+                let mass = if a == b {
+                    on[a].mass
+                } else {
+                    sqrt_m[a] * sqrt_m[b]
+                };
+                let v = if a == b { 1.0 } else { 0.0 } - lambda * mass * f;
+                s[a][b] = v;
+                s[b][a] = v;
+            }
+        }
+        if r == 1 {
+            return s[0][0] > 0.0;
+        }
+        for j in 0..r {
+            let mut d = s[j][j];
+            for p in 0..j {
+                d -= s[j][p] * s[j][p];
+            }
+            if !(d > 0.0) {
+                return false;
+            }
+            let d = d.sqrt();
+            s[j][j] = d;
+            for i in j + 1..r {
+                let mut v = s[i][j];
+                for p in 0..j {
+                    v -= s[i][p] * s[j][p];
+                }
+                s[i][j] = v / d;
+            }
+        }
+        true
     };
     let (mut lo, mut hi) = (0.0, w1 * w1);
     loop {
@@ -687,7 +1132,7 @@ pub fn stop_frequency(model: &Model, matrices: &BeamMatrices, modes: Option<usiz
         if mid <= lo || mid >= hi {
             break;
         }
-        if f(mid) > 0.0 {
+        if positive(mid) {
             lo = mid;
         } else {
             hi = mid;
@@ -727,12 +1172,13 @@ pub fn run_with_basis(
     observer: &mut dyn Observer,
 ) -> Result<RunInfo> {
     let mut run = ModalRun::new(model, matrices, basis)?;
+    let camber = run.camber.clone();
+    let camber = camber.as_deref();
     let motion = model.motion();
-    let mut at = AtMass::new(basis.len());
-    let mut left = AtMass::new(basis.len());
-    at.set(basis, motion.at(0.0));
-    run.start(model.initial(), &at)?;
-    emit(run.sample(0, 0.0, &at), observer)?;
+    let mut cs = Contacts::new(padded(basis.len()), model);
+    cs.set(basis, model, motion.at(0.0), camber);
+    run.start(model.initial(), &cs)?;
+    emit(run.sample(0, 0.0, &cs), observer)?;
     let mut clock = StepClock::for_motion(motion, model.gamma());
     for i in 1..grid.times.len() {
         let t = grid.times[i];
@@ -741,23 +1187,22 @@ pub fn run_with_basis(
         if tick.new_step {
             run.set_step(&nc);
         }
-        at.set(basis, motion.at(t));
+        cs.set(basis, model, motion.at(t), camber);
         let jump = if run.convective && tick.at_breakpoint {
             let l = left_limit(motion, t);
-            (l.velocity != at.kin.velocity || l.acceleration != at.kin.acceleration).then_some(l)
+            (l.velocity != cs.kin.velocity || l.acceleration != cs.kin.acceleration).then_some(l)
         } else {
             None
         };
         match jump {
-            None => run.step(&nc, &at),
-            Some(l) => {
-                left.set(basis, l);
-                run.step(&nc, &left)
-                    .and_then(|()| run.restart_acceleration(&at))
-            }
+            None => run.step(&nc, &cs, cs.kin),
+            // the left limit has the same position, so the same contacts and mode values
+            Some(l) => run
+                .step(&nc, &cs, l)
+                .and_then(|()| run.restart_acceleration(&cs)),
         }
         .map_err(|e| e.at_step(i))?;
-        emit(run.sample(i, t, &at), observer)?;
+        emit(run.sample(i, t, &cs), observer)?;
     }
     Ok(RunInfo {
         steps: grid.steps(),

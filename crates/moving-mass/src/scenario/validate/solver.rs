@@ -91,19 +91,6 @@ fn modal(s: &SolverSection, p: &ProfileSection, g: &GridInputs) -> Result<Scheme
             "by the modal scheme (it uses solver.time_step throughout)",
         ));
     }
-    // not (yet) in the modal scheme: several contacts and a cambered beam
-    if g.load.axles.len() > 1 || g.load.axles.iter().any(|a| a.offset != 0.0) {
-        return Err(InputError::new(
-            "load.axles",
-            "several axles need solver.scheme = \"continuous\" (the modal scheme carries one mass at the reference point; use load.mass)",
-        ));
-    }
-    if g.beam.camber != crate::model::Camber::None {
-        return Err(InputError::new(
-            "beam.camber",
-            "a cambered beam needs solver.scheme = \"continuous\" (the modal scheme has no camber terms; use \"none\")",
-        ));
-    }
     let Scheme::Continuous { time_step, basis } = continuous(s, p, g)? else {
         unreachable!("continuous() builds the continuous scheme")
     };
