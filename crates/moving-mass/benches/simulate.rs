@@ -15,6 +15,7 @@
 //! OpenSees takes 2-3 s for the 3 000-step run; the goal is ≥ 100× faster.
 //!
 //! The modal scheme (issue 14) runs the same Example-1 cases at 200 and 2 000 elements, and
+//! `bridge-two-axle` (two axles, off-beam travel, camber) at 200 and 2 000 in both schemes, and
 //! `midspan-stop` at 100 elements in both the continuous and the modal scheme gives the
 //! speed-up of the modal scheme (goal ≥ 20×). `cargo bench --bench simulate -- modal` (or
 //! `continuous`) times midspan-stop alone, for a profiler.
@@ -76,7 +77,7 @@ fn bench(label: &str, name: &str, elements: u64) -> f64 {
         .collect();
     let m = median(times);
     println!(
-        "{label:<12} {elements:>6} elements  {steps:>5} steps  total {:>9.3} ms  per step {:>7.3} µs  per step per element {:>6.1} ns",
+        "{label:<12} {name:<20} {elements:>6} elements  {steps:>5} steps  total {:>9.3} ms  per step {:>7.3} µs  per step per element {:>6.1} ns",
         m.as_secs_f64() * 1e3,
         m.as_secs_f64() * 1e6 / steps as f64,
         m.as_secs_f64() * 1e9 / (steps as f64 * elements as f64)
@@ -112,6 +113,12 @@ fn main() {
     }
     for n in [200, 2_000] {
         bench("two-span", "runway-two-span", n);
+    }
+    // several contacts: two axles driving on and off a cambered deck (Woodbury corrections
+    // in both schemes)
+    for n in [200, 2_000] {
+        bench("continuous", "bridge-two-axle", n);
+        bench("modal", "bridge-two-axle", n);
     }
     // issue 14's goal: the modal scheme at least 20x faster than the continuous one on
     // midspan-stop at 100 elements (library time: summarize, f_1m included)

@@ -610,13 +610,7 @@ impl TwistedFactor {
         for i in 0..(q + bw).min(n) {
             let lo = i.saturating_sub(bw);
             let hi = i.min(q);
-            if bw == 3 && hi == lo + 3 {
-                // the bending band's full rows at a fixed length (same order, same bits)
-                let s0 = i * w + lo + bw - i;
-                let a: &[f64; 3] = self.lu[s0..s0 + 3].try_into().expect("3 entries");
-                let x: &[f64; 3] = b[lo..lo + 3].try_into().expect("3 entries");
-                b[i] = sub_dot(b[i], a, x);
-            } else if lo < hi {
+            if lo < hi {
                 let s0 = i * w + lo + bw - i;
                 b[i] = sub_dot(b[i], &self.lu[s0..s0 + hi - lo], &b[lo..hi]);
             }
@@ -632,14 +626,7 @@ impl TwistedFactor {
         for i in (0..q).rev() {
             let hi = (i + bw + 1).min(n);
             let s0 = i * w + bw + 1;
-            b[i] = if bw == 3 && hi == i + 4 {
-                // the bending band's full rows at a fixed length (same order, same bits)
-                let a: &[f64; 3] = self.lu[s0..s0 + 3].try_into().expect("3 entries");
-                let x: &[f64; 3] = b[i + 1..i + 4].try_into().expect("3 entries");
-                sub_dot_rev(b[i], a, x)
-            } else {
-                sub_dot_rev(b[i], &self.lu[s0..s0 + hi - i - 1], &b[i + 1..hi])
-            } * self.inv_u[i];
+            b[i] = sub_dot_rev(b[i], &self.lu[s0..s0 + hi - i - 1], &b[i + 1..hi]) * self.inv_u[i];
         }
     }
 
@@ -652,13 +639,7 @@ impl TwistedFactor {
         for i in (q.saturating_sub(bw)..n).rev() {
             let lo = (i + 1).max(q);
             let hi = (i + bw + 1).min(n);
-            if bw == 3 && hi == lo + 3 {
-                // the bending band's full rows at a fixed length (same order, same bits)
-                let s0 = i * w + lo + bw - i;
-                let a: &[f64; 3] = self.ul[s0..s0 + 3].try_into().expect("3 entries");
-                let x: &[f64; 3] = b[lo..lo + 3].try_into().expect("3 entries");
-                b[i] = sub_dot_rev(b[i], a, x);
-            } else if lo < hi {
+            if lo < hi {
                 let s0 = i * w + lo + bw - i;
                 b[i] = sub_dot_rev(b[i], &self.ul[s0..s0 + hi - lo], &b[lo..hi]);
             }
@@ -674,14 +655,7 @@ impl TwistedFactor {
         for i in q..self.n {
             let lo = i.saturating_sub(bw);
             let s0 = i * w + lo + bw - i;
-            b[i] = if bw == 3 && i == lo + 3 {
-                // the bending band's full rows at a fixed length (same order, same bits)
-                let a: &[f64; 3] = self.ul[s0..s0 + 3].try_into().expect("3 entries");
-                let x: &[f64; 3] = b[lo..i].try_into().expect("3 entries");
-                sub_dot(b[i], a, x)
-            } else {
-                sub_dot(b[i], &self.ul[s0..s0 + i - lo], &b[lo..i])
-            } * self.inv_l[i];
+            b[i] = sub_dot(b[i], &self.ul[s0..s0 + i - lo], &b[lo..i]) * self.inv_l[i];
         }
     }
 }
