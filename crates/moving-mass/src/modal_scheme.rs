@@ -843,6 +843,7 @@ impl<'a> ModalRun<'a> {
             static_deflection,
             velocity: s.sensor[1],
             acceleration: s.sensor[2],
+            payload: None,
         }
     }
 }

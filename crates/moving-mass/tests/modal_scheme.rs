@@ -50,11 +50,8 @@ fn modal_matches_continuous_400_within_half_percent_on_every_example() {
     for e in examples::EXAMPLES {
         let modal_scenario = scenario(e.name, "modal", 400);
         if let Err(err) = modal_scenario.validate() {
-            // several axles or camber: refused by the modal scheme (tested below)
-            assert!(
-                ["load.axles", "beam.camber"].contains(&err.field.as_str()),
-                "{err}"
-            );
+            // a payload: refused by the modal scheme (tested below)
+            assert!(["payload"].contains(&err.field.as_str()), "{err}");
             println!(
                 "| {} | (refused by the modal scheme: {}) | | | | |",
                 e.name, err.field
@@ -182,4 +179,15 @@ fn camber_terms_match_continuous_400() {
     let effect = residual[1] / residual[0] - 1.0;
     println!("camber effect on the Region-2 rms: {effect:+.3}");
     assert!(effect.abs() > 0.05, "{effect}");
+}
+
+/// What the modal scheme does not carry is refused on the key that asks for it, in one line: a
+/// hanging payload (`crane-payload`).
+#[test]
+fn a_payload_is_refused() {
+    let e = scenario("crane-payload", "modal", 20)
+        .validate()
+        .unwrap_err();
+    assert_eq!(e.field, "payload", "{e}");
+    assert!(!e.to_string().contains('\n'));
 }
