@@ -878,7 +878,8 @@ fn solve_small(
         let p = (k..r)
             .max_by(|&i, &j| a[i][k].abs().total_cmp(&a[j][k].abs()))
             .expect("k < r");
-        if !(a[p][k].abs() > 1e-12 * scale) || !b.iter().all(|x| x.is_finite()) {
+        let pivot = a[p][k].abs();
+        if pivot.is_nan() || pivot <= 1e-12 * scale || !b.iter().all(|x| x.is_finite()) {
             return Err(singular_step());
         }
         a.swap(k, p);
@@ -1112,7 +1113,7 @@ pub fn stop_frequency(model: &Model, matrices: &BeamMatrices, modes: Option<usiz
             for p in 0..j {
                 d -= s[j][p] * s[j][p];
             }
-            if !(d > 0.0) {
+            if d.is_nan() || d <= 0.0 {
                 return false;
             }
             let d = d.sqrt();
