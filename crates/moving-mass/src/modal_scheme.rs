@@ -49,7 +49,7 @@
 //! so a step is solved by the Sherman–Morrison formula
 //! A⁻¹ r = D⁻¹ r − D⁻¹φ · m uᵀD⁻¹r / (1 + m uᵀD⁻¹φ): O(K) work, no factorization per step.
 //! With k axles on the beam A = D + Σ_c m_c φ_c u_cᵀ is a rank-k update, solved by the
-//! Woodbury formula (Golub & Van Loan, *Matrix Computations*, §2.1.4): with W = D⁻¹[φ_c],
+//! Woodbury formula (Golub & Van Loan, *Matrix Computations*, §2.1.4): with W = D⁻¹ (φ_1 … φ_k),
 //! G_cd = u_cᵀ W_d and x = D⁻¹ r, (I + M G) f = M Uᵀx, A⁻¹ r = x − W f, M = diag(m_c):
 //! O(K k² + k³) per step. The mode loops run over padded chunks of four modes with four
 //! partial sums combined in a fixed order, so the results do not depend on vectorization.
