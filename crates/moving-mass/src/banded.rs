@@ -194,9 +194,36 @@ impl BandMatrix {
     pub fn mul_vec_add(&self, alpha: f64, x: &[f64], y: &mut [f64]) {
         assert_eq!(x.len(), self.n, "x must have length n");
         assert_eq!(y.len(), self.n, "y must have length n");
+        match self.bw {
+            // the bending system's band: interior rows as fixed-size dots (same order, same bits)
+            3 => self.mul_vec_add_fixed::<7>(alpha, x, y),
+            1 => self.mul_vec_add_fixed::<3>(alpha, x, y),
+            _ => {
+                for (i, yi) in y.iter_mut().enumerate() {
+                    let (lo, hi, s) = self.row_range(i);
+                    *yi += alpha * dot(&self.data[s..s + hi - lo], &x[lo..hi]);
+                }
+            }
+        }
+    }
+
+    /// [`BandMatrix::mul_vec_add`] for a band of width `W = 2 bw + 1`: the rows whose band
+    /// lies inside the matrix take a dot product of fixed length `W`, summed in the same order
+    /// as the general path, so the result is bit-identical and the loop unrolls.
+    fn mul_vec_add_fixed<const W: usize>(&self, alpha: f64, x: &[f64], y: &mut [f64]) {
+        let bw = self.bw;
+        debug_assert_eq!(W, 2 * bw + 1);
         for (i, yi) in y.iter_mut().enumerate() {
-            let (lo, hi, s) = self.row_range(i);
-            *yi += alpha * dot(&self.data[s..s + hi - lo], &x[lo..hi]);
+            if i < bw || i + bw >= self.n {
+                let (lo, hi, s) = self.row_range(i);
+                *yi += alpha * dot(&self.data[s..s + hi - lo], &x[lo..hi]);
+            } else {
+                let a: &[f64; W] = self.data[i * W..(i + 1) * W]
+                    .try_into()
+                    .expect("a band row");
+                let b: &[f64; W] = x[i - bw..i - bw + W].try_into().expect("W entries");
+                *yi += alpha * dot(a, b);
+            }
         }
     }
 

@@ -91,13 +91,7 @@ fn modal(s: &SolverSection, p: &ProfileSection, g: &GridInputs) -> Result<Scheme
             "by the modal scheme (it uses solver.time_step throughout)",
         ));
     }
-    // not (yet) in the modal scheme: several contacts and a cambered beam
-    if g.load.axles.len() > 1 || g.load.axles.iter().any(|a| a.offset != 0.0) {
-        return Err(InputError::new(
-            "load.axles",
-            "several axles need solver.scheme = \"continuous\" (the modal scheme carries one mass at the reference point; use load.mass)",
-        ));
-    }
+    // not (yet) in the modal scheme: a suspended body (its own DOF)
     if let Some(i) = g.load.axles.iter().position(|a| a.suspension.is_some()) {
         let path = if g.load.axles.len() > 1 {
             format!("load.axles[{i}].suspension")
@@ -107,12 +101,6 @@ fn modal(s: &SolverSection, p: &ProfileSection, g: &GridInputs) -> Result<Scheme
         return Err(InputError::new(
             path,
             "needs solver.scheme = \"continuous\" (the modal scheme has no body degree of freedom; remove the suspension or change the scheme)",
-        ));
-    }
-    if g.beam.camber != crate::model::Camber::None {
-        return Err(InputError::new(
-            "beam.camber",
-            "a cambered beam needs solver.scheme = \"continuous\" (the modal scheme has no camber terms; use \"none\")",
         ));
     }
     let Scheme::Continuous { time_step, basis } = continuous(s, p, g)? else {
