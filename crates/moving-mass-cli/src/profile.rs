@@ -1,13 +1,13 @@
 //! `moving-mass profile`: the scenario's motion as a drive runs it — a table sampled at the
 //! drive's cycle (`time_s, position_m, velocity_m_s, acceleration_m_s2, jerk_m_s3`), or with
-//! `--format json` its segments and peaks. Sampling is the library's
-//! ([`moving_mass::profile::sample_drive`], [`moving_mass::profile::DriveExport`]).
+//! `--format json` its segments and peaks. Sampling and the CSV are the library's
+//! ([`moving_mass::profile::drive_csv`], [`moving_mass::profile::DriveExport`]).
 
 use std::path::{Path, PathBuf};
 
 use clap::{Args, ValueEnum};
 use moving_mass::model::Model;
-use moving_mass::profile::{DRIVE_COLUMNS, DriveExport, ProfileError, sample_drive};
+use moving_mass::profile::{self, DriveExport, ProfileError};
 
 use crate::output::{self, write_atomic};
 use crate::{CliError, ScenarioArgs, input};
@@ -60,16 +60,11 @@ pub fn run(args: &ProfileArgs) -> Result<(), CliError> {
     emit(args.out.as_deref(), &bytes)
 }
 
-/// The drive table of a model at `rate` Hz, as CSV bytes (shortest round-trip numbers).
+/// The drive table of a model at `rate` Hz, as CSV bytes ([`moving_mass::profile::drive_csv`]).
 pub fn drive_csv(model: &Model, rate: f64) -> Result<Vec<u8>, CliError> {
-    let samples = sample_drive(model.motion(), rate).map_err(rate_error)?;
-    let mut w = csv::Writer::from_writer(Vec::new());
-    w.write_record(DRIVE_COLUMNS).map_err(anyhow::Error::from)?;
-    for s in &samples {
-        w.write_record(s.row().iter().map(|v| v.to_string()))
-            .map_err(anyhow::Error::from)?;
-    }
-    Ok(w.into_inner().map_err(|e| anyhow::anyhow!("{e}"))?)
+    Ok(profile::drive_csv(model.motion(), rate)
+        .map_err(rate_error)?
+        .into_bytes())
 }
 
 /// A bad rate as a one-line input error on `--rate`.

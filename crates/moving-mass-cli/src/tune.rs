@@ -5,10 +5,9 @@
 use std::path::{Path, PathBuf};
 
 use clap::Args;
-use moving_mass::analysis::{self, Simulation, Summary};
+use moving_mass::analysis::{self, Simulation};
 use moving_mass::design::{self as tune, Event, Objective, Options, Report, Role, Row};
 use moving_mass::profile::{DriveLimits, ProfileKind};
-use moving_mass::scenario::Scenario;
 use rayon::prelude::*;
 
 use crate::format::{FIGURES, PAPER_FIGURES, sig, sig_or_dash};
@@ -60,39 +59,8 @@ pub struct TuneArgs {
     pub rate: Option<String>,
 }
 
-/// The scenario the search runs on: `scheme` in place of the scenario's, with the keys only
-/// the other schemes use dropped.
-fn with_scheme(s: &Scenario, scheme: &str) -> Result<Scenario, CliError> {
-    if !["continuous", "nodal", "modal"].contains(&scheme) {
-        return Err(CliError::Input(format!(
-            "--scheme: must be continuous, nodal or modal (got \"{scheme}\")"
-        )));
-    }
-    let mut t = s.clone();
-    t.solver.scheme = Some(scheme.into());
-    if scheme != "modal" {
-        t.solver.modes = None;
-    }
-    if scheme == "nodal" {
-        t.solver.time_step = None;
-    } else {
-        t.profile.residual_step = None;
-    }
-    Ok(t)
-}
-
-/// The recommended row's scenario with the original scenario's scheme, and its summary.
-fn verify(original: &Scenario, row: &Row) -> Result<(Scenario, Summary), CliError> {
-    let mut v = row.scenario.clone();
-    v.solver = original.solver.clone();
-    v.profile.residual_step = original.profile.residual_step;
-    let model = v.validate().map_err(moving_mass::Error::from)?;
-    let summary = analysis::summarize(&model)?;
-    Ok((v, summary))
-}
-
-/// The drive limits: the scenario's `[drive]`, each limit overridden by its flag; a flag
-/// without `[drive]` needs both --max-velocity and --max-acceleration.
+/// The drive limits: the scenario's `[drive]`, each limit overridden by its flag
+/// ([`tune::drive_limits`]); each flag a number > 0.
 fn drive_limits(
     args: &TuneArgs,
     scenario: Option<DriveLimits>,
@@ -114,37 +82,7 @@ fn drive_limits(
     let v = flag("--max-velocity", &args.max_velocity, "m/s")?;
     let a = flag("--max-acceleration", &args.max_acceleration, "m/s^2")?;
     let j = flag("--max-jerk", &args.max_jerk, "m/s^3")?;
-    if v.is_none() && a.is_none() && j.is_none() {
-        // The library falls back to the scenario's [drive] itself.
-        return Ok(None);
-    }
-    let (sv, sa, sb, sj) = scenario.map_or((None, None, None, None), |d| {
-        (
-            Some(d.max_velocity),
-            Some(d.max_acceleration),
-            Some(d.max_deceleration),
-            d.max_jerk,
-        )
-    });
-    let need = |x: Option<f64>, name: &str| {
-        x.ok_or_else(|| {
-            CliError::Input(format!(
-                "{name}: is required with the other drive limits (or a [drive] section in the scenario)"
-            ))
-        })
-    };
-    let max_velocity = need(v.or(sv), "--max-velocity")?;
-    let max_acceleration = need(a.or(sa), "--max-acceleration")?;
-    Ok(Some(DriveLimits {
-        max_velocity,
-        max_acceleration,
-        max_deceleration: if a.is_some() {
-            max_acceleration
-        } else {
-            sb.unwrap_or(max_acceleration)
-        },
-        max_jerk: j.or(sj),
-    }))
+    tune::drive_limits(scenario, v, a, j).map_err(|e| CliError::Input(flag_error(&e)))
 }
 
 fn number(flag: &str, text: &str, what: &str) -> Result<f64, CliError> {
@@ -226,7 +164,9 @@ pub fn run(args: &TuneArgs) -> Result<(), CliError> {
     let (scenario, model) = crate::input::load(&source)?;
     opts.drive = drive_limits(args, model.drive().copied())?;
     let search = match &args.scheme {
-        Some(name) => with_scheme(&scenario, name)?,
+        Some(name) => {
+            tune::with_scheme(&scenario, name).map_err(|e| CliError::Input(flag_error(&e)))?
+        }
         None => scenario.clone(),
     };
 
@@ -246,14 +186,9 @@ pub fn run(args: &TuneArgs) -> Result<(), CliError> {
     bar.finish_and_clear();
     // --scheme: the recommendation again with the scenario's own scheme; recommended.toml
     // gets that scheme
-    let verified = match (&args.scheme, report.recommended) {
-        (Some(_), Some(i)) => {
-            let (v, summary) = verify(&scenario, &report.rows[i])?;
-            let searched = report.rows[i].rms.residual.dynamic_deflection_m;
-            report.rows[i].scenario = v;
-            Some((searched, summary))
-        }
-        _ => None,
+    let verified = match &args.scheme {
+        Some(_) => tune::verify_recommended(&scenario, &mut report)?,
+        None => None,
     };
 
     let drive_table = match (&args.export_drive, report.recommended, rate) {
@@ -276,7 +211,8 @@ pub fn run(args: &TuneArgs) -> Result<(), CliError> {
         print!("{}", String::from_utf8_lossy(&output::json_bytes(&report)?));
     } else {
         print_report(&source.name, &report);
-        if let (Some((searched, summary)), Some(name)) = (&verified, &args.scheme) {
+        if let (Some(v), Some(name)) = (&verified, &args.scheme) {
+            let (searched, summary) = (&v.searched_rms_m, &v.summary);
             let own = summary.rms.residual.dynamic_deflection_m;
             println!(
                 "  verified with the scenario's {} scheme: Region-2 rms {} mm (searched with {name}: {} mm)",
@@ -314,9 +250,28 @@ fn flag_error(e: &moving_mass::InputError) -> String {
         "max_velocity" => "--max-velocity",
         "max_acceleration" | "max_deceleration" => "--max-acceleration",
         "max_jerk" => "--max-jerk",
+        "scheme" => "--scheme",
         _ => return e.to_string(),
     };
     format!("{flag}: {}", e.message)
+}
+
+/// The parameters column: the design, and for a shaped row its impulses (time s, amplitude)
+/// and base move time.
+fn parameters(row: &Row) -> String {
+    let mut text = row.design.describe();
+    if let (Some(imp), Some(tb)) = (&row.shaper_impulses, row.base_move_time_s) {
+        let list: Vec<String> = imp
+            .iter()
+            .map(|(t, a)| format!("{} s × {}", sig(*t, FIGURES), sig(*a, FIGURES)))
+            .collect();
+        text += &format!(
+            "; impulses {}; base t_m = {} s",
+            list.join(", "),
+            sig(tb, FIGURES)
+        );
+    }
+    text
 }
 
 fn mm(x: Option<f64>) -> String {
@@ -416,7 +371,7 @@ pub fn print_report(name: &str, r: &Report) {
         "R1 a m/s²",
         "R2 w mm",
         "R2 a m/s²",
-        "reduction",
+        if drive { "vs given" } else { "reduction" },
         "robust",
         if drive { "  vs t-opt" } else { "" }
     );
@@ -447,16 +402,26 @@ pub fn print_report(name: &str, r: &Report) {
             num(row.rms.motion.acceleration_m_s2),
             mm(row.rms.residual.dynamic_deflection_m),
             num(row.rms.residual.acceleration_m_s2),
-            pct(row.reduction),
+            pct(match row.reduction_vs_as_given {
+                Some(x) if drive => x,
+                _ => row.reduction,
+            }),
             pct(row.robustness.worst_reduction),
-            row.design.describe()
+            parameters(row)
         );
     }
     println!();
-    println!(
-        "  reduction: of the Region-2 deflection rms against the unshaped move (t_a = t_d = 0) of the same t_m; \
-         robust: the worst reduction over the cases above (each against its own unshaped move)"
-    );
+    if drive {
+        println!(
+            "  vs given: reduction of the Region-2 deflection rms against the as-given row (the scenario's own profile); \
+             robust: the worst reduction over the cases above (each against its own unshaped move)"
+        );
+    } else {
+        println!(
+            "  reduction: of the Region-2 deflection rms against the unshaped move (t_a = t_d = 0) of the same t_m; \
+             robust: the worst reduction over the cases above (each against its own unshaped move)"
+        );
+    }
     for note in &r.skipped {
         println!("  skipped {note}");
     }

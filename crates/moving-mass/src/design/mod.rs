@@ -62,10 +62,12 @@
 //! default 1.05×) of it and has a larger robustness band. A row with a non-finite number is
 //! never recommended. See [`recommend`].
 
+pub mod bounds;
 pub mod edit;
 pub mod recommend;
 pub mod robustness;
 pub mod search;
+pub mod setup;
 
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
@@ -86,6 +88,7 @@ pub use edit::recommended_toml;
 pub use recommend::RECOMMENDATION_RULE;
 pub use robustness::{CaseResult, Perturbation, Robustness};
 use search::{DesignSpace, Found};
+pub use setup::{Verified, drive_limits, verify_recommended, with_scheme};
 
 /// The profile kinds tune can search, in table order (the default of [`Options::kinds`]).
 pub const SEARCHABLE: [ProfileKind; 4] = [
@@ -130,6 +133,10 @@ pub enum Design {
         accel_time: f64,
         /// t_d of the base, s.
         decel_time: f64,
+        /// t_j of an s-curve base, s (None: a trapezoidal base). Under a drive's jerk limit
+        /// the base is an s-curve (module [`bounds`]).
+        #[serde(skip_serializing_if = "Option::is_none")]
+        jerk_time: Option<f64>,
         /// Design frequency, Hz.
         shaper_frequency: f64,
         /// Design damping ratio.
@@ -172,14 +179,19 @@ impl Design {
                 shaper,
                 accel_time,
                 decel_time,
+                jerk_time,
                 shaper_frequency,
                 shaper_damping,
             } => ProfileSpec::Shaped {
                 move_time,
                 accel_time: Some(accel_time),
                 decel_time: Some(decel_time),
-                jerk_time: None,
-                base: Some(BaseKind::Trapezoidal),
+                jerk_time,
+                base: Some(if jerk_time.is_some() {
+                    BaseKind::SCurve
+                } else {
+                    BaseKind::Trapezoidal
+                }),
                 shaper: Some(shaper),
                 shaper_frequency: Some(shaper_frequency),
                 shaper_damping: Some(shaper_damping),
@@ -212,12 +224,14 @@ impl Design {
                 shaper,
                 accel_time,
                 decel_time,
+                jerk_time,
                 shaper_frequency,
                 shaper_damping,
             } => format!(
-                "{} at {shaper_frequency:.4} Hz, ζ = {shaper_damping:.4}; base {}",
+                "{} at {shaper_frequency:.4} Hz, ζ = {shaper_damping:.4}; base {}{}",
                 shaper.name().to_uppercase(),
-                ad(accel_time, decel_time)
+                ad(accel_time, decel_time),
+                jerk_time.map_or(String::new(), |j| format!(", t_j = {j:.4} s"))
             ),
             Design::Cycloidal => "-".into(),
             Design::Given { ref spec } => describe_given(spec),
@@ -515,6 +529,16 @@ pub struct Row {
     /// row.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub reduction_vs_time_optimal: Option<f64>,
+    /// With drive limits: the Region-2 deflection rms reduction against the `as-given` row
+    /// (the scenario's own profile).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub reduction_vs_as_given: Option<f64>,
+    /// A shaped row's impulses (time s, amplitude), the shaper the base is convolved with.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub shaper_impulses: Option<Vec<(f64, f64)>>,
+    /// A shaped row's base move time t_m − t_last, s.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub base_move_time_s: Option<f64>,
     /// Region-1 and Region-2 rms.
     pub rms: Levels,
     /// Region-2 deflection rms reduction against the unshaped move of the same move time.
@@ -614,6 +638,11 @@ pub struct Report {
     /// The drive's limits the rows were checked against (the options' or the scenario's).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub drive: Option<DriveLimits>,
+    /// With drive limits and a recommendation: whether the recommended scenario, as written to
+    /// `recommended.toml`, keeps within the limits themselves (it is searched
+    /// [`bounds::DRIVE_MARGIN`] inside them).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub recommended_within_drive: Option<bool>,
     /// The settings.
     pub options: Options,
 }
@@ -650,6 +679,9 @@ struct Runner<'a> {
     observer: &'a (dyn Fn(Event) + Sync),
     cancel: &'a AtomicBool,
     drive: Option<DriveLimits>,
+    /// The drive's limits backed off by [`bounds::DRIVE_MARGIN`]: what searched designs keep
+    /// within.
+    backed: Option<DriveLimits>,
 }
 
 /// The unwinding payload that stops a cancelled run ([`tune_cancellable`]).
@@ -684,6 +716,36 @@ impl Runner<'_> {
     /// Region-2 deflection rms of a design, m.
     fn residual(&self, design: &Design, tm: f64, case: Option<&Perturbation>) -> Result<f64> {
         Ok(self.eval(design, tm, case)?.0)
+    }
+
+    /// The travel |L_AD − L_AC|, m.
+    fn distance(&self) -> f64 {
+        (self.stop - self.start).abs()
+    }
+
+    /// The symmetric backed-off limits the search spaces are bounded by (None: no drive).
+    fn sym(&self) -> Option<bounds::Sym> {
+        self.backed.as_ref().map(bounds::Sym::new)
+    }
+
+    /// Region-2 deflection rms (m) and the summary of a searched design; a design outside the
+    /// backed-off limits (the bounded spaces never generate one) is an internal error, never
+    /// simulated.
+    fn eval_searched(&self, design: &Design, tm: f64) -> Result<(f64, Summary)> {
+        if let Some(d) = &self.backed {
+            let model = self.scenario(design, tm, None).validate()?;
+            let over = DrivePeaks::of(model.motion(), PEAK_SAMPLES).exceedances(d);
+            if let Some(e) = over.first() {
+                return Err(Error::numerical(
+                    format!(
+                        "a searched design ({}, t_m = {tm} s) is outside the drive's limits: {e}",
+                        design.describe()
+                    ),
+                    "an internal inconsistency of tune's bounded search spaces",
+                ));
+            }
+        }
+        self.eval(design, tm, None)
     }
 
     /// Region-2 deflection rms (m) and the summary of a design.
@@ -790,9 +852,14 @@ fn run(
         observer,
         cancel,
         drive: opts.drive.or(base_model.drive().copied()),
+        backed: opts
+            .drive
+            .or(base_model.drive().copied())
+            .map(|d| bounds::backed_off(&d)),
     };
     let (spaces, mut skipped) = usable_spaces(opts, &mode, tm)?;
-    let (objective, mut entries) = search_all(&runner, opts, &mode, &spaces, tm)?;
+    let (objective, mut entries, empty) = search_all(&runner, opts, &mode, &spaces, tm)?;
+    skipped.extend(empty);
     if let Some(drive) = runner.drive {
         let (given, notes) = baselines(scenario, &base_model, &drive, &mode)?;
         skipped.extend(notes);
@@ -821,8 +888,19 @@ fn run(
         .zip(bands)
         .map(|(entry, band)| build_row(&runner, entry, band))
         .collect::<Result<Vec<_>>>()?;
-    let rows = against_time_optimal(rows);
+    let rows = against_baselines(rows);
     let recommended = recommend::recommend(&rows, opts);
+    let recommended_within_drive = match (runner.drive, recommended) {
+        (Some(d), Some(i)) => {
+            let m = rows[i].scenario.validate()?;
+            Some(
+                DrivePeaks::of(m.motion(), PEAK_SAMPLES)
+                    .exceedances(&d)
+                    .is_empty(),
+            )
+        }
+        _ => None,
+    };
     Ok(Report {
         stop_mode: mode,
         move_time_s: tm,
@@ -838,23 +916,52 @@ fn run(
         evaluations: runner.count.load(Ordering::Relaxed),
         skipped,
         drive: runner.drive,
+        recommended_within_drive,
         options: opts.clone(),
     })
 }
 
-/// Each row's reduction against the `time-optimal` row, when there is one.
-fn against_time_optimal(mut rows: Vec<Row>) -> Vec<Row> {
-    let Some(r0) = rows
-        .iter()
-        .find(|r| r.label == TIME_OPTIMAL)
-        .map(Row::residual_rms)
-    else {
-        return rows;
+/// Each row's reduction against the `time-optimal` and `as-given` rows, when there are.
+fn against_baselines(mut rows: Vec<Row>) -> Vec<Row> {
+    let of = |label: &str| {
+        rows.iter()
+            .find(|r| r.label == label)
+            .map(Row::residual_rms)
     };
+    let (r0, given) = (of(TIME_OPTIMAL), of(AS_GIVEN));
     for r in &mut rows {
-        r.reduction_vs_time_optimal = Some(1.0 - r.residual_rms() / r0);
+        r.reduction_vs_time_optimal = r0.map(|r0| 1.0 - r.residual_rms() / r0);
+        r.reduction_vs_as_given = given.map(|g| 1.0 - r.residual_rms() / g);
     }
     rows
+}
+
+/// The label of the scenario's own profile among the baselines.
+pub const AS_GIVEN: &str = "as-given";
+
+/// The shaper of a shaped design (searched or a baseline), and its base move time, s.
+fn shaper_of(design: &Design, tm: f64) -> Option<(crate::profile::Shaper, f64)> {
+    let (kind, f, z) = match *design {
+        Design::Shaped {
+            shaper,
+            shaper_frequency,
+            shaper_damping,
+            ..
+        } => (shaper, shaper_frequency, shaper_damping),
+        Design::Given {
+            spec:
+                ProfileSpec::Shaped {
+                    shaper: Some(s),
+                    shaper_frequency: Some(f),
+                    shaper_damping,
+                    ..
+                },
+        } => (s, f, shaper_damping.unwrap_or(0.0)),
+        _ => return None,
+    };
+    let s = kind.design(f, z).ok()?;
+    let tb = tm - s.duration();
+    Some((s, tb))
 }
 
 /// A baseline row before it is run: label, design, move time (s).
@@ -874,7 +981,7 @@ fn baselines(
 ) -> Result<(Vec<Baseline>, Vec<String>)> {
     let own = scenario.validate()?;
     let mut out = vec![(
-        "as-given".to_string(),
+        AS_GIVEN.to_string(),
         Design::Given {
             spec: scenario.profile.spec.clone(),
         },
@@ -1017,14 +1124,15 @@ struct Entry {
 }
 
 /// The unshaped move and the rule, evaluated as given, and the best design of every space, at
-/// the nominal move time or (with a residual bound) at the shortest feasible one.
+/// the nominal move time or (with a residual bound) at the shortest feasible one; with the
+/// spaces that have no design within the drive's limits listed with the reason.
 fn search_all(
     runner: &Runner,
     opts: &Options,
     mode: &StopMode,
     spaces: &[DesignSpace],
     tm: f64,
-) -> Result<(Objective, Vec<Entry>)> {
+) -> Result<(Objective, Vec<Entry>, Vec<String>)> {
     let mut jobs: Vec<(String, Role, Option<DesignSpace>)> = vec![
         ("unshaped".into(), Role::Unshaped, None),
         ("rule".into(), Role::Rule, None),
@@ -1034,10 +1142,12 @@ fn search_all(
             .iter()
             .map(|&f| (f.label(), Role::Searched(f.kind()), Some(f))),
     );
-    let best_at = |role: Role, space: Option<DesignSpace>, t: f64| -> Result<Found> {
+    let best_at = |role: Role, space: Option<DesignSpace>, t: f64| -> Result<Option<Found>> {
         match (role, space) {
-            (Role::Unshaped, _) => search::fixed(runner, search::UNSHAPED, t),
-            (Role::Rule, _) => search::fixed(runner, search::rule_design(t, mode.period_s), t),
+            (Role::Unshaped, _) => search::fixed(runner, search::UNSHAPED, t).map(Some),
+            (Role::Rule, _) => {
+                search::fixed(runner, search::rule_design(t, mode.period_s), t).map(Some)
+            }
             (_, Some(f)) => search::optimise(runner, opts, mode, f, t),
             _ => unreachable!("a searched role has a space"),
         }
@@ -1049,21 +1159,33 @@ fn search_all(
         found,
         feasible,
     };
+    let none_note = |label: &str, what: String| {
+        format!(
+            "{label}: no design within the drive's limits (backed off by {}) {what}",
+            bounds::DRIVE_MARGIN
+        )
+    };
     match opts.max_residual {
         None => {
             (runner.observer)(Event::Stage("searching"));
-            let entries = jobs
+            let found: Vec<(String, Role, Option<Found>)> = jobs
                 .into_par_iter()
-                .map(|(label, role, space)| {
-                    Ok(entry(label, role, tm, best_at(role, space, tm)?, true))
-                })
+                .map(|(label, role, space)| Ok((label, role, best_at(role, space, tm)?)))
                 .collect::<Result<_>>()?;
-            Ok((Objective::MinResidual { move_time_s: tm }, entries))
+            let mut entries = Vec::new();
+            let mut skipped = Vec::new();
+            for (label, role, f) in found {
+                match f {
+                    Some(f) => entries.push(entry(label, role, tm, f, true)),
+                    None => skipped.push(none_note(&label, format!("at t_m = {tm} s"))),
+                }
+            }
+            Ok((Objective::MinResidual { move_time_s: tm }, entries, skipped))
         }
         Some(bound) => {
-            let range = (tm * opts.move_time_range.0, tm * opts.move_time_range.1);
+            let range = move_time_range(runner, opts, mode, tm)?;
             (runner.observer)(Event::Stage("searching move times"));
-            let entries = jobs
+            let found: Vec<(String, Role, Option<(f64, Found, bool)>)> = jobs
                 .into_par_iter()
                 .map(|(label, role, space)| {
                     let mut lo = range.0;
@@ -1071,25 +1193,84 @@ fn search_all(
                         let d = search::shaper(s, mode)?.duration();
                         lo = lo.max(d * (1.0 + 1e-6) + opts.tolerance);
                     }
-                    // A design outside the drive's limits does not meet the bound.
-                    let within = |t: f64| -> Result<Found> {
-                        let mut f = best_at(role, space, t)?;
+                    // A fixed reference outside the drive's limits does not meet the bound
+                    // (the searched spaces hold no such design).
+                    let within = |t: f64| -> Result<Option<Found>> {
+                        let Some(mut f) = best_at(role, space, t)? else {
+                            return Ok(None);
+                        };
                         if runner.exceeds_drive(&f.design, t)? {
                             f.value = f64::INFINITY;
                         }
-                        Ok(f)
+                        Ok(Some(f))
                     };
-                    let (t, found, ok) = search::shortest(opts, &within, (lo, range.1), bound)?;
-                    Ok(entry(label, role, t, found, ok))
+                    let tms =
+                        scan_times(opts, runner.backed.is_some(), mode.period_s, (lo, range.1));
+                    let r = search::shortest(opts, &within, &tms, bound)?;
+                    Ok((label, role, r))
                 })
                 .collect::<Result<_>>()?;
+            let mut entries = Vec::new();
+            let mut skipped = Vec::new();
+            for (label, role, r) in found {
+                match r {
+                    Some((t, f, ok)) => entries.push(entry(label, role, t, f, ok)),
+                    None => skipped.push(none_note(
+                        &label,
+                        format!("at any scanned t_m in [{}, {}] s", range.0, range.1),
+                    )),
+                }
+            }
             let objective = Objective::ShortestMoveTime {
                 max_residual_m: bound,
                 range_s: range,
             };
-            Ok((objective, entries))
+            Ok((objective, entries, skipped))
         }
     }
+}
+
+/// The move times searched with a residual bound, s: [`Options::move_time_range`] × t_m; with
+/// drive limits from the time-optimal move under the backed-off limits (nothing shorter is
+/// admissible) to the larger of the range's top and twice that.
+fn move_time_range(
+    runner: &Runner,
+    opts: &Options,
+    mode: &StopMode,
+    tm: f64,
+) -> Result<(f64, f64)> {
+    let _ = mode;
+    let range = (tm * opts.move_time_range.0, tm * opts.move_time_range.1);
+    let Some(d) = runner.backed else {
+        return Ok(range);
+    };
+    let t0 = Limits::new(runner.distance(), d)
+        .map_err(|e| Error::Input(InputError::new("max_velocity", e.to_string())))?
+        .move_time();
+    Ok((t0, range.1.max(2.0 * t0)))
+}
+
+/// The scanned move times on (lo, hi): without a drive [`Options::move_time_scan`] geometric
+/// steps; with one, that many steps of T_1m/4 from lo first (the residual's dips recur about
+/// every period in t_m, and the shortest admissible moves are the interesting ones), then that
+/// many geometric steps on to hi.
+fn scan_times(opts: &Options, drive: bool, period: f64, (lo, hi): (f64, f64)) -> Vec<f64> {
+    let n = opts.move_time_scan;
+    let geometric = |a: f64, b: f64| -> Vec<f64> {
+        (0..n)
+            .map(|i| a * (b / a).powf(i as f64 / (n - 1) as f64))
+            .collect()
+    };
+    if !drive {
+        return geometric(lo, hi);
+    }
+    let mut t: Vec<f64> = (0..n).map(|k| lo + 0.25 * period * k as f64).collect();
+    let last = t[n - 1];
+    if last < hi {
+        t.extend(geometric(last, hi).into_iter().skip(1));
+    }
+    t.retain(|&x| x <= hi);
+    t
 }
 
 /// The row of an entry: its scenario, peaks and band.
@@ -1100,6 +1281,7 @@ fn build_row(runner: &Runner, e: Entry, robustness: Robustness) -> Result<Row> {
     let distance = (runner.stop - runner.start).abs();
     let peaks = DrivePeaks::of(m.motion(), PEAK_SAMPLES);
     let jumps = e.found.design.has_velocity_jumps() || peaks.acceleration.is_infinite();
+    let shaped = shaper_of(&e.found.design, e.move_time);
     Ok(Row {
         label: e.label,
         role: e.role,
@@ -1108,6 +1290,9 @@ fn build_row(runner: &Runner, e: Entry, robustness: Robustness) -> Result<Row> {
         peak_jerk_m_s3: peaks.jerk.is_finite().then_some(peaks.jerk),
         within_drive: runner.drive.map(|d| peaks.exceedances(&d).is_empty()),
         reduction_vs_time_optimal: None,
+        reduction_vs_as_given: None,
+        shaper_impulses: shaped.as_ref().map(|s| s.0.impulses().to_vec()),
+        base_move_time_s: shaped.map(|s| s.1),
         design: e.found.design,
         move_time_s: e.move_time,
         rms: e.found.summary.rms,

@@ -1,7 +1,10 @@
 //! The recommendation: among the searched rows that meet the objective, the best score (the
 //! lowest residual rms, or with a residual bound the shortest move time) wins, unless another
 //! row within [`Options::closeness`] (or [`Options::move_time_closeness`]) of it has a larger
-//! robustness band. A row with any non-finite number is never recommended.
+//! robustness band. A row with any non-finite number is never recommended. With a residual
+//! bound, the window never reaches past the shortest baseline that meets the bound (a
+//! time-optimal move with a shaper, under drive limits): a longer recommendation would lose to
+//! a move the drive can already make.
 
 use super::{Options, Role, Row};
 
@@ -9,7 +12,8 @@ use super::{Options, Role, Row};
 pub const RECOMMENDATION_RULE: &str = "lowest Region-2 deflection rms among the searched kinds \
 (shortest feasible move time with a residual bound); of the kinds close to it (rms ≤ closeness × \
 best, or move time ≤ move-time closeness × shortest) the one with the largest robustness band \
-(worst reduction over the perturbed cases) wins";
+(worst reduction over the perturbed cases) wins; with a residual bound the window ends before the \
+shortest baseline meeting the bound";
 
 /// The index of the recommended row (see [`RECOMMENDATION_RULE`]); None when no searched row
 /// is feasible and finite.
@@ -30,11 +34,21 @@ pub(super) fn recommend(rows: &[Row], opts: &Options) -> Option<usize> {
         .iter()
         .copied()
         .reduce(|a, b| if score(b) < score(a) { b } else { a })?;
-    let limit = score(best)
+    let mut limit = score(best)
         * match opts.max_residual {
             None => opts.closeness,
             Some(_) => opts.move_time_closeness,
         };
+    if opts.max_residual.is_some() {
+        let baseline = rows
+            .iter()
+            .filter(|r| r.role == Role::Baseline && r.feasible && r.within_drive != Some(false))
+            .map(|r| r.move_time_s)
+            .fold(f64::INFINITY, f64::min);
+        if baseline > score(best) {
+            limit = limit.min(baseline * (1.0 - 1e-12));
+        }
+    }
     searched
         .iter()
         .copied()
@@ -71,6 +85,9 @@ mod tests {
             peak_jerk_m_s3: None,
             within_drive: None,
             reduction_vs_time_optimal: None,
+            reduction_vs_as_given: None,
+            shaper_impulses: None,
+            base_move_time_s: None,
             rms: Levels {
                 motion: region,
                 residual: region,

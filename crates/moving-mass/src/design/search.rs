@@ -5,7 +5,7 @@
 
 use crate::parallel::*;
 
-use super::{Design, Options, Runner, SCURVE_RATIOS, StopMode};
+use super::{Design, Options, Runner, SCURVE_RATIOS, StopMode, bounds};
 use crate::analysis::Summary;
 use crate::error::{Error, InputError, Result};
 use crate::profile::{ProfileKind, Shaper, ShaperKind};
@@ -136,7 +136,7 @@ fn refine(
 ) -> Result<(f64, f64, Summary)> {
     let seen = std::cell::RefCell::new(Vec::new());
     let f = |x: f64| {
-        let (r, s) = runner.eval(&make(x), tm, None)?;
+        let (r, s) = runner.eval_searched(&make(x), tm)?;
         seen.borrow_mut().push((x, s));
         Ok(r * r)
     };
@@ -183,7 +183,7 @@ fn search_1d(
         .collect();
     let grid: Vec<(f64, Summary)> = xs
         .par_iter()
-        .map(|&x| runner.eval(&make(x), tm, None))
+        .map(|&x| runner.eval_searched(&make(x), tm))
         .collect::<Result<_>>()?;
     let values: Vec<f64> = grid.iter().map(|g| g.0).collect();
     let refined: Vec<Found> = local_minima(&values, opts.brackets)
@@ -210,26 +210,88 @@ fn search_1d(
     Ok(best)
 }
 
+/// The 2-D s-curve grid: the x grid, the lower end of the first cell's bracket, the top of x,
+/// the levels of the second parameter q, and the design of (x, q).
+struct Grid2<'a> {
+    xs: Vec<f64>,
+    x_floor: f64,
+    hi: f64,
+    levels: &'a [f64],
+    make: &'a (dyn Fn(f64, f64) -> Design + Sync),
+}
+
 /// The s-curve search: x = t_a = t_d ∈ (0, t_m/2] and r = t_j/t_a ∈ (0, 1/2]. A grid of x
 /// (as the 1-D searches) at each r of [`SCURVE_RATIOS`]; from each of the best
 /// ⌈brackets/2⌉ local minima in x of the columns, [`refine`] in x (its grid cell), then in r
 /// (between the neighbouring r levels), then in x again (half a cell either side).
-fn search_scurve(runner: &Runner, opts: &Options, period: f64, tm: f64) -> Result<Found> {
-    let hi = 0.5 * tm;
-    let n = grid_cells(hi, opts.grid_periods * period).max(opts.min_grid);
-    let xs: Vec<f64> = (1..=n)
-        .map(|i| (hi * i as f64 / n as f64).min(hi))
-        .collect();
-    let make = |x: f64, r: f64| Design::SCurve {
-        accel_time: x,
-        decel_time: x,
-        jerk_time: r * x,
+/// With drive limits the grid spans the admissible x ([`bounds::scurve_x`]) and the second
+/// parameter is q ∈ [0, 1] at the levels [`BOUNDED_LEVELS`]: r = r_lo + q (r_hi − r_lo) within
+/// the admissible r at that x ([`bounds::scurve_r`]).
+fn search_scurve(runner: &Runner, opts: &Options, period: f64, tm: f64) -> Result<Option<Found>> {
+    let spacing = opts.grid_periods * period;
+    let Some(sym) = runner.sym() else {
+        let hi = 0.5 * tm;
+        let n = grid_cells(hi, spacing).max(opts.min_grid);
+        let xs: Vec<f64> = (1..=n)
+            .map(|i| (hi * i as f64 / n as f64).min(hi))
+            .collect();
+        let make = |x: f64, r: f64| Design::SCurve {
+            accel_time: x,
+            decel_time: x,
+            jerk_time: r * x,
+        };
+        let g = Grid2 {
+            x_floor: 0.5 * xs[0],
+            xs,
+            hi,
+            levels: &SCURVE_RATIOS,
+            make: &make,
+        };
+        return search_2d(runner, opts, tm, &g).map(Some);
     };
-    let nr = SCURVE_RATIOS.len();
+    let d = runner.distance();
+    let Some((xa, xb)) = bounds::scurve_x(d, tm, &sym) else {
+        return Ok(None);
+    };
+    let n = (grid_cells(xb - xa, spacing) + 1).max(opts.min_grid);
+    let xs: Vec<f64> = (0..n)
+        .map(|i| (xa + (xb - xa) * i as f64 / (n - 1) as f64).min(xb))
+        .collect();
+    let make = |x: f64, q: f64| {
+        // Inside [xa, xb] every x has admissible r (module docs of `bounds`).
+        let (lo, hi) = bounds::scurve_r(d, tm, x, &sym).unwrap_or((0.5, 0.5));
+        // Without a jerk limit r_lo = 0, which is no s-curve: start at 1 % of r_hi.
+        let lo = lo.max(0.01 * hi);
+        let r = (lo + q.clamp(0.0, 1.0) * (hi - lo)).clamp(lo, hi);
+        Design::SCurve {
+            accel_time: x,
+            decel_time: x,
+            jerk_time: r * x,
+        }
+    };
+    let g = Grid2 {
+        x_floor: xs[0],
+        xs,
+        hi: xb,
+        levels: &BOUNDED_LEVELS,
+        make: &make,
+    };
+    search_2d(runner, opts, tm, &g).map(Some)
+}
+
+/// The levels of q of the bounded s-curve search (r from its least to its largest admissible
+/// value at each x).
+pub const BOUNDED_LEVELS: [f64; 3] = [0.0, 0.5, 1.0];
+
+/// The 2-D search on a [`Grid2`] (see [`search_scurve`]).
+fn search_2d(runner: &Runner, opts: &Options, tm: f64, g: &Grid2) -> Result<Found> {
+    let (xs, hi, levels, make) = (&g.xs, g.hi, g.levels, g.make);
+    let n = xs.len();
+    let nr = levels.len();
     let cells: Vec<(usize, usize)> = (0..n).flat_map(|i| (0..nr).map(move |j| (i, j))).collect();
     let grid: Vec<(f64, Summary)> = cells
         .par_iter()
-        .map(|&(i, j)| runner.eval(&make(xs[i], SCURVE_RATIOS[j]), tm, None))
+        .map(|&(i, j)| runner.eval_searched(&make(xs[i], levels[j]), tm))
         .collect::<Result<_>>()?;
     let values: Vec<f64> = grid.iter().map(|g| g.0).collect();
     let starts_wanted = opts.brackets.div_ceil(2);
@@ -253,21 +315,17 @@ fn search_scurve(runner: &Runner, opts: &Options, period: f64, tm: f64) -> Resul
         .map(|(i, j)| {
             let mut evals = 0;
             let tol = opts.tolerance;
-            let xa = if i == 0 { 0.5 * xs[0] } else { xs[i - 1] };
+            let xa = if i == 0 { g.x_floor } else { xs[i - 1] };
             let xb = xs[(i + 1).min(n - 1)];
-            let r0 = SCURVE_RATIOS[j];
+            let r0 = levels[j];
             let (x1, v1, s1) = refine(runner, tm, &|x| make(x, r0), (xa, xb), tol, &mut evals)?;
-            let ra = if j == 0 {
-                0.5 * r0
-            } else {
-                SCURVE_RATIOS[j - 1]
-            };
-            let rb = SCURVE_RATIOS[(j + 1).min(nr - 1)];
+            let ra = if j == 0 { 0.5 * r0 } else { levels[j - 1] };
+            let rb = levels[(j + 1).min(nr - 1)];
             let (r1, v2, s2) =
                 refine(runner, tm, &|r| make(x1, r), (ra, rb), tol / x1, &mut evals)?;
             let (r1, v2, s2) = if v1 <= v2 { (r0, v1, s1) } else { (r1, v2, s2) };
             let dx = 0.5 * (xb - xa);
-            let bracket = ((x1 - 0.5 * dx).max(0.5 * xs[0]), (x1 + 0.5 * dx).min(hi));
+            let bracket = ((x1 - 0.5 * dx).max(g.x_floor), (x1 + 0.5 * dx).min(hi));
             let (x2, v3, s3) = refine(runner, tm, &|x| make(x, r1), bracket, tol, &mut evals)?;
             // The best point seen: the grid point and the refinements.
             let best = [
@@ -352,22 +410,33 @@ pub(super) const UNSHAPED: Design = Design::Trapezoidal {
     decel_time: 0.0,
 };
 
-/// The best design of a space at move time `tm`.
+/// The best design of a space at move time `tm`; None when the drive's limits leave no
+/// design of the space at that move time (module [`bounds`]).
 pub(super) fn optimise(
     runner: &Runner,
     opts: &Options,
     mode: &StopMode,
     space: DesignSpace,
     tm: f64,
-) -> Result<Found> {
+) -> Result<Option<Found>> {
     let period = mode.period_s;
+    let sym = runner.sym();
+    let d = runner.distance();
     match space {
-        DesignSpace::Trapezoidal => search_1d(runner, opts, period, tm, (0.0, 0.5 * tm), &|x| {
-            Design::Trapezoidal {
+        DesignSpace::Trapezoidal => {
+            let range = match &sym {
+                None => (0.0, 0.5 * tm),
+                Some(s) => match bounds::trapezoid(d, tm, s) {
+                    Some(r) => r,
+                    None => return Ok(None),
+                },
+            };
+            search_1d(runner, opts, period, tm, range, &|x| Design::Trapezoidal {
                 accel_time: x,
                 decel_time: x,
-            }
-        }),
+            })
+            .map(Some)
+        }
         DesignSpace::SCurve => search_scurve(runner, opts, period, tm),
         DesignSpace::Shaped(s) => {
             let (f, z) = (mode.frequency_hz, mode.damping_ratio);
@@ -378,17 +447,31 @@ pub(super) fn optimise(
                     format!("{tm} s is shorter than the {} shaper", s.name()),
                 )));
             }
-            search_1d(runner, opts, period, tm, (0.0, 0.5 * tb), &|x| {
-                Design::Shaped {
-                    shaper: s,
-                    accel_time: x,
-                    decel_time: x,
-                    shaper_frequency: f,
-                    shaper_damping: z,
-                }
+            let range = match &sym {
+                None => (0.0, 0.5 * tb),
+                Some(sy) => match bounds::shaped_base(d, tb, sy) {
+                    Some(r) => r,
+                    None => return Ok(None),
+                },
+            };
+            search_1d(runner, opts, period, tm, range, &|x| Design::Shaped {
+                shaper: s,
+                accel_time: x,
+                decel_time: x,
+                jerk_time: sym
+                    .as_ref()
+                    .and_then(|sy| bounds::shaped_jerk_time(d, tb, x, sy)),
+                shaper_frequency: f,
+                shaper_damping: z,
             })
+            .map(Some)
         }
-        DesignSpace::Cycloidal => fixed(runner, Design::Cycloidal, tm),
+        DesignSpace::Cycloidal => {
+            if sym.is_some_and(|s| !bounds::cycloidal(d, tm, &s)) {
+                return Ok(None);
+            }
+            Ok(Some(fixed(runner, Design::Cycloidal, tm)?))
+        }
     }
 }
 
@@ -403,27 +486,27 @@ pub(super) fn fixed(runner: &Runner, design: Design, tm: f64) -> Result<Found> {
     })
 }
 
-/// The shortest move time of a space meeting the bound: scan, then bisection.
+/// The shortest move time of a space meeting the bound: scan `tms` (ascending), then
+/// bisection between the last infeasible and the first feasible scanned move time. A move time
+/// with no design (None) does not meet the bound; None when no scanned move time has a design.
 pub(super) fn shortest(
     opts: &Options,
-    best_at: &(dyn Fn(f64) -> Result<Found> + Sync),
-    (lo, hi): (f64, f64),
+    best_at: &(dyn Fn(f64) -> Result<Option<Found>> + Sync),
+    tms: &[f64],
     bound: f64,
-) -> Result<(f64, Found, bool)> {
-    let n = opts.move_time_scan;
-    let tms: Vec<f64> = (0..n)
-        .map(|i| lo * (hi / lo).powf(i as f64 / (n - 1) as f64))
-        .collect();
+) -> Result<Option<(f64, Found, bool)>> {
+    let n = tms.len();
     const CHUNK: usize = 4;
     let mut evaluations = 0;
     let mut last: Option<(f64, Found)> = None;
     let mut first_ok: Option<usize> = None;
     for chunk in (0..n).collect::<Vec<_>>().chunks(CHUNK) {
-        let found: Vec<Found> = chunk
+        let found: Vec<Option<Found>> = chunk
             .par_iter()
             .map(|&i| best_at(tms[i]))
             .collect::<Result<_>>()?;
         for (&i, f) in chunk.iter().zip(found) {
+            let Some(f) = f else { continue };
             evaluations += f.evaluations;
             if first_ok.is_none() {
                 if f.value <= bound {
@@ -436,27 +519,33 @@ pub(super) fn shortest(
             break;
         }
     }
-    let (mut t_ok, mut f_ok) = last.expect("at least one scan point");
+    let Some((mut t_ok, mut f_ok)) = last else {
+        return Ok(None);
+    };
     let Some(k) = first_ok else {
         f_ok.evaluations = evaluations;
-        return Ok((t_ok, f_ok, false));
+        return Ok(Some((t_ok, f_ok, false)));
     };
     if k > 0 {
         let mut t_bad = tms[k - 1];
         for _ in 0..opts.move_time_bisections {
             let t = (t_bad * t_ok).sqrt();
-            let f = best_at(t)?;
-            evaluations += f.evaluations;
-            if f.value <= bound {
-                t_ok = t;
-                f_ok = f;
-            } else {
-                t_bad = t;
+            match best_at(t)? {
+                Some(f) if f.value <= bound => {
+                    evaluations += f.evaluations;
+                    t_ok = t;
+                    f_ok = f;
+                }
+                Some(f) => {
+                    evaluations += f.evaluations;
+                    t_bad = t;
+                }
+                None => t_bad = t,
             }
         }
     }
     f_ok.evaluations = evaluations;
-    Ok((t_ok, f_ok, true))
+    Ok(Some((t_ok, f_ok, true)))
 }
 
 #[cfg(test)]

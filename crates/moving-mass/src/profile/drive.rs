@@ -157,6 +157,22 @@ pub const DRIVE_COLUMNS: [&str; 5] = [
     "jerk_m_s3",
 ];
 
+/// The drive table of `motion` at `rate_hz` as CSV text: the header [`DRIVE_COLUMNS`], then
+/// one line per [`sample_drive`] row, each number in Rust's shortest round-trip form (it reads
+/// back to the same f64). Errors: as [`sample_drive`].
+pub fn drive_csv(motion: &Motion, rate_hz: f64) -> Result<String, ProfileError> {
+    use std::fmt::Write;
+    let samples = sample_drive(motion, rate_hz)?;
+    let mut out = DRIVE_COLUMNS.join(",");
+    out.push('\n');
+    for s in &samples {
+        let [t, x, v, a, j] = s.row();
+        // Writing to a String cannot fail.
+        let _ = writeln!(out, "{t},{x},{v},{a},{j}");
+    }
+    Ok(out)
+}
+
 impl DriveSample {
     /// The row in [`DRIVE_COLUMNS`] order.
     pub fn row(&self) -> [f64; 5] {

@@ -40,7 +40,7 @@ mod trapezoidal;
 pub(crate) mod testing;
 
 pub use cycloidal::Cycloidal;
-pub use drive::{DRIVE_COLUMNS, DriveExport, DrivePeaks, DriveSample, sample_drive};
+pub use drive::{DRIVE_COLUMNS, DriveExport, DrivePeaks, DriveSample, drive_csv, sample_drive};
 pub use error::ProfileError;
 pub use limits::{DriveLimits, Limits, Segment};
 pub use scurve::SCurve;
