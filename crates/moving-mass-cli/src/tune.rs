@@ -29,6 +29,10 @@ pub struct TuneArgs {
     /// Payload factors of the robustness band, LO:HI (default 0.8:1.2).
     #[arg(long, value_name = "LO:HI", allow_hyphen_values = true)]
     pub payload_range: Option<String>,
+    /// The stop anywhere in LO:HI (m from A, on the beam) in the robustness band, instead of
+    /// the ±5 % stop shifts (3 stops over the range).
+    #[arg(long, value_name = "LO:HI", allow_hyphen_values = true)]
+    pub stop_range: Option<String>,
     /// Bound on the Region-2 deflection rms, m: search the shortest move time that meets it.
     #[arg(long, value_name = "X", allow_hyphen_values = true)]
     pub max_residual: Option<String>,
@@ -136,6 +140,21 @@ pub fn options(args: &TuneArgs) -> Result<Options, CliError> {
             )));
         }
         o.payload_range = (lo, hi);
+    }
+    if let Some(r) = &args.stop_range {
+        let (lo, hi) = r.split_once(':').ok_or_else(|| {
+            CliError::Input(format!(
+                "--stop-range: must be LO:HI in m from A, e.g. 10:12 (got \"{r}\")"
+            ))
+        })?;
+        let lo = number("--stop-range", lo, "LO:HI with numbers (m)")?;
+        let hi = number("--stop-range", hi, "LO:HI with numbers (m)")?;
+        if lo < 0.0 || lo > hi {
+            return Err(CliError::Input(format!(
+                "--stop-range: must be LO:HI with 0 ≤ LO ≤ HI ≤ the beam's length, m (got {lo}:{hi})"
+            )));
+        }
+        o.stop_range = Some((lo, hi));
     }
     if let Some(x) = &args.max_residual {
         let v = number("--max-residual", x, "a residual rms in m > 0")?;
@@ -246,6 +265,7 @@ fn flag_error(e: &moving_mass::InputError) -> String {
         "move_time" => "--move-time",
         "kinds" => "--kinds",
         "payload_range" => "--payload-range",
+        "stop_range" => "--stop-range",
         "max_residual" => "--max-residual",
         "max_velocity" => "--max-velocity",
         "max_acceleration" | "max_deceleration" => "--max-acceleration",
@@ -328,10 +348,15 @@ pub fn print_report(name: &str, r: &Report) {
             range_s,
         } => println!(
             "  objective: shortest t_m with Region-2 dynamic-deflection rms ≤ {} mm; t_m searched in [{}, {}] s \
-             (geometric scan of {} move times, then {} bisections below the first feasible one)",
+             ({}{} move times, then {} bisections below the first feasible one)",
             sig(max_residual_m * 1e3, FIGURES),
             sig(range_s.0, FIGURES),
             sig(range_s.1, FIGURES),
+            if r.drive.is_some() {
+                "from the time-optimal move, steps of T_1m/4, then geometric: "
+            } else {
+                "geometric scan of "
+            },
             r.options.move_time_scan,
             r.options.move_time_bisections
         ),
@@ -361,7 +386,7 @@ pub fn print_report(name: &str, r: &Report) {
     println!();
     let drive = r.drive.is_some();
     println!(
-        "  {:<16} {:>7} {:>8} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>8}{}  parameters",
+        "  {:<16} {:>7} {:>8} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>8} {:>15}{}  parameters",
         "kind",
         "t_m s",
         "v_pk m/s",
@@ -373,6 +398,7 @@ pub fn print_report(name: &str, r: &Report) {
         "R2 a m/s²",
         if drive { "vs given" } else { "reduction" },
         "robust",
+        "band Hz",
         if drive { "  vs t-opt" } else { "" }
     );
     for (i, row) in r.rows.iter().enumerate() {
@@ -390,7 +416,7 @@ pub fn print_report(name: &str, r: &Report) {
             _ => String::new(),
         };
         println!(
-            "{mark} {:<16} {:>7} {:>8} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>8}{vs}  {}",
+            "{mark} {:<16} {:>7} {:>8} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>8} {:>15}{vs}  {}",
             row.label,
             sig(row.move_time_s, FIGURES),
             sig(row.peak_velocity_m_s, FIGURES),
@@ -407,6 +433,12 @@ pub fn print_report(name: &str, r: &Report) {
                 _ => row.reduction,
             }),
             pct(row.robustness.worst_reduction),
+            row.insensitivity_band_hz
+                .map_or("-".to_string(), |(a, b)| format!(
+                    "{}-{}",
+                    sig(a, FIGURES),
+                    sig(b, FIGURES)
+                )),
             parameters(row)
         );
     }
@@ -422,6 +454,15 @@ pub fn print_report(name: &str, r: &Report) {
              robust: the worst reduction over the cases above (each against its own unshaped move)"
         );
     }
+    println!(
+        "  band: the frequencies (structure's stiffness scaled) over which the row's residual stays below {} of the {}'s at the same frequency (-: above it at f_1m)",
+        pct(r.options.band_threshold),
+        if drive {
+            "time-optimal move"
+        } else {
+            "unshaped move"
+        }
+    );
     for note in &r.skipped {
         println!("  skipped {note}");
     }

@@ -326,8 +326,12 @@ fn drive_limits_add_the_time_optimal_baselines() {
         max_deceleration: 2.0,
         max_jerk: Some(4.0),
     };
+    // t_m = 4 s (the scenario's 3 s is shorter than the time-optimal 3.75 s: nothing
+    // searched would be admissible). A trapezoid has infinite jerk: with a jerk limit its
+    // space is empty and the row is skipped with the reason.
     let o = Options {
-        kinds: vec![Kind::Trapezoidal],
+        move_time: Some(4.0),
+        kinds: vec![Kind::Trapezoidal, Kind::SCurve],
         payload_cases: 1,
         payload_range: (1.0, 1.0),
         stop_shift: 0.0,
@@ -346,9 +350,22 @@ fn drive_limits_add_the_time_optimal_baselines() {
             "time-optimal+zv",
             "time-optimal+zvd",
             "time-optimal+ei",
-            "trapezoidal"
+            "s-curve"
         ]
     );
+    assert!(
+        r.skipped
+            .iter()
+            .any(|n| n.starts_with("trapezoidal: no design within the drive's limits")),
+        "{:?}",
+        r.skipped
+    );
+    // The searched row keeps within the limits backed off by the margin.
+    let sc = row(&r, "s-curve");
+    let k = 1.0 - tune::bounds::DRIVE_MARGIN;
+    assert!(sc.peak_velocity_m_s <= 2.5 * k * (1.0 + 1e-9));
+    assert!(sc.peak_acceleration_m_s2.unwrap() <= 2.0 * k * (1.0 + 1e-9));
+    assert!(sc.peak_jerk_m_s3.unwrap() <= 4.0 * k * (1.0 + 1e-9));
     let t_opt = row(&r, "time-optimal");
     println!(
         "time-optimal t_m = {} s (closed form 3.75 s)",

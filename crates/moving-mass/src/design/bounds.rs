@@ -77,6 +77,10 @@ pub(super) fn trapezoid(dist: f64, tm: f64, s: &Sym) -> Option<(f64, f64)> {
     (lo <= hi).then_some((lo, hi))
 }
 
+/// The least r_hi of an admissible s-curve (r = t_j/t_a that small is a trapezoid for the
+/// profile's own checks).
+const R_MIN: f64 = 1e-4;
+
 /// Admissible r = t_j/t_a of an s-curve (t_m `tm`, t_a = t_d = `x`) over `dist` m.
 pub(super) fn scurve_r(dist: f64, tm: f64, x: f64, s: &Sym) -> Option<(f64, f64)> {
     if !(x > 0.0 && x <= 0.5 * tm) {
@@ -98,8 +102,8 @@ pub(super) fn scurve_r(dist: f64, tm: f64, x: f64, s: &Sym) -> Option<(f64, f64)
             2.0 * c / (1.0 + (1.0 - 4.0 * c).sqrt())
         }
     };
-    // r = 0 itself is not an s-curve: the interval is open there.
-    (lo <= hi && hi > 0.0).then_some((lo, hi))
+    // r = 0 itself is not an s-curve: the interval must reach R_MIN at least.
+    (lo <= hi && hi >= R_MIN).then_some((lo, hi))
 }
 
 /// The x range of s-curves (t_m `tm`) with an admissible r, within (0, tm/2]: where

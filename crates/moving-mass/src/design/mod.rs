@@ -318,8 +318,21 @@ pub struct Options {
     pub payload_range: (f64, f64),
     /// Number of payload factors, evenly spaced over the range (1 if LO = HI).
     pub payload_cases: usize,
-    /// Relative shift of the stop point in the robustness band (0.05: stop × {0.95, 1.05}).
+    /// Relative shift of the stop point in the robustness band (0.05: stop × {0.95, 1.05});
+    /// not used with [`Options::stop_range`].
     pub stop_shift: f64,
+    /// The stop anywhere in [LO, HI] m (within the beam): [`Options::stop_cases`] stops evenly
+    /// over the range replace the ±[`Options::stop_shift`] cases.
+    pub stop_range: Option<(f64, f64)>,
+    /// Number of stops over [`Options::stop_range`] (≥ 2).
+    pub stop_cases: usize,
+    /// The insensitivity band's threshold: the band is where a row's residual rms stays below
+    /// this fraction of the reference's (the time-optimal move under drive limits, else the
+    /// unshaped move) at the same frequency (0.05: 5 %).
+    pub band_threshold: f64,
+    /// Relative frequency offsets δ of the band search, ascending, each in (0, 0.9]: the
+    /// structure is run at f_1m·(1 ± δ) (empty: no band).
+    pub band_offsets: Vec<f64>,
     /// A bound on the residual rms, m: the objective becomes the shortest move time.
     pub max_residual: Option<f64>,
     /// Move-time search range with a residual bound, as factors of the nominal t_m.
@@ -354,6 +367,10 @@ impl Default for Options {
             payload_range: (0.8, 1.2),
             payload_cases: 5,
             stop_shift: 0.05,
+            stop_range: None,
+            stop_cases: 3,
+            band_threshold: 0.05,
+            band_offsets: robustness::BAND_OFFSETS.to_vec(),
             max_residual: None,
             move_time_range: (0.2, 3.0),
             move_time_scan: 12,
@@ -418,6 +435,30 @@ impl Options {
                 "stop_shift",
                 format!("must be in [0, 1) (got {})", self.stop_shift),
             );
+        }
+        if let Some((lo, hi)) = self.stop_range {
+            if !(lo.is_finite() && hi.is_finite() && lo >= 0.0 && lo <= hi) {
+                return bad(
+                    "stop_range",
+                    format!("must be LO:HI m with 0 ≤ LO ≤ HI (got {lo}:{hi})"),
+                );
+            }
+        }
+        if self.stop_cases < 2 {
+            return bad("stop_cases", "must be at least 2".into());
+        }
+        if !(self.band_threshold.is_finite()
+            && self.band_threshold > 0.0
+            && self.band_threshold < 1.0)
+        {
+            return bad(
+                "band_threshold",
+                format!("must be in (0, 1) (got {})", self.band_threshold),
+            );
+        }
+        let ascending = self.band_offsets.windows(2).all(|w| w[0] < w[1]);
+        if !ascending || self.band_offsets.iter().any(|d| !(*d > 0.0 && *d <= 0.9)) {
+            return bad("band_offsets", "must be ascending, each in (0, 0.9]".into());
         }
         if let Some(x) = self.max_residual {
             if !(x.is_finite() && x > 0.0) {
@@ -545,6 +586,11 @@ pub struct Row {
     pub reduction: f64,
     /// Robustness band.
     pub robustness: Robustness,
+    /// The insensitivity band, Hz: the frequencies f_1m·k (the structure's stiffness scaled
+    /// by k²) around f_1m over which the row's residual rms stays below
+    /// [`Options::band_threshold`] of the reference's at the same k; None when the row's own
+    /// residual is above it at f_1m. An end at the last offset searched means "at least".
+    pub insensitivity_band_hz: Option<(f64, f64)>,
     /// With a residual bound: whether the move time meets it (otherwise the row is the best
     /// design at the longest move time of the range). Always true without a bound.
     pub feasible: bool,
@@ -679,6 +725,8 @@ struct Runner<'a> {
     observer: &'a (dyn Fn(Event) + Sync),
     cancel: &'a AtomicBool,
     drive: Option<DriveLimits>,
+    /// f_1m, Hz.
+    f1: f64,
     /// The drive's limits backed off by [`bounds::DRIVE_MARGIN`]: what searched designs keep
     /// within.
     backed: Option<DriveLimits>,
@@ -698,6 +746,17 @@ impl Runner<'_> {
                 axles.iter_mut().for_each(|a| a.mass *= c.payload_factor);
             }
             s.load.stop = Some(c.stop_m);
+        }
+        s
+    }
+
+    /// The scenario of a design at move time `tm` on the structure with its stiffness scaled by
+    /// k² (every natural frequency scaled by k).
+    fn scenario_at_frequency(&self, design: &Design, tm: f64, k: f64) -> Scenario {
+        let mut s = self.scenario(design, tm, None);
+        s.beam.youngs_modulus *= k * k;
+        if let Some(springs) = &mut s.beam.springs {
+            springs.iter_mut().for_each(|sp| sp.stiffness *= k * k);
         }
         s
     }
@@ -776,6 +835,15 @@ impl Runner<'_> {
     }
 
     /// The stop of a perturbed case: clamped to the beam, on a node for the nodal scheme.
+    /// A stop of the range cases: on the beam (checked), on the nearest node for the nodal
+    /// scheme.
+    fn snapped_stop(&self, x: f64) -> f64 {
+        match self.nodal_h {
+            Some(h) => ((x / h).round() * h).clamp(0.0, self.base.beam.length),
+            None => x,
+        }
+    }
+
     fn shifted_stop(&self, factor: f64) -> f64 {
         let l = self.base.beam.length;
         let x = (self.stop * factor).clamp(0.0, l);
@@ -838,6 +906,15 @@ fn run(
 ) -> Result<Report> {
     opts.check()?;
     let (base, base_model, tm) = unshaped_base(scenario, opts)?;
+    if let Some((_, hi)) = opts.stop_range {
+        let l = base_model.beam().length;
+        if hi > l {
+            return Err(Error::Input(InputError::new(
+                "stop_range",
+                format!("must lie on the beam, 0 ≤ LO ≤ HI ≤ {l} m (got HI = {hi})"),
+            )));
+        }
+    }
     observer(Event::Stage("modal analysis at the stop"));
     let mode = stop_mode(&base_model)?;
     let runner = Runner {
@@ -851,6 +928,7 @@ fn run(
         count: AtomicUsize::new(0),
         observer,
         cancel,
+        f1: mode.frequency_hz,
         drive: opts.drive.or(base_model.drive().copied()),
         backed: opts
             .drive
@@ -883,10 +961,13 @@ fn run(
     observer(Event::Stage("robustness band"));
     let cases = robustness::cases(&runner, opts);
     let bands = robustness::bands(&runner, &entries, &cases)?;
+    observer(Event::Stage("insensitivity band"));
+    let freq = robustness::frequency_bands(&runner, opts, &entries)?;
     let rows = entries
         .into_iter()
         .zip(bands)
-        .map(|(entry, band)| build_row(&runner, entry, band))
+        .zip(freq)
+        .map(|((entry, band), f)| build_row(&runner, entry, band, f))
         .collect::<Result<Vec<_>>>()?;
     let rows = against_baselines(rows);
     let recommended = recommend::recommend(&rows, opts);
@@ -1273,8 +1354,13 @@ fn scan_times(opts: &Options, drive: bool, period: f64, (lo, hi): (f64, f64)) ->
     t
 }
 
-/// The row of an entry: its scenario, peaks and band.
-fn build_row(runner: &Runner, e: Entry, robustness: Robustness) -> Result<Row> {
+/// The row of an entry: its scenario, peaks and bands.
+fn build_row(
+    runner: &Runner,
+    e: Entry,
+    robustness: Robustness,
+    band: Option<(f64, f64)>,
+) -> Result<Row> {
     let sc = runner.scenario(&e.found.design, e.move_time, None);
     let m = sc.validate()?;
     let (pv, pa) = peak_velocity_and_acceleration(m.motion().shape(), PEAK_SAMPLES);
@@ -1297,6 +1383,7 @@ fn build_row(runner: &Runner, e: Entry, robustness: Robustness) -> Result<Row> {
         move_time_s: e.move_time,
         rms: e.found.summary.rms,
         reduction: robustness.cases[0].reduction,
+        insensitivity_band_hz: band.map(|(a, b)| (a * runner.f1, b * runner.f1)),
         robustness,
         feasible: e.feasible,
         evaluations: e.found.evaluations,

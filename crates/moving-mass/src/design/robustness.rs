@@ -3,13 +3,31 @@
 //! and the stop moved by the factors 1 ± [`Options::stop_shift`] (nominal payload; clamped to
 //! the beam; in the nodal scheme snapped to the nearest node). Each perturbed case is compared
 //! against the unshaped move of the same case at the row's move time; the band is the smallest
-//! reduction over all cases, the nominal one included.
+//! reduction over all cases, the nominal one included. With [`Options::stop_range`] the stop
+//! cases are [`Options::stop_cases`] stops evenly over [LO, HI] instead (the frequency at the
+//! stop moves with them); the payload factors cover e.g. 0.2-1.0 of full load
+//! (`payload_range`). Under drive limits the perturbed cases keep each row's move time, so a
+//! longer travel raises its peaks in proportion (D'/D): the cases test the vibration, not the
+//! drive.
+//!
+//! # Insensitivity band
+//!
+//! As input-shaper tables state it: the frequency range over which a row's residual stays
+//! below [`Options::band_threshold`] (5 %) of the reference's — the time-optimal move under
+//! drive limits, else the unshaped move of the row's move time — at the same frequency. The
+//! frequencies are moved by scaling the structure's stiffness (E and the support springs) by
+//! k², which scales every natural frequency of the loaded beam by k exactly, with the profile
+//! frozen; k = 1 ± δ for δ in [`Options::band_offsets`]. From k = 1 outwards, the first offset
+//! whose ratio exceeds the threshold ends the band, its edge interpolated linearly in the ratio
+//! between it and the last offset inside ([`insensitivity_band`]); an edge at the last offset
+//! means the band reaches at least that far. Rows above the threshold at k = 1 have no band
+//! and are not run.
 
 use crate::parallel::*;
 use serde::Serialize;
 
 use super::search::UNSHAPED;
-use super::{Entry, Options, Runner};
+use super::{Design, Entry, Options, Runner, TIME_OPTIMAL};
 use crate::error::Result;
 
 /// A perturbed case of the robustness band.
@@ -62,7 +80,23 @@ pub(super) fn cases(runner: &Runner, opts: &Options) -> Vec<Perturbation> {
             cases.push(c);
         }
     }
-    if opts.stop_shift > 0.0 {
+    if let Some((lo, hi)) = opts.stop_range {
+        let n = opts.stop_cases;
+        for i in 0..n {
+            let x = if lo == hi {
+                lo
+            } else {
+                lo + (hi - lo) * i as f64 / (n - 1) as f64
+            };
+            let c = Perturbation {
+                payload_factor: 1.0,
+                stop_m: runner.snapped_stop(x),
+            };
+            if c.stop_m != runner.start && !cases.contains(&c) {
+                cases.push(c);
+            }
+        }
+    } else if opts.stop_shift > 0.0 {
         for f in [1.0 - opts.stop_shift, 1.0 + opts.stop_shift] {
             let c = Perturbation {
                 payload_factor: 1.0,
@@ -150,4 +184,190 @@ pub(super) fn bands(
         })
         .collect();
     Ok(bands)
+}
+
+/// The default relative frequency offsets of the band search.
+pub const BAND_OFFSETS: [f64; 10] = [0.005, 0.01, 0.02, 0.03, 0.05, 0.08, 0.12, 0.2, 0.3, 0.5];
+
+/// The band (k_lo, k_hi) from the ratios at k = 1 (`nominal`) and at 1 + δ_i (`above`) and
+/// 1 − δ_i (`below`), δ_i = `offsets` (module docs); None when `nominal` ≥ `threshold`.
+pub fn insensitivity_band(
+    offsets: &[f64],
+    nominal: f64,
+    above: &[f64],
+    below: &[f64],
+    threshold: f64,
+) -> Option<(f64, f64)> {
+    if !(nominal < threshold) {
+        return None;
+    }
+    let edge = |ratios: &[f64]| -> f64 {
+        let (mut d0, mut r0) = (0.0, nominal);
+        for (&d, &r) in offsets.iter().zip(ratios) {
+            if !(r < threshold) {
+                if !r.is_finite() {
+                    return d0;
+                }
+                return d0 + (d - d0) * (threshold - r0) / (r - r0);
+            }
+            (d0, r0) = (d, r);
+        }
+        d0
+    };
+    Some((1.0 - edge(below), 1.0 + edge(above)))
+}
+
+/// Each entry's band factors (k_lo, k_hi) (module docs).
+pub(super) fn frequency_bands(
+    runner: &Runner,
+    opts: &Options,
+    entries: &[Entry],
+) -> Result<Vec<Option<(f64, f64)>>> {
+    let offsets = &opts.band_offsets;
+    if offsets.is_empty() {
+        return Ok(vec![None; entries.len()]);
+    }
+    let ks: Vec<f64> = offsets
+        .iter()
+        .map(|d| 1.0 + d)
+        .chain(offsets.iter().map(|d| 1.0 - d))
+        .collect();
+    // The reference of an entry: the time-optimal row, else the unshaped move of its t_m.
+    let t_opt = entries.iter().find(|e| e.label == TIME_OPTIMAL);
+    let reference = |e: &Entry| -> (Design, f64) {
+        match t_opt {
+            Some(t) => (t.found.design.clone(), t.move_time),
+            None => (UNSHAPED, e.move_time),
+        }
+    };
+    let nominal_ratio = |e: &Entry| -> f64 {
+        let (d, t) = reference(e);
+        let r0 = entries
+            .iter()
+            .find(|x| x.found.design == d && x.move_time == t)
+            .map(|x| x.found.value);
+        match r0 {
+            Some(r0) => e.found.value / r0,
+            // An unshaped move not in the table: computed with the others below.
+            None => f64::NAN,
+        }
+    };
+    let mut refs: Vec<(Design, f64)> = Vec::new();
+    for e in entries {
+        let r = reference(e);
+        if !refs.contains(&r) {
+            refs.push(r);
+        }
+    }
+    let ref_nominal: Vec<f64> = refs
+        .par_iter()
+        .map(|(d, t)| {
+            match entries
+                .iter()
+                .find(|x| &x.found.design == d && x.move_time == *t)
+            {
+                Some(x) => Ok(x.found.value),
+                None => runner.residual(d, *t, None),
+            }
+        })
+        .collect::<Result<_>>()?;
+    let ratio0: Vec<f64> = entries
+        .iter()
+        .map(|e| {
+            let r = nominal_ratio(e);
+            if r.is_nan() {
+                let i = refs
+                    .iter()
+                    .position(|x| *x == reference(e))
+                    .expect("listed");
+                e.found.value / ref_nominal[i]
+            } else {
+                r
+            }
+        })
+        .collect();
+    let wanted: Vec<usize> = (0..entries.len())
+        .filter(|&i| ratio0[i] < opts.band_threshold)
+        .collect();
+    let mut used: Vec<usize> = Vec::new();
+    for &i in &wanted {
+        let r = refs
+            .iter()
+            .position(|x| *x == reference(&entries[i]))
+            .expect("listed");
+        if !used.contains(&r) {
+            used.push(r);
+        }
+    }
+    let at = |d: &Design, t: f64, k: f64| -> Result<f64> {
+        let s = runner.summary(&runner.scenario_at_frequency(d, t, k))?;
+        Ok(s.rms.residual.dynamic_deflection_m.unwrap_or(f64::NAN))
+    };
+    let ref_jobs: Vec<(usize, usize)> = used
+        .iter()
+        .flat_map(|&r| (0..ks.len()).map(move |j| (r, j)))
+        .collect();
+    let ref_values: Vec<f64> = ref_jobs
+        .par_iter()
+        .map(|&(r, j)| at(&refs[r].0, refs[r].1, ks[j]))
+        .collect::<Result<_>>()?;
+    let row_jobs: Vec<(usize, usize)> = wanted
+        .iter()
+        .flat_map(|&i| (0..ks.len()).map(move |j| (i, j)))
+        .collect();
+    let row_values: Vec<f64> = row_jobs
+        .par_iter()
+        .map(|&(i, j)| at(&entries[i].found.design, entries[i].move_time, ks[j]))
+        .collect::<Result<_>>()?;
+    let n = offsets.len();
+    Ok((0..entries.len())
+        .map(|i| {
+            let w = wanted.iter().position(|&x| x == i)?;
+            let r = refs
+                .iter()
+                .position(|x| *x == reference(&entries[i]))
+                .expect("listed");
+            let u = used.iter().position(|&x| x == r).expect("used");
+            let ratio = |j: usize| row_values[w * ks.len() + j] / ref_values[u * ks.len() + j];
+            let above: Vec<f64> = (0..n).map(ratio).collect();
+            let below: Vec<f64> = (n..2 * n).map(ratio).collect();
+            insensitivity_band(offsets, ratio0[i], &above, &below, opts.band_threshold)
+        })
+        .collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The closed-form 5 % band of a ZV shaper on an undamped single-DOF oscillator: the
+    /// shaped residual over the unshaped one at ω = k ω_0 is V(k) = |cos(π k/2)| (two equal
+    /// impulses half a period apart: |1 + e^{iπk}|/2), so V ≤ 0.05 for
+    /// |k − 1| ≤ (2/π) asin(0.05) = 0.031837. Sampled at the default offsets, the
+    /// interpolated edges land within 2e-4 of it (linear interpolation of a function whose
+    /// curvature there is |V''| ≤ π²/4 over a cell of 0.02: error ≤ π²/4 · 0.02²/8 ≈ 1.2e-4).
+    #[test]
+    fn zv_band_matches_the_closed_form() {
+        let v = |k: f64| (std::f64::consts::PI * k / 2.0).cos().abs();
+        let d = BAND_OFFSETS;
+        let above: Vec<f64> = d.iter().map(|x| v(1.0 + x)).collect();
+        let below: Vec<f64> = d.iter().map(|x| v(1.0 - x)).collect();
+        let (lo, hi) = insensitivity_band(&d, v(1.0), &above, &below, 0.05).unwrap();
+        let exact = 2.0 / std::f64::consts::PI * 0.05_f64.asin();
+        println!("ZV 5 % band: {lo:.6}..{hi:.6} (closed form 1 ± {exact:.6})");
+        assert!((hi - 1.0 - exact).abs() < 2e-4, "{hi}");
+        assert!((1.0 - lo - exact).abs() < 2e-4, "{lo}");
+        // ZVD: V = cos²(π k/2) ≤ 0.05 for |k − 1| ≤ (2/π) asin(√0.05) = 0.14357.
+        let v2 = |k: f64| v(k).powi(2);
+        let above: Vec<f64> = d.iter().map(|x| v2(1.0 + x)).collect();
+        let below: Vec<f64> = d.iter().map(|x| v2(1.0 - x)).collect();
+        let (lo, hi) = insensitivity_band(&d, 0.0, &above, &below, 0.05).unwrap();
+        let exact = 2.0 / std::f64::consts::PI * 0.05_f64.sqrt().asin();
+        println!("ZVD 5 % band: {lo:.6}..{hi:.6} (closed form 1 ± {exact:.6})");
+        // Cell 0.12..0.2, |V''| ≤ π²/2: error ≤ π²/2 · 0.08²/8 ≈ 4e-3.
+        assert!((hi - 1.0 - exact).abs() < 4e-3, "{hi}");
+        assert!((1.0 - lo - exact).abs() < 4e-3, "{lo}");
+        // Above the threshold at k = 1: no band.
+        assert!(insensitivity_band(&d, 0.06, &above, &below, 0.05).is_none());
+    }
 }
