@@ -141,6 +141,11 @@ fn bad_flags_exit_2_with_one_line_naming_the_flag() {
         (&["--move-time", "0"], "--move-time"),
         (&["--move-time", "-3"], "--move-time"),
         (&["--scheme", "fast"], "--scheme"),
+        (&["--stop-range", "6:4"], "--stop-range"),
+        (&["--stop-range", "4"], "--stop-range"),
+        (&["--stop-range", "-1:4"], "--stop-range"),
+        (&["--stop-range", "4:x"], "--stop-range"),
+        (&["--stop-range", "4:11"], "--stop-range"),
     ];
     for (args, flag) in cases {
         let o = cmd()
@@ -197,4 +202,90 @@ fn scheme_flag_searches_modal_and_verifies_with_the_scenarios_scheme() {
     let printed = line.split("Region-2 rms ").nth(1).unwrap();
     let printed: f64 = printed.split(' ').next().unwrap().parse().unwrap();
     assert!((printed / mm - 1.0).abs() < 1e-3, "{printed} vs {mm}");
+}
+
+/// Issue 13's goal on the gantry example (a 3 m aluminium cantilever, 20 kg carriage over
+/// 2 m, tip sensor, undamped) with stated drive limits V = 2 m/s, A = 5 m/s², J = 100 m/s³:
+/// with the residual bound at 5 % of the time-optimal move's Region-2 rms, the recommended
+/// move is shorter than the shortest of time-optimal+zv/zvd/ei that meets the same bound.
+/// The search runs with the modal scheme (verified with the continuous one); every searched
+/// row and the recommendation keep within the limits, and the recommended scenario's peaks
+/// (`profile --format json` on recommended.toml) are within them too.
+#[test]
+fn goal_recommendation_beats_the_shaped_time_optimal_moves_on_the_gantry() {
+    let dir = tempfile::tempdir().unwrap();
+    let limits = [
+        "--max-velocity",
+        "2",
+        "--max-acceleration",
+        "5",
+        "--max-jerk",
+        "100",
+    ];
+    let tune = |extra: &[&str]| -> Value {
+        let o = cmd()
+            .args([
+                "tune",
+                "--example",
+                "gantry-cantilever",
+                "--scheme",
+                "modal",
+            ])
+            .args(limits)
+            .args(extra)
+            .arg("--json")
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        serde_json::from_slice(&o.stdout).unwrap()
+    };
+    // The time-optimal move's residual (the baselines do not depend on the searched kinds).
+    let first = tune(&["--kinds", "cycloidal", "--move-time", "3"]);
+    let bound = 0.05 * rms2(row(&first, "time-optimal"));
+    let out = dir.path().join("goal");
+    let bound_text = format!("{bound:e}");
+    let report = tune(&[
+        "--kinds",
+        "s-curve,shaped",
+        "--max-residual",
+        &bound_text,
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let rows = report["rows"].as_array().unwrap();
+    let best = &rows[report["recommended"].as_u64().unwrap() as usize];
+    let baseline = ["time-optimal+zv", "time-optimal+zvd", "time-optimal+ei"]
+        .iter()
+        .map(|l| row(&report, l))
+        .filter(|r| r["feasible"] == true)
+        .map(|r| r["move_time_s"].as_f64().unwrap())
+        .fold(f64::INFINITY, f64::min);
+    let t = best["move_time_s"].as_f64().unwrap();
+    println!(
+        "gantry goal: bound {bound:e} m; recommended {} t_m = {t} s, best shaped time-optimal \
+         meeting it t_m = {baseline} s, ratio {}",
+        best["label"],
+        t / baseline
+    );
+    assert!(rms2(best) <= bound);
+    assert!(t / baseline < 1.0, "{t} vs {baseline}");
+    // No searched row outside the limits (backed off by the margin, so within them too).
+    for r in rows.iter().filter(|r| r["role"].is_object()) {
+        assert_eq!(r["within_drive"], true, "{}", r["label"]);
+        assert!(r["peak_velocity_m_s"].as_f64().unwrap() <= 2.0);
+        assert!(r["peak_acceleration_m_s2"].as_f64().unwrap() <= 5.0);
+        assert!(r["peak_jerk_m_s3"].as_f64().unwrap() <= 100.0);
+    }
+    assert_eq!(report["recommended_within_drive"], true);
+    let p = cmd()
+        .arg("profile")
+        .arg(out.join("recommended.toml"))
+        .args(["--format", "json"])
+        .output()
+        .unwrap();
+    assert!(p.status.success());
+    let peaks: Value = serde_json::from_slice(&p.stdout).unwrap();
+    assert!(peaks["peak_velocity_m_s"].as_f64().unwrap() <= 2.0);
+    assert!(peaks["peak_acceleration_m_s2"].as_f64().unwrap() <= 5.0);
+    assert!(peaks["peak_jerk_m_s3"].as_f64().unwrap() <= 100.0);
 }

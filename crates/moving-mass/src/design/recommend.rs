@@ -3,8 +3,8 @@
 //! row within [`Options::closeness`] (or [`Options::move_time_closeness`]) of it has a larger
 //! robustness band. A row with any non-finite number is never recommended. With a residual
 //! bound, the window never reaches past the shortest baseline that meets the bound (a
-//! time-optimal move with a shaper, under drive limits): a longer recommendation would lose to
-//! a move the drive can already make.
+//! time-optimal move with a shaper, under drive limits), nor past the best row when even that
+//! is longer: a longer recommendation would lose to a move the drive can already make.
 
 use super::{Options, Role, Row};
 
@@ -45,8 +45,14 @@ pub(super) fn recommend(rows: &[Row], opts: &Options) -> Option<usize> {
             .filter(|r| r.role == Role::Baseline && r.feasible && r.within_drive != Some(false))
             .map(|r| r.move_time_s)
             .fold(f64::INFINITY, f64::min);
-        if baseline > score(best) {
-            limit = limit.min(baseline * (1.0 - 1e-12));
+        // Before the baseline; when even the best is not, no later than the best.
+        let cap = if baseline > score(best) {
+            baseline * (1.0 - 1e-12)
+        } else {
+            score(best)
+        };
+        if baseline.is_finite() {
+            limit = limit.min(cap);
         }
     }
     searched
@@ -93,6 +99,7 @@ mod tests {
                 residual: region,
             },
             reduction: 0.5,
+            insensitivity_band_hz: None,
             robustness: Robustness {
                 worst_reduction: worst,
                 worst_case: Perturbation {
@@ -113,6 +120,31 @@ mod tests {
         // 1.2e-4 is within 1.25 × 1e-4 and more robust; 2e-4 is not close.
         let rows = [row(1e-4, 0.5), row(1.2e-4, 0.9), row(2e-4, 0.99)];
         assert_eq!(recommend(&rows, &o), Some(1));
+    }
+
+    #[test]
+    fn with_a_bound_nothing_longer_than_a_feasible_baseline_is_recommended() {
+        let o = Options {
+            max_residual: Some(1e-3),
+            ..Options::default()
+        };
+        let at = |t: f64, worst: f64| {
+            let mut r = row(1e-4, worst);
+            r.move_time_s = t;
+            r
+        };
+        let mut baseline = at(3.05, 0.0);
+        baseline.role = Role::Baseline;
+        // 3.1 s is within 1.05 × 3.0 s and more robust, but longer than the 3.05 s baseline.
+        let rows = [at(3.0, 0.5), at(3.1, 0.9), baseline.clone()];
+        assert_eq!(recommend(&rows, &o), Some(0));
+        // 3.04 s is before it: the more robust row wins.
+        let rows = [at(3.0, 0.5), at(3.04, 0.9), baseline.clone()];
+        assert_eq!(recommend(&rows, &o), Some(1));
+        // Even the best is longer than the baseline: nothing later than the best.
+        baseline.move_time_s = 2.9;
+        let rows = [at(3.0, 0.5), at(3.04, 0.9), baseline];
+        assert_eq!(recommend(&rows, &o), Some(0));
     }
 
     #[test]

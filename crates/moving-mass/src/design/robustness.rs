@@ -343,7 +343,7 @@ mod tests {
     /// The closed-form 5 % band of a ZV shaper on an undamped single-DOF oscillator: the
     /// shaped residual over the unshaped one at ω = k ω_0 is V(k) = |cos(π k/2)| (two equal
     /// impulses half a period apart: |1 + e^{iπk}|/2), so V ≤ 0.05 for
-    /// |k − 1| ≤ (2/π) asin(0.05) = 0.031837. Sampled at the default offsets, the
+    /// |k − 1| ≤ (2/π) asin(0.05) = 0.031844. Sampled at the default offsets, the
     /// interpolated edges land within 2e-4 of it (linear interpolation of a function whose
     /// curvature there is |V''| ≤ π²/4 over a cell of 0.02: error ≤ π²/4 · 0.02²/8 ≈ 1.2e-4).
     #[test]
