@@ -1266,7 +1266,7 @@ fn search_all(
         Some(bound) => {
             let range = move_time_range(runner, opts, mode, tm)?;
             (runner.observer)(Event::Stage("searching move times"));
-            let found: Vec<(String, Role, Option<(f64, Found, bool)>)> = jobs
+            let found: Vec<(String, Role, Option<Shortest>)> = jobs
                 .into_par_iter()
                 .map(|(label, role, space)| {
                     let mut lo = range.0;
@@ -1310,6 +1310,9 @@ fn search_all(
         }
     }
 }
+
+/// The result of [`search::shortest`]: move time (s), design, whether it meets the bound.
+type Shortest = (f64, Found, bool);
 
 /// The move times searched with a residual bound, s: [`Options::move_time_range`] × t_m; with
 /// drive limits from the time-optimal move under the backed-off limits (nothing shorter is

@@ -198,13 +198,14 @@ pub fn insensitivity_band(
     below: &[f64],
     threshold: f64,
 ) -> Option<(f64, f64)> {
-    if !(nominal < threshold) {
+    // NaN counts as above the threshold.
+    if nominal.is_nan() || nominal >= threshold {
         return None;
     }
     let edge = |ratios: &[f64]| -> f64 {
         let (mut d0, mut r0) = (0.0, nominal);
         for (&d, &r) in offsets.iter().zip(ratios) {
-            if !(r < threshold) {
+            if r.is_nan() || r >= threshold {
                 if !r.is_finite() {
                     return d0;
                 }
