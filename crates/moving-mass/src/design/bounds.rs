@@ -16,7 +16,7 @@
 //!
 //! A = min(max_acceleration, max_deceleration): the designs are symmetric. Every candidate is
 //! also checked against the backed-off limits by its sampled peaks ([`crate::profile::DrivePeaks`])
-//! before it is simulated ([`super::Runner`]); one outside is not simulated.
+//! before it is simulated; one outside is not simulated.
 //!
 //! The margin: the recommendation's peaks stay 1e-4 (relative) inside every limit, so that the
 //! rounding of `recommended.toml` — which holds the full-precision values, written by the
