@@ -443,6 +443,10 @@ pub fn mass_coupling(
 
 /// As [`mass_coupling`] for any reference position, on the beam or off it (the stop of a
 /// vehicle that has left the beam: then only the axles still on it, perhaps none).
+/// A payload on a rigid rope ([`crate::model::Payload`]) adds its mass to the contact's:
+/// hanging at rest it moves vertically with the trolley; its sway is the separate
+/// f_p = √(g/l)/2π. An elastic rope's payload (a bounce degree of freedom of its own) is not
+/// added.
 pub fn mass_coupling_anywhere(
     model: &Model,
     matrices: &BeamMatrices,
@@ -456,7 +460,17 @@ pub fn mass_coupling_anywhere(
         velocity: 0.0,
         acceleration: 0.0,
     };
-    Coupling::contacts(matrices, model.load(), model.scheme().placement(), kin)
+    match model.payload() {
+        // A rigid rope hanging at rest moves its payload vertically with the contact (to first
+        // order in the sway angle), so the payload's mass joins the trolley's; its sway, which
+        // does not couple at first order, is the separate f_p = √(g/l)/2π.
+        Some(p) if p.rope_stiffness.is_none() => {
+            let mut load = model.load().clone();
+            load.axles[0].mass += p.mass;
+            Coupling::contacts(matrices, &load, model.scheme().placement(), kin)
+        }
+        _ => Coupling::contacts(matrices, model.load(), model.scheme().placement(), kin),
+    }
 }
 
 /// A reference position is on the beam, [0, L], or within the model's travel where that
