@@ -741,9 +741,15 @@ impl Runner<'_> {
         let mut s = self.base.clone();
         s.profile.spec = design.spec(tm);
         if let Some(c) = case {
-            s.load.mass = self.base.load.mass.map(|m| m * c.payload_factor);
-            if let Some(axles) = &mut s.load.axles {
-                axles.iter_mut().for_each(|a| a.mass *= c.payload_factor);
+            // With a hoisted [payload] the factor scales the payload (the load the crane
+            // carries, e.g. 0.2-1.0 of full load); otherwise the moving mass.
+            if let Some(p) = s.payload.as_mut().filter(|p| p.mass.is_some()) {
+                p.mass = p.mass.map(|m| m * c.payload_factor);
+            } else {
+                s.load.mass = self.base.load.mass.map(|m| m * c.payload_factor);
+                if let Some(axles) = &mut s.load.axles {
+                    axles.iter_mut().for_each(|a| a.mass *= c.payload_factor);
+                }
             }
             s.load.stop = Some(c.stop_m);
         }

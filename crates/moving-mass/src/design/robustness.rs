@@ -6,7 +6,8 @@
 //! reduction over all cases, the nominal one included. With [`Options::stop_range`] the stop
 //! cases are [`Options::stop_cases`] stops evenly over [LO, HI] instead (the frequency at the
 //! stop moves with them); the payload factors cover e.g. 0.2-1.0 of full load
-//! (`payload_range`). Under drive limits the perturbed cases keep each row's move time, so a
+//! (`payload_range`), and scale the hoisted payload's mass when the scenario has a `[payload]`
+//! (the trolley's otherwise). Under drive limits the perturbed cases keep each row's move time, so a
 //! longer travel raises its peaks in proportion (D'/D): the cases test the vibration, not the
 //! drive.
 //!
