@@ -62,10 +62,12 @@
 //! default 1.05×) of it and has a larger robustness band. A row with a non-finite number is
 //! never recommended. See [`recommend`].
 
+pub mod bounds;
 pub mod edit;
 pub mod recommend;
 pub mod robustness;
 pub mod search;
+pub mod setup;
 
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
@@ -86,6 +88,7 @@ pub use edit::recommended_toml;
 pub use recommend::RECOMMENDATION_RULE;
 pub use robustness::{CaseResult, Perturbation, Robustness};
 use search::{DesignSpace, Found};
+pub use setup::{Verified, drive_limits, verify_recommended, with_scheme};
 
 /// The profile kinds tune can search, in table order (the default of [`Options::kinds`]).
 pub const SEARCHABLE: [ProfileKind; 4] = [
@@ -130,6 +133,10 @@ pub enum Design {
         accel_time: f64,
         /// t_d of the base, s.
         decel_time: f64,
+        /// t_j of an s-curve base, s (None: a trapezoidal base). Under a drive's jerk limit
+        /// the base is an s-curve (module [`bounds`]).
+        #[serde(skip_serializing_if = "Option::is_none")]
+        jerk_time: Option<f64>,
         /// Design frequency, Hz.
         shaper_frequency: f64,
         /// Design damping ratio.
@@ -172,14 +179,19 @@ impl Design {
                 shaper,
                 accel_time,
                 decel_time,
+                jerk_time,
                 shaper_frequency,
                 shaper_damping,
             } => ProfileSpec::Shaped {
                 move_time,
                 accel_time: Some(accel_time),
                 decel_time: Some(decel_time),
-                jerk_time: None,
-                base: Some(BaseKind::Trapezoidal),
+                jerk_time,
+                base: Some(if jerk_time.is_some() {
+                    BaseKind::SCurve
+                } else {
+                    BaseKind::Trapezoidal
+                }),
                 shaper: Some(shaper),
                 shaper_frequency: Some(shaper_frequency),
                 shaper_damping: Some(shaper_damping),
@@ -212,12 +224,14 @@ impl Design {
                 shaper,
                 accel_time,
                 decel_time,
+                jerk_time,
                 shaper_frequency,
                 shaper_damping,
             } => format!(
-                "{} at {shaper_frequency:.4} Hz, ζ = {shaper_damping:.4}; base {}",
+                "{} at {shaper_frequency:.4} Hz, ζ = {shaper_damping:.4}; base {}{}",
                 shaper.name().to_uppercase(),
-                ad(accel_time, decel_time)
+                ad(accel_time, decel_time),
+                jerk_time.map_or(String::new(), |j| format!(", t_j = {j:.4} s"))
             ),
             Design::Cycloidal => "-".into(),
             Design::Given { ref spec } => describe_given(spec),
@@ -304,8 +318,21 @@ pub struct Options {
     pub payload_range: (f64, f64),
     /// Number of payload factors, evenly spaced over the range (1 if LO = HI).
     pub payload_cases: usize,
-    /// Relative shift of the stop point in the robustness band (0.05: stop × {0.95, 1.05}).
+    /// Relative shift of the stop point in the robustness band (0.05: stop × {0.95, 1.05});
+    /// not used with [`Options::stop_range`].
     pub stop_shift: f64,
+    /// The stop anywhere in [LO, HI] m (within the beam): [`Options::stop_cases`] stops evenly
+    /// over the range replace the ±[`Options::stop_shift`] cases.
+    pub stop_range: Option<(f64, f64)>,
+    /// Number of stops over [`Options::stop_range`] (≥ 2).
+    pub stop_cases: usize,
+    /// The insensitivity band's threshold: the band is where a row's residual rms stays below
+    /// this fraction of the reference's (the time-optimal move under drive limits, else the
+    /// unshaped move) at the same frequency (0.05: 5 %).
+    pub band_threshold: f64,
+    /// Relative frequency offsets δ of the band search, ascending, each in (0, 0.9]: the
+    /// structure is run at f_1m·(1 ± δ) (empty: no band).
+    pub band_offsets: Vec<f64>,
     /// A bound on the residual rms, m: the objective becomes the shortest move time.
     pub max_residual: Option<f64>,
     /// Move-time search range with a residual bound, as factors of the nominal t_m.
@@ -340,6 +367,10 @@ impl Default for Options {
             payload_range: (0.8, 1.2),
             payload_cases: 5,
             stop_shift: 0.05,
+            stop_range: None,
+            stop_cases: 3,
+            band_threshold: 0.05,
+            band_offsets: robustness::BAND_OFFSETS.to_vec(),
             max_residual: None,
             move_time_range: (0.2, 3.0),
             move_time_scan: 12,
@@ -404,6 +435,30 @@ impl Options {
                 "stop_shift",
                 format!("must be in [0, 1) (got {})", self.stop_shift),
             );
+        }
+        if let Some((lo, hi)) = self.stop_range {
+            if !(lo.is_finite() && hi.is_finite() && lo >= 0.0 && lo <= hi) {
+                return bad(
+                    "stop_range",
+                    format!("must be LO:HI m with 0 ≤ LO ≤ HI (got {lo}:{hi})"),
+                );
+            }
+        }
+        if self.stop_cases < 2 {
+            return bad("stop_cases", "must be at least 2".into());
+        }
+        if !(self.band_threshold.is_finite()
+            && self.band_threshold > 0.0
+            && self.band_threshold < 1.0)
+        {
+            return bad(
+                "band_threshold",
+                format!("must be in (0, 1) (got {})", self.band_threshold),
+            );
+        }
+        let ascending = self.band_offsets.windows(2).all(|w| w[0] < w[1]);
+        if !ascending || self.band_offsets.iter().any(|d| !(*d > 0.0 && *d <= 0.9)) {
+            return bad("band_offsets", "must be ascending, each in (0, 0.9]".into());
         }
         if let Some(x) = self.max_residual {
             if !(x.is_finite() && x > 0.0) {
@@ -515,12 +570,27 @@ pub struct Row {
     /// row.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub reduction_vs_time_optimal: Option<f64>,
+    /// With drive limits: the Region-2 deflection rms reduction against the `as-given` row
+    /// (the scenario's own profile).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub reduction_vs_as_given: Option<f64>,
+    /// A shaped row's impulses (time s, amplitude), the shaper the base is convolved with.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub shaper_impulses: Option<Vec<(f64, f64)>>,
+    /// A shaped row's base move time t_m − t_last, s.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub base_move_time_s: Option<f64>,
     /// Region-1 and Region-2 rms.
     pub rms: Levels,
     /// Region-2 deflection rms reduction against the unshaped move of the same move time.
     pub reduction: f64,
     /// Robustness band.
     pub robustness: Robustness,
+    /// The insensitivity band, Hz: the frequencies f_1m·k (the structure's stiffness scaled
+    /// by k²) around f_1m over which the row's residual rms stays below
+    /// [`Options::band_threshold`] of the reference's at the same k; None when the row's own
+    /// residual is above it at f_1m. An end at the last offset searched means "at least".
+    pub insensitivity_band_hz: Option<(f64, f64)>,
     /// With a residual bound: whether the move time meets it (otherwise the row is the best
     /// design at the longest move time of the range). Always true without a bound.
     pub feasible: bool,
@@ -614,6 +684,11 @@ pub struct Report {
     /// The drive's limits the rows were checked against (the options' or the scenario's).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub drive: Option<DriveLimits>,
+    /// With drive limits and a recommendation: whether the recommended scenario, as written to
+    /// `recommended.toml`, keeps within the limits themselves (it is searched
+    /// [`bounds::DRIVE_MARGIN`] inside them).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub recommended_within_drive: Option<bool>,
     /// The settings.
     pub options: Options,
 }
@@ -650,6 +725,11 @@ struct Runner<'a> {
     observer: &'a (dyn Fn(Event) + Sync),
     cancel: &'a AtomicBool,
     drive: Option<DriveLimits>,
+    /// f_1m, Hz.
+    f1: f64,
+    /// The drive's limits backed off by [`bounds::DRIVE_MARGIN`]: what searched designs keep
+    /// within.
+    backed: Option<DriveLimits>,
 }
 
 /// The unwinding payload that stops a cancelled run ([`tune_cancellable`]).
@@ -661,11 +741,28 @@ impl Runner<'_> {
         let mut s = self.base.clone();
         s.profile.spec = design.spec(tm);
         if let Some(c) = case {
-            s.load.mass = self.base.load.mass.map(|m| m * c.payload_factor);
-            if let Some(axles) = &mut s.load.axles {
-                axles.iter_mut().for_each(|a| a.mass *= c.payload_factor);
+            // With a hoisted [payload] the factor scales the payload (the load the crane
+            // carries, e.g. 0.2-1.0 of full load); otherwise the moving mass.
+            if let Some(p) = s.payload.as_mut().filter(|p| p.mass.is_some()) {
+                p.mass = p.mass.map(|m| m * c.payload_factor);
+            } else {
+                s.load.mass = self.base.load.mass.map(|m| m * c.payload_factor);
+                if let Some(axles) = &mut s.load.axles {
+                    axles.iter_mut().for_each(|a| a.mass *= c.payload_factor);
+                }
             }
             s.load.stop = Some(c.stop_m);
+        }
+        s
+    }
+
+    /// The scenario of a design at move time `tm` on the structure with its stiffness scaled by
+    /// k² (every natural frequency scaled by k).
+    fn scenario_at_frequency(&self, design: &Design, tm: f64, k: f64) -> Scenario {
+        let mut s = self.scenario(design, tm, None);
+        s.beam.youngs_modulus *= k * k;
+        if let Some(springs) = &mut s.beam.springs {
+            springs.iter_mut().for_each(|sp| sp.stiffness *= k * k);
         }
         s
     }
@@ -684,6 +781,36 @@ impl Runner<'_> {
     /// Region-2 deflection rms of a design, m.
     fn residual(&self, design: &Design, tm: f64, case: Option<&Perturbation>) -> Result<f64> {
         Ok(self.eval(design, tm, case)?.0)
+    }
+
+    /// The travel |L_AD − L_AC|, m.
+    fn distance(&self) -> f64 {
+        (self.stop - self.start).abs()
+    }
+
+    /// The symmetric backed-off limits the search spaces are bounded by (None: no drive).
+    fn sym(&self) -> Option<bounds::Sym> {
+        self.backed.as_ref().map(bounds::Sym::new)
+    }
+
+    /// Region-2 deflection rms (m) and the summary of a searched design; a design outside the
+    /// backed-off limits (the bounded spaces never generate one) is an internal error, never
+    /// simulated.
+    fn eval_searched(&self, design: &Design, tm: f64) -> Result<(f64, Summary)> {
+        if let Some(d) = &self.backed {
+            let model = self.scenario(design, tm, None).validate()?;
+            let over = DrivePeaks::of(model.motion(), PEAK_SAMPLES).exceedances(d);
+            if let Some(e) = over.first() {
+                return Err(Error::numerical(
+                    format!(
+                        "a searched design ({}, t_m = {tm} s) is outside the drive's limits: {e}",
+                        design.describe()
+                    ),
+                    "an internal inconsistency of tune's bounded search spaces",
+                ));
+            }
+        }
+        self.eval(design, tm, None)
     }
 
     /// Region-2 deflection rms (m) and the summary of a design.
@@ -714,6 +841,15 @@ impl Runner<'_> {
     }
 
     /// The stop of a perturbed case: clamped to the beam, on a node for the nodal scheme.
+    /// A stop of the range cases: on the beam (checked), on the nearest node for the nodal
+    /// scheme.
+    fn snapped_stop(&self, x: f64) -> f64 {
+        match self.nodal_h {
+            Some(h) => ((x / h).round() * h).clamp(0.0, self.base.beam.length),
+            None => x,
+        }
+    }
+
     fn shifted_stop(&self, factor: f64) -> f64 {
         let l = self.base.beam.length;
         let x = (self.stop * factor).clamp(0.0, l);
@@ -783,6 +919,15 @@ fn run(
         .into());
     }
     let (base, base_model, tm) = unshaped_base(scenario, opts)?;
+    if let Some((_, hi)) = opts.stop_range {
+        let l = base_model.beam().length;
+        if hi > l {
+            return Err(Error::Input(InputError::new(
+                "stop_range",
+                format!("must lie on the beam, 0 ≤ LO ≤ HI ≤ {l} m (got HI = {hi})"),
+            )));
+        }
+    }
     observer(Event::Stage("modal analysis at the stop"));
     let mode = stop_mode(&base_model)?;
     let runner = Runner {
@@ -796,10 +941,16 @@ fn run(
         count: AtomicUsize::new(0),
         observer,
         cancel,
+        f1: mode.frequency_hz,
         drive: opts.drive.or(base_model.drive().copied()),
+        backed: opts
+            .drive
+            .or(base_model.drive().copied())
+            .map(|d| bounds::backed_off(&d)),
     };
     let (spaces, mut skipped) = usable_spaces(opts, &mode, tm)?;
-    let (objective, mut entries) = search_all(&runner, opts, &mode, &spaces, tm)?;
+    let (objective, mut entries, empty) = search_all(&runner, opts, &mode, &spaces, tm)?;
+    skipped.extend(empty);
     if let Some(drive) = runner.drive {
         let (given, notes) = baselines(scenario, &base_model, &drive, &mode)?;
         skipped.extend(notes);
@@ -823,13 +974,27 @@ fn run(
     observer(Event::Stage("robustness band"));
     let cases = robustness::cases(&runner, opts);
     let bands = robustness::bands(&runner, &entries, &cases)?;
+    observer(Event::Stage("insensitivity band"));
+    let freq = robustness::frequency_bands(&runner, opts, &entries)?;
     let rows = entries
         .into_iter()
         .zip(bands)
-        .map(|(entry, band)| build_row(&runner, entry, band))
+        .zip(freq)
+        .map(|((entry, band), f)| build_row(&runner, entry, band, f))
         .collect::<Result<Vec<_>>>()?;
-    let rows = against_time_optimal(rows);
+    let rows = against_baselines(rows);
     let recommended = recommend::recommend(&rows, opts);
+    let recommended_within_drive = match (runner.drive, recommended) {
+        (Some(d), Some(i)) => {
+            let m = rows[i].scenario.validate()?;
+            Some(
+                DrivePeaks::of(m.motion(), PEAK_SAMPLES)
+                    .exceedances(&d)
+                    .is_empty(),
+            )
+        }
+        _ => None,
+    };
     Ok(Report {
         stop_mode: mode,
         move_time_s: tm,
@@ -845,23 +1010,52 @@ fn run(
         evaluations: runner.count.load(Ordering::Relaxed),
         skipped,
         drive: runner.drive,
+        recommended_within_drive,
         options: opts.clone(),
     })
 }
 
-/// Each row's reduction against the `time-optimal` row, when there is one.
-fn against_time_optimal(mut rows: Vec<Row>) -> Vec<Row> {
-    let Some(r0) = rows
-        .iter()
-        .find(|r| r.label == TIME_OPTIMAL)
-        .map(Row::residual_rms)
-    else {
-        return rows;
+/// Each row's reduction against the `time-optimal` and `as-given` rows, when there are.
+fn against_baselines(mut rows: Vec<Row>) -> Vec<Row> {
+    let of = |label: &str| {
+        rows.iter()
+            .find(|r| r.label == label)
+            .map(Row::residual_rms)
     };
+    let (r0, given) = (of(TIME_OPTIMAL), of(AS_GIVEN));
     for r in &mut rows {
-        r.reduction_vs_time_optimal = Some(1.0 - r.residual_rms() / r0);
+        r.reduction_vs_time_optimal = r0.map(|r0| 1.0 - r.residual_rms() / r0);
+        r.reduction_vs_as_given = given.map(|g| 1.0 - r.residual_rms() / g);
     }
     rows
+}
+
+/// The label of the scenario's own profile among the baselines.
+pub const AS_GIVEN: &str = "as-given";
+
+/// The shaper of a shaped design (searched or a baseline), and its base move time, s.
+fn shaper_of(design: &Design, tm: f64) -> Option<(crate::profile::Shaper, f64)> {
+    let (kind, f, z) = match *design {
+        Design::Shaped {
+            shaper,
+            shaper_frequency,
+            shaper_damping,
+            ..
+        } => (shaper, shaper_frequency, shaper_damping),
+        Design::Given {
+            spec:
+                ProfileSpec::Shaped {
+                    shaper: Some(s),
+                    shaper_frequency: Some(f),
+                    shaper_damping,
+                    ..
+                },
+        } => (s, f, shaper_damping.unwrap_or(0.0)),
+        _ => return None,
+    };
+    let s = kind.design(f, z).ok()?;
+    let tb = tm - s.duration();
+    Some((s, tb))
 }
 
 /// A baseline row before it is run: label, design, move time (s).
@@ -881,7 +1075,7 @@ fn baselines(
 ) -> Result<(Vec<Baseline>, Vec<String>)> {
     let own = scenario.validate()?;
     let mut out = vec![(
-        "as-given".to_string(),
+        AS_GIVEN.to_string(),
         Design::Given {
             spec: scenario.profile.spec.clone(),
         },
@@ -1024,14 +1218,15 @@ struct Entry {
 }
 
 /// The unshaped move and the rule, evaluated as given, and the best design of every space, at
-/// the nominal move time or (with a residual bound) at the shortest feasible one.
+/// the nominal move time or (with a residual bound) at the shortest feasible one; with the
+/// spaces that have no design within the drive's limits listed with the reason.
 fn search_all(
     runner: &Runner,
     opts: &Options,
     mode: &StopMode,
     spaces: &[DesignSpace],
     tm: f64,
-) -> Result<(Objective, Vec<Entry>)> {
+) -> Result<(Objective, Vec<Entry>, Vec<String>)> {
     let mut jobs: Vec<(String, Role, Option<DesignSpace>)> = vec![
         ("unshaped".into(), Role::Unshaped, None),
         ("rule".into(), Role::Rule, None),
@@ -1041,10 +1236,12 @@ fn search_all(
             .iter()
             .map(|&f| (f.label(), Role::Searched(f.kind()), Some(f))),
     );
-    let best_at = |role: Role, space: Option<DesignSpace>, t: f64| -> Result<Found> {
+    let best_at = |role: Role, space: Option<DesignSpace>, t: f64| -> Result<Option<Found>> {
         match (role, space) {
-            (Role::Unshaped, _) => search::fixed(runner, search::UNSHAPED, t),
-            (Role::Rule, _) => search::fixed(runner, search::rule_design(t, mode.period_s), t),
+            (Role::Unshaped, _) => search::fixed(runner, search::UNSHAPED, t).map(Some),
+            (Role::Rule, _) => {
+                search::fixed(runner, search::rule_design(t, mode.period_s), t).map(Some)
+            }
             (_, Some(f)) => search::optimise(runner, opts, mode, f, t),
             _ => unreachable!("a searched role has a space"),
         }
@@ -1056,21 +1253,33 @@ fn search_all(
         found,
         feasible,
     };
+    let none_note = |label: &str, what: String| {
+        format!(
+            "{label}: no design within the drive's limits (backed off by {}) {what}",
+            bounds::DRIVE_MARGIN
+        )
+    };
     match opts.max_residual {
         None => {
             (runner.observer)(Event::Stage("searching"));
-            let entries = jobs
+            let found: Vec<(String, Role, Option<Found>)> = jobs
                 .into_par_iter()
-                .map(|(label, role, space)| {
-                    Ok(entry(label, role, tm, best_at(role, space, tm)?, true))
-                })
+                .map(|(label, role, space)| Ok((label, role, best_at(role, space, tm)?)))
                 .collect::<Result<_>>()?;
-            Ok((Objective::MinResidual { move_time_s: tm }, entries))
+            let mut entries = Vec::new();
+            let mut skipped = Vec::new();
+            for (label, role, f) in found {
+                match f {
+                    Some(f) => entries.push(entry(label, role, tm, f, true)),
+                    None => skipped.push(none_note(&label, format!("at t_m = {tm} s"))),
+                }
+            }
+            Ok((Objective::MinResidual { move_time_s: tm }, entries, skipped))
         }
         Some(bound) => {
-            let range = (tm * opts.move_time_range.0, tm * opts.move_time_range.1);
+            let range = move_time_range(runner, opts, mode, tm)?;
             (runner.observer)(Event::Stage("searching move times"));
-            let entries = jobs
+            let found: Vec<(String, Role, Option<Shortest>)> = jobs
                 .into_par_iter()
                 .map(|(label, role, space)| {
                     let mut lo = range.0;
@@ -1078,35 +1287,103 @@ fn search_all(
                         let d = search::shaper(s, mode)?.duration();
                         lo = lo.max(d * (1.0 + 1e-6) + opts.tolerance);
                     }
-                    // A design outside the drive's limits does not meet the bound.
-                    let within = |t: f64| -> Result<Found> {
-                        let mut f = best_at(role, space, t)?;
+                    // A fixed reference outside the drive's limits does not meet the bound
+                    // (the searched spaces hold no such design).
+                    let within = |t: f64| -> Result<Option<Found>> {
+                        let Some(mut f) = best_at(role, space, t)? else {
+                            return Ok(None);
+                        };
                         if runner.exceeds_drive(&f.design, t)? {
                             f.value = f64::INFINITY;
                         }
-                        Ok(f)
+                        Ok(Some(f))
                     };
-                    let (t, found, ok) = search::shortest(opts, &within, (lo, range.1), bound)?;
-                    Ok(entry(label, role, t, found, ok))
+                    let tms =
+                        scan_times(opts, runner.backed.is_some(), mode.period_s, (lo, range.1));
+                    let r = search::shortest(opts, &within, &tms, bound)?;
+                    Ok((label, role, r))
                 })
                 .collect::<Result<_>>()?;
+            let mut entries = Vec::new();
+            let mut skipped = Vec::new();
+            for (label, role, r) in found {
+                match r {
+                    Some((t, f, ok)) => entries.push(entry(label, role, t, f, ok)),
+                    None => skipped.push(none_note(
+                        &label,
+                        format!("at any scanned t_m in [{}, {}] s", range.0, range.1),
+                    )),
+                }
+            }
             let objective = Objective::ShortestMoveTime {
                 max_residual_m: bound,
                 range_s: range,
             };
-            Ok((objective, entries))
+            Ok((objective, entries, skipped))
         }
     }
 }
 
-/// The row of an entry: its scenario, peaks and band.
-fn build_row(runner: &Runner, e: Entry, robustness: Robustness) -> Result<Row> {
+/// The result of [`search::shortest`]: move time (s), design, whether it meets the bound.
+type Shortest = (f64, Found, bool);
+
+/// The move times searched with a residual bound, s: [`Options::move_time_range`] × t_m; with
+/// drive limits from the time-optimal move under the backed-off limits (nothing shorter is
+/// admissible) to the larger of the range's top and twice that.
+fn move_time_range(
+    runner: &Runner,
+    opts: &Options,
+    mode: &StopMode,
+    tm: f64,
+) -> Result<(f64, f64)> {
+    let _ = mode;
+    let range = (tm * opts.move_time_range.0, tm * opts.move_time_range.1);
+    let Some(d) = runner.backed else {
+        return Ok(range);
+    };
+    let t0 = Limits::new(runner.distance(), d)
+        .map_err(|e| Error::Input(InputError::new("max_velocity", e.to_string())))?
+        .move_time();
+    Ok((t0, range.1.max(2.0 * t0)))
+}
+
+/// The scanned move times on (lo, hi): without a drive [`Options::move_time_scan`] geometric
+/// steps; with one, that many steps of T_1m/4 from lo first (the residual's dips recur about
+/// every period in t_m, and the shortest admissible moves are the interesting ones), then that
+/// many geometric steps on to hi.
+fn scan_times(opts: &Options, drive: bool, period: f64, (lo, hi): (f64, f64)) -> Vec<f64> {
+    let n = opts.move_time_scan;
+    let geometric = |a: f64, b: f64| -> Vec<f64> {
+        (0..n)
+            .map(|i| a * (b / a).powf(i as f64 / (n - 1) as f64))
+            .collect()
+    };
+    if !drive {
+        return geometric(lo, hi);
+    }
+    let mut t: Vec<f64> = (0..n).map(|k| lo + 0.25 * period * k as f64).collect();
+    let last = t[n - 1];
+    if last < hi {
+        t.extend(geometric(last, hi).into_iter().skip(1));
+    }
+    t.retain(|&x| x <= hi);
+    t
+}
+
+/// The row of an entry: its scenario, peaks and bands.
+fn build_row(
+    runner: &Runner,
+    e: Entry,
+    robustness: Robustness,
+    band: Option<(f64, f64)>,
+) -> Result<Row> {
     let sc = runner.scenario(&e.found.design, e.move_time, None);
     let m = sc.validate()?;
     let (pv, pa) = peak_velocity_and_acceleration(m.motion().shape(), PEAK_SAMPLES);
     let distance = (runner.stop - runner.start).abs();
     let peaks = DrivePeaks::of(m.motion(), PEAK_SAMPLES);
     let jumps = e.found.design.has_velocity_jumps() || peaks.acceleration.is_infinite();
+    let shaped = shaper_of(&e.found.design, e.move_time);
     Ok(Row {
         label: e.label,
         role: e.role,
@@ -1115,10 +1392,14 @@ fn build_row(runner: &Runner, e: Entry, robustness: Robustness) -> Result<Row> {
         peak_jerk_m_s3: peaks.jerk.is_finite().then_some(peaks.jerk),
         within_drive: runner.drive.map(|d| peaks.exceedances(&d).is_empty()),
         reduction_vs_time_optimal: None,
+        reduction_vs_as_given: None,
+        shaper_impulses: shaped.as_ref().map(|s| s.0.impulses().to_vec()),
+        base_move_time_s: shaped.map(|s| s.1),
         design: e.found.design,
         move_time_s: e.move_time,
         rms: e.found.summary.rms,
         reduction: robustness.cases[0].reduction,
+        insensitivity_band_hz: band.map(|(a, b)| (a * runner.f1, b * runner.f1)),
         robustness,
         feasible: e.feasible,
         evaluations: e.found.evaluations,
