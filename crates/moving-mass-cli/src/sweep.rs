@@ -213,13 +213,10 @@ impl Plan {
         self.study.coords(index)
     }
 
-    /// The CSV header.
+    /// The CSV header ([`moving_mass::study::columns::names`]).
     pub fn columns(&self) -> Vec<String> {
-        self.study
-            .input_keys()
+        study::columns::names(&self.study)
             .into_iter()
-            .chain(METRICS)
-            .chain(std::iter::once("error"))
             .map(str::to_string)
             .collect()
     }

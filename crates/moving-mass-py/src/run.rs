@@ -128,44 +128,35 @@ pub fn sweep<'py>(
     results_columns(py, &plan, &points)
 }
 
-/// The columns of `results.csv` from the points, in grid order.
+/// The columns of `results.csv` ([`study::Columns`]) as a dict: a column holding text as a
+/// list of str (`""` where empty), any other as a numpy float64 array (NaN where empty).
 fn results_columns<'py>(
     py: Python<'py>,
     plan: &study::Plan,
     points: &[study::Point],
 ) -> PyResult<Bound<'py, PyDict>> {
+    let table = study::Columns::of(plan, points);
     let out = PyDict::new(py);
-    for (j, key) in plan.input_keys().into_iter().enumerate() {
-        let column: Vec<Option<&Value>> = points.iter().map(|p| p.inputs[j].as_ref()).collect();
+    for (key, column) in &table.inputs {
         if column.iter().flatten().any(|v| matches!(v, Value::Text(_))) {
             let text: Vec<String> = column
                 .iter()
-                .map(|v| v.map_or(String::new(), Value::to_string))
+                .map(|v| v.as_ref().map_or(String::new(), Value::to_string))
                 .collect();
             out.set_item(key, text)?;
         } else {
             let nums: Vec<f64> = column
                 .iter()
-                .map(|v| v.and_then(Value::as_f64).unwrap_or(f64::NAN))
+                .map(|v| v.as_ref().and_then(Value::as_f64).unwrap_or(f64::NAN))
                 .collect();
             out.set_item(key, PyArray1::from_vec(py, nums))?;
         }
     }
-    let metrics: Vec<_> = points.iter().map(study::Point::metrics).collect();
-    for (m, name) in study::METRICS.iter().enumerate() {
-        let column: Vec<f64> = metrics.iter().map(|r| r[m].unwrap_or(f64::NAN)).collect();
-        out.set_item(*name, PyArray1::from_vec(py, column))?;
+    for (name, column) in &table.metrics {
+        let nums: Vec<f64> = column.iter().map(|x| x.unwrap_or(f64::NAN)).collect();
+        out.set_item(*name, PyArray1::from_vec(py, nums))?;
     }
-    let errors: Vec<String> = points
-        .iter()
-        .map(|p| {
-            p.result
-                .as_ref()
-                .err()
-                .map_or(String::new(), |e| e.to_string().replace('\n', " "))
-        })
-        .collect();
-    out.set_item("error", errors)?;
+    out.set_item(study::ERROR_COLUMN, &table.errors)?;
     Ok(out)
 }
 

@@ -280,40 +280,27 @@ pub async fn sweep(State(state): State<AppState>, body: Result<Bytes, BytesRejec
     Ok(Json(out))
 }
 
-/// The columns of `results.csv` from the points, in grid order.
+/// The columns of `results.csv` ([`study::Columns`]) as `{"columns", "order"}`: an input
+/// value as a number or a string, a missing number as null.
 fn results_columns(plan: &study::Plan, points: &[study::Point]) -> Result<Json_, ApiError> {
+    let table = study::Columns::of(plan, points);
     let mut columns = Map::new();
-    let mut order = Vec::new();
-    for (j, key) in plan.input_keys().into_iter().enumerate() {
-        let column: Vec<Json_> = points
+    for (key, values) in &table.inputs {
+        let column = values
             .iter()
-            .map(|p| match &p.inputs[j] {
+            .map(|v| match v {
                 None => Json_::Null,
                 Some(Value::Text(t)) => Json_::String(t.clone()),
                 Some(v) => v.as_f64().map_or(Json_::Null, |x| json!(x)),
             })
             .collect();
         columns.insert(key.to_string(), Json_::Array(column));
-        order.push(key.to_string());
     }
-    let metrics: Vec<_> = points.iter().map(study::Point::metrics).collect();
-    for (m, name) in study::METRICS.iter().enumerate() {
-        let column: Vec<Option<f64>> = metrics.iter().map(|r| r[m]).collect();
-        columns.insert(name.to_string(), to_json(&column)?);
-        order.push(name.to_string());
+    for (name, values) in &table.metrics {
+        columns.insert(name.to_string(), to_json(values)?);
     }
-    let errors: Vec<String> = points
-        .iter()
-        .map(|p| {
-            p.result
-                .as_ref()
-                .err()
-                .map_or(String::new(), |e| e.to_string().replace('\n', " "))
-        })
-        .collect();
-    columns.insert("error".into(), to_json(&errors)?);
-    order.push("error".into());
-    Ok(json!({ "columns": columns, "order": order }))
+    columns.insert(study::ERROR_COLUMN.into(), to_json(&table.errors)?);
+    Ok(json!({ "columns": columns, "order": study::columns::names(plan) }))
 }
 
 /// `GET /api/examples`: `[{"name", "description", "cycle"}…]` (`cycle`: a cycle of

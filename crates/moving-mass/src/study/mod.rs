@@ -20,6 +20,7 @@
 //!   grid order.
 
 pub mod axis;
+pub mod columns;
 pub mod expr;
 pub mod shard;
 
@@ -28,6 +29,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use crate::parallel::*;
 
 pub use axis::{Axis, MAX_POINTS};
+pub use columns::{Columns, ERROR_COLUMN};
 pub use expr::Expr;
 pub use shard::{MAX_SHARDS, Shard};
 
