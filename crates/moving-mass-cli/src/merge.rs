@@ -2,7 +2,7 @@
 //! own DIR) put back together into the files of the whole sweep, byte for byte.
 //!
 //! 1. Every DIR's `sweep.json` must describe the same sweep (tool version, scenario text, the
-//!    table profile's file, `--vary`, `--tie`; see [`sweep::differences`]) and the same
+//!    table profile's file, `--vary`, `--tie`; see [`moving_mass::study::manifest::Identity::differences`]) and the same
 //!    number of shards N.
 //! 2. Every shard 0 … N−1 must be given exactly once: a missing one, or one given twice, is an
 //!    error naming it (and the DIRs).
@@ -81,7 +81,7 @@ fn check_shards(dirs: &[PathBuf]) -> Result<Vec<Manifest>, CliError> {
     let count = first_shard.count;
     let mut holder: Vec<Option<&PathBuf>> = vec![None; count];
     for (dir, m) in dirs.iter().zip(&manifests) {
-        let diff = sweep::differences(&first.identity, &m.identity);
+        let diff = first.identity.differences(&m.identity);
         if !diff.is_empty() {
             return Err(input(format!(
                 "{}: a shard of a different sweep from {} (its {} differ{}); merge the shards of one sweep only",
@@ -151,7 +151,7 @@ fn plan_of(dir: &Path, m: &Manifest) -> Result<Plan, CliError> {
         )),
         other => other,
     })?;
-    let diff = sweep::differences(ident, &sweep::identity(&plan));
+    let diff = ident.differences(&sweep::identity(&plan));
     if !diff.is_empty() {
         return Err(input(format!(
             "{}: the sweep it records differs from what this tool rebuilds (its {} differ{}); merge with the moving-mass that ran the shards, with the scenario's files unchanged",

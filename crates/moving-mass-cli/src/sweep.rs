@@ -16,7 +16,7 @@
 //! - `.sweep.lock`: held (an advisory lock) for the whole run; a second sweep into the same DIR
 //!   is refused while it is held.
 //! - `sweep.json`: the manifest (the command's identity: tool version, scenario text, the
-//!   `--vary` and `--tie` arguments), created once. A different command against DIR is refused.
+//!   `--vary` and `--tie` arguments; [`moving_mass::study::manifest`]), created once. A different command against DIR is refused.
 //! - `.sweep-journal.csv`: one line per finished point (`index,` then the row), appended and
 //!   written through as points finish. A re-run of the same command computes only the points
 //!   that are not in it (a line whose key columns do not match its grid point is recomputed).
@@ -53,7 +53,9 @@ use moving_mass::scenario::Value;
 use moving_mass::scenario::keys::shortest;
 use moving_mass::study::{self, Axis, METRICS, Point, Shard, Tie};
 use moving_mass::{InputError, modal};
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
+
+pub use moving_mass::study::manifest::{Identity, Manifest, ShardRecord};
 
 use crate::format::{FIGURES, sig};
 use crate::input::{self, Source};
@@ -71,8 +73,6 @@ pub const RESULTS: &str = "results.csv";
 pub const LOCK: &str = ".sweep.lock";
 /// The plots' stem.
 pub const PLOT: &str = "rms";
-/// Version of the files' layout.
-const FORMAT: u32 = 2;
 
 /// A library input error as the command's one line: `--vary`/`--tie` arguments by their flag.
 pub fn input_error(e: InputError) -> CliError {
@@ -288,94 +288,16 @@ pub fn failures(rows: &[Row]) -> usize {
 // ---------------------------------------------------------------------------------------------
 // Manifest, lock and journal.
 
-/// What makes two sweeps the same: if any of it differs, the results differ.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Identity {
-    tool: String,
-    version: String,
-    format: u32,
-    /// FNV-1a 64 of the scenario text (for a quick look; the text itself is compared).
-    scenario_hash: String,
-    /// The scenario's TOML text.
-    pub scenario_text: String,
-    /// FNV-1a 64 of the table profile's CSV file, if the scenario names one.
-    profile_file_hash: Option<String>,
-    /// The `--vary` arguments.
-    pub vary: Vec<String>,
-    /// The `--tie` arguments.
-    pub tie: Vec<String>,
-}
-
-/// `sweep.json`.
-#[derive(Clone, Debug, Serialize, Deserialize)]
-pub struct Manifest {
-    /// What makes two sweeps the same.
-    pub identity: Identity,
-    /// Informational, not compared (the plots' title).
-    pub scenario_name: String,
-    grid_order: String,
-    /// Points in the whole grid.
-    pub points: usize,
-    columns: Vec<String>,
-    /// The shard this DIR holds (absent for a whole sweep, so its manifest is unchanged).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub shard: Option<ShardRecord>,
-}
-
-/// The shard a DIR holds, in its manifest.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct ShardRecord {
-    /// I.
-    pub index: usize,
-    /// N.
-    pub count: usize,
-    /// Points of this shard.
-    pub points: usize,
-    /// How the grid is partitioned (informational).
-    pub partition: String,
-    /// The directory the scenario's relative paths (a table profile's CSV file) are resolved
-    /// against, absolute, so a merge can rebuild the plan from this manifest.
-    pub scenario_dir: PathBuf,
-}
-
-impl ShardRecord {
-    /// The shard.
-    pub fn shard(&self) -> Shard {
-        Shard {
-            index: self.index,
-            count: self.count,
-        }
-    }
-}
-
-/// The manifest of a sweep (or of shard `shard` of it) of `plan`.
+/// The manifest of a sweep (or of shard `shard` of it) of `plan`
+/// ([`moving_mass::study::manifest`]).
 pub fn manifest(plan: &Plan, shard: Option<Shard>) -> Manifest {
-    Manifest {
-        identity: identity(plan),
-        scenario_name: plan.source.name.clone(),
-        grid_order: "row-major with the first --vary varying fastest".into(),
-        points: plan.len(),
-        columns: plan.columns(),
-        shard: shard.map(|s| ShardRecord {
-            index: s.index,
-            count: s.count,
-            points: s.points(plan.len()).len(),
-            partition: "shuffled round-robin (moving_mass::study::shard)".into(),
-            scenario_dir: absolute_dir(&plan.source.dir),
-        }),
-    }
+    let source = &plan.source;
+    Manifest::new(&plan.study, &source.name, &source.text, &source.dir, shard)
 }
 
-/// `dir` as an absolute path (`""`, a file in the working directory's parent, is `.`).
-fn absolute_dir(dir: &Path) -> PathBuf {
-    let dir = if dir.as_os_str().is_empty() {
-        Path::new(".")
-    } else {
-        dir
-    };
-    std::fs::canonicalize(dir)
-        .or_else(|_| std::path::absolute(dir))
-        .unwrap_or_else(|_| dir.to_path_buf())
+/// The identity of the sweep `plan` describes.
+pub fn identity(plan: &Plan) -> Identity {
+    Identity::of(&plan.study, &plan.source.text, &plan.source.dir)
 }
 
 /// Reads DIR's manifest.
@@ -398,64 +320,6 @@ pub fn read_manifest(dir: &Path) -> Result<Manifest, CliError> {
             one_line(&e.to_string())
         ))
     })
-}
-
-fn fnv1a64(bytes: &[u8]) -> String {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for &b in bytes {
-        h ^= u64::from(b);
-        h = h.wrapping_mul(0x0000_0100_0000_01b3);
-    }
-    format!("fnv1a64:{h:016x}")
-}
-
-/// The identity of the sweep `plan` describes.
-pub fn identity(plan: &Plan) -> Identity {
-    let profile_file_hash = plan
-        .source
-        .text
-        .parse::<toml::Table>()
-        .ok()
-        .and_then(|t| {
-            t.get("profile")
-                .and_then(|p| p.get("file"))
-                .and_then(|f| f.as_str())
-                .map(str::to_string)
-        })
-        .map(|f| match std::fs::read(plan.source.dir.join(f)) {
-            Ok(b) => fnv1a64(&b),
-            Err(_) => "unreadable".to_string(),
-        });
-    Identity {
-        tool: "moving-mass".into(),
-        version: env!("CARGO_PKG_VERSION").into(),
-        format: FORMAT,
-        scenario_hash: fnv1a64(plan.source.text.as_bytes()),
-        scenario_text: plan.source.text.clone(),
-        profile_file_hash,
-        vary: plan.axes().iter().map(|a| a.spec.clone()).collect(),
-        tie: plan.study.ties().iter().map(|t| t.spec.clone()).collect(),
-    }
-}
-
-/// What differs between two sweeps' identities (empty: the same sweep).
-pub fn differences(a: &Identity, b: &Identity) -> Vec<&'static str> {
-    let mut d = Vec::new();
-    if (a.tool.as_str(), a.version.as_str(), a.format)
-        != (b.tool.as_str(), b.version.as_str(), b.format)
-    {
-        d.push("tool version");
-    }
-    if a.scenario_text != b.scenario_text || a.profile_file_hash != b.profile_file_hash {
-        d.push("scenario");
-    }
-    if a.vary != b.vary {
-        d.push("--vary");
-    }
-    if a.tie != b.tie {
-        d.push("--tie");
-    }
-    d
 }
 
 /// Takes the advisory lock on DIR for the whole run (released when the file is dropped or the
@@ -568,7 +432,7 @@ fn claim_dir(plan: &Plan, dir: &Path, shard: Option<Shard>) -> Result<(), CliErr
             one_line(&e.to_string())
         ))
     })?;
-    let diff = differences(&old.identity, &ident);
+    let diff = old.identity.differences(&ident);
     if !diff.is_empty() {
         return Err(CliError::Input(format!(
             "--out {}: holds a different sweep (its {} differ{}); use another --out or delete the directory",

@@ -18,10 +18,14 @@
 //! - A [`Shard`] `I/N` is one part of a deterministic, work-balancing partition of the grid
 //!   ([`shard`]): independent processes run the shards, and a merge puts their rows back in
 //!   grid order.
+//! - [`Columns`] are the results of the points as the columns of a results table
+//!   ([`columns`]); a [`manifest::Manifest`] records what makes two sweeps the same sweep, so
+//!   resumed runs, shards and merges can check they belong together ([`manifest`]).
 
 pub mod axis;
 pub mod columns;
 pub mod expr;
+pub mod manifest;
 pub mod shard;
 
 use std::sync::atomic::{AtomicBool, Ordering};
