@@ -1,16 +1,8 @@
 //! The command line as a user meets it: exit codes, one-line errors, whole outputs.
 
-use assert_cmd::Command;
+mod common;
 
-fn cmd() -> Command {
-    Command::cargo_bin("moving-mass").unwrap()
-}
-
-fn example(name: &str) -> String {
-    let out = cmd().args(["example", name]).output().unwrap();
-    assert!(out.status.success());
-    String::from_utf8(out.stdout).unwrap()
-}
+use common::{assert_success, cmd, example, holds_anything, simulate_into};
 
 /// Writes a scenario edited from `example1` and runs simulate on it with --out; returns
 /// (exit code, stderr, whether the output directory holds anything).
@@ -21,14 +13,8 @@ fn run_edited(from: &str, to: &str) -> (i32, String, bool) {
     let path = dir.path().join("bad.toml");
     std::fs::write(&path, text.replacen(from, to, 1)).unwrap();
     let out_dir = dir.path().join("out");
-    let out = cmd()
-        .arg("simulate")
-        .arg(&path)
-        .arg("--out")
-        .arg(&out_dir)
-        .output()
-        .unwrap();
-    let wrote = out_dir.exists() && std::fs::read_dir(&out_dir).unwrap().next().is_some();
+    let out = simulate_into(&path, &out_dir);
+    let wrote = holds_anything(&out_dir);
     (
         out.status.code().unwrap(),
         String::from_utf8(out.stderr).unwrap(),
@@ -120,13 +106,7 @@ fn a_numerical_failure_exits_1_with_one_line_and_writes_nothing() {
     )
     .unwrap();
     let out_dir = dir.path().join("out");
-    let out = cmd()
-        .arg("simulate")
-        .arg(&path)
-        .arg("--out")
-        .arg(&out_dir)
-        .output()
-        .unwrap();
+    let out = simulate_into(&path, &out_dir);
     let err = String::from_utf8(out.stderr).unwrap();
     assert_eq!(out.status.code(), Some(1), "{err}");
     let errors: Vec<&str> = err
@@ -154,13 +134,7 @@ fn a_unit_slip_is_warned_about_on_stderr_and_in_the_summary() {
     );
     let path = dir.path().join("gpa.toml");
     std::fs::write(&path, text).unwrap();
-    let out = cmd()
-        .arg("simulate")
-        .arg(&path)
-        .arg("--out")
-        .arg(dir.path())
-        .output()
-        .unwrap();
+    let out = simulate_into(&path, dir.path());
     let err = String::from_utf8(out.stderr).unwrap();
     assert_eq!(out.status.code(), Some(0), "{err}");
     let expected = "warning: beam.youngs_modulus = 206.8 Pa is unusual for a beam (1e8 to 1e13 Pa): did you mean 206.8e9 (given in GPa)?";
@@ -238,7 +212,7 @@ fn simulate_writes_whole_deterministic_outputs() {
             .arg(&out)
             .output()
             .unwrap();
-        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        assert_success(&o);
         (o.stdout, out)
     };
     let (json_a, a) = run("a");
@@ -314,7 +288,7 @@ fn modal_reports_the_stop_and_the_positions() {
         ])
         .output()
         .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_success(&o);
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     // the paper's Fig. 6 range: 2.7455 Hz with the mass on the pin, 1.5830 Hz at mid-span
     let stop = &v["stop"];
@@ -369,7 +343,7 @@ fn modal_keeps_bending_and_axial_modes_apart() {
             .args(extra)
             .output()
             .unwrap();
-        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        assert_success(&o);
         serde_json::from_slice::<serde_json::Value>(&o.stdout).unwrap()
     };
     // Bare-beam closed forms (the mass sits on the pin at x = 0).
@@ -592,7 +566,7 @@ fn run_in(dir: &std::path::Path, args: &[&str]) -> (i32, String, bool) {
         .arg(&out_dir)
         .output()
         .unwrap();
-    let wrote = out_dir.exists() && std::fs::read_dir(&out_dir).unwrap().next().is_some();
+    let wrote = holds_anything(&out_dir);
     (
         out.status.code().unwrap(),
         String::from_utf8(out.stderr).unwrap(),
@@ -773,7 +747,7 @@ fn table_profiles_take_real_logs() {
         .args(["simulate", "t.toml", "--json"])
         .output()
         .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_success(&o);
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     assert!(
         v["rms"]["residual"]["dynamic_deflection_m"]

@@ -1,17 +1,9 @@
 //! `[[moves]]` on the command line: the per-stop table, `stops` in summary.json, and bad cycles
 //! refused with one line naming the key (exit 2, nothing written).
 
-use assert_cmd::Command;
+mod common;
 
-fn cmd() -> Command {
-    Command::cargo_bin("moving-mass").unwrap()
-}
-
-fn example(name: &str) -> String {
-    let out = cmd().args(["example", name]).output().unwrap();
-    assert!(out.status.success());
-    String::from_utf8(out.stdout).unwrap()
-}
+use common::{cmd, example, simulate_into};
 
 #[test]
 fn simulate_prints_the_stops_and_writes_them() {
@@ -85,13 +77,7 @@ fn bad_cycles_exit_2_with_one_line_and_write_nothing() {
         let path = dir.path().join("bad.toml");
         std::fs::write(&path, base.replacen(from, to, 1)).unwrap();
         let out_dir = dir.path().join("out");
-        let out = cmd()
-            .arg("simulate")
-            .arg(&path)
-            .arg("--out")
-            .arg(&out_dir)
-            .output()
-            .unwrap();
+        let out = simulate_into(&path, &out_dir);
         let stderr = String::from_utf8(out.stderr).unwrap();
         println!("{stderr}");
         assert_eq!(out.status.code(), Some(2), "{stderr}");

@@ -2,17 +2,13 @@
 //! out; garbage and impossible requests refused with one line and exit code 2, nothing
 //! written.
 
-use assert_cmd::Command;
+mod common;
 
-fn cmd() -> Command {
-    Command::cargo_bin("moving-mass").unwrap()
-}
+use common::{assert_success, cmd, example, simulate_into};
 
 /// `midspan-stop` with 4 s of residual and ζ₁ ≈ 0.01 (η = 0.2 1/s), E scaled by `e_factor`.
 fn scenario_text(e_factor: f64) -> String {
-    let out = cmd().args(["example", "midspan-stop"]).output().unwrap();
-    let text = String::from_utf8(out.stdout).unwrap();
-    let text = text
+    let text = example("midspan-stop")
         .replace("residual_time = 2.0", "residual_time = 4.0")
         .replace(
             "youngs_modulus = 206.8e9",
@@ -26,18 +22,8 @@ fn scenario_text(e_factor: f64) -> String {
 fn simulate(dir: &std::path::Path, text: &str) -> std::path::PathBuf {
     let path = dir.join("machine.toml");
     std::fs::write(&path, text).unwrap();
-    let out = cmd()
-        .arg("simulate")
-        .arg(&path)
-        .arg("--out")
-        .arg(dir.join("sim"))
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let out = simulate_into(&path, &dir.join("sim"));
+    assert_success(&out);
     dir.join("sim/timeseries.csv")
 }
 
@@ -52,11 +38,7 @@ fn identify_reads_a_simulation_log_and_writes_json_and_plots() {
         .arg(dir.path().join("id"))
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_success(&out);
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["sample_rate_hz"].as_f64(), Some(1000.0));
     // The default window starts when the mass has stopped, at t_m = 3 s.
@@ -183,11 +165,7 @@ fn calibrate_from_a_stiffer_machine_recovers_ei_and_refuses_the_impossible() {
         .arg(&out_dir)
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_success(&out);
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let after = v["changes"][0]["after"].as_f64().unwrap();
     // Only EI enters: I must grow by E's factor, 1.07, within 0.5 %.

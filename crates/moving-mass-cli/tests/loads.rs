@@ -1,11 +1,9 @@
 //! The moving-load side of the command line: the `bridge-two-axle` example (two axles that
 //! drive onto a 20 m span and off again) and the refusals of the nodal scheme.
 
-use assert_cmd::Command;
+mod common;
 
-fn cmd() -> Command {
-    Command::cargo_bin("moving-mass").unwrap()
-}
+use common::{assert_success, cmd, example, simulate_into};
 
 /// `simulate --example bridge-two-axle`: the deck starts and ends empty, so its initial
 /// deflection is the bare self-weight sag 5 q L⁴ / (384 EI) (nodally exact: 1e-9) and f_1m at
@@ -26,11 +24,7 @@ fn bridge_two_axle_crosses_on_and_off_the_span() {
         .arg(dir.path())
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_success(&out);
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let (l, e, i, rho, a, g) = (20.0_f64, 35e9_f64, 0.23, 2500.0, 2.0, 9.81);
     let (ei, rho_a) = (e * i, rho * a);
@@ -60,16 +54,9 @@ fn bridge_two_axle_crosses_on_and_off_the_span() {
 /// are refused with one line naming the key, exit 2, nothing written.
 #[test]
 fn nodal_scheme_refuses_axles_and_off_beam_travel() {
-    let text = String::from_utf8(
-        cmd()
-            .args(["example", "bridge-two-axle"])
-            .output()
-            .unwrap()
-            .stdout,
-    )
-    .unwrap()
-    .replace("scheme = \"continuous\"", "scheme = \"nodal\"")
-    .replace("camber = \"self-weight\"", "");
+    let text = example("bridge-two-axle")
+        .replace("scheme = \"continuous\"", "scheme = \"nodal\"")
+        .replace("camber = \"self-weight\"", "");
     for (edit, key) in [
         (text.clone(), "load.axles"),
         (
@@ -84,13 +71,7 @@ fn nodal_scheme_refuses_axles_and_off_beam_travel() {
         let path = dir.path().join("s.toml");
         std::fs::write(&path, edit).unwrap();
         let out_dir = dir.path().join("out");
-        let out = cmd()
-            .arg("simulate")
-            .arg(&path)
-            .arg("--out")
-            .arg(&out_dir)
-            .output()
-            .unwrap();
+        let out = simulate_into(&path, &out_dir);
         let err = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(2), "{err}");
         assert_eq!(err.lines().count(), 1, "{err}");

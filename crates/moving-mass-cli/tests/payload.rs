@@ -2,11 +2,9 @@
 //! columns and summary fields, and a bad `[payload]` key is refused with one line, exit 2,
 //! nothing written.
 
-use assert_cmd::Command;
+mod common;
 
-fn cmd() -> Command {
-    Command::cargo_bin("moving-mass").unwrap()
-}
+use common::{assert_success, cmd, example, simulate_into};
 
 /// crane-payload: the summary's sway fields are there and consistent with the time series
 /// (the largest |θ| after the stop, f_p = √(g/l)/2π for l = 4 m), the rope force starts at
@@ -20,11 +18,7 @@ fn crane_payload_writes_sway_columns_and_summary() {
         .arg(dir.path())
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_success(&out);
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let fp = v["pendulum_frequency_hz"].as_f64().unwrap();
     let exact = (9.81f64 / 4.0).sqrt() / (2.0 * std::f64::consts::PI);
@@ -64,24 +58,11 @@ fn crane_payload_writes_sway_columns_and_summary() {
 #[test]
 fn bad_payload_key_is_refused_with_one_line() {
     let dir = tempfile::tempdir().unwrap();
-    let text = cmd()
-        .args(["example", "crane-payload"])
-        .output()
-        .unwrap()
-        .stdout;
-    let text = String::from_utf8(text)
-        .unwrap()
-        .replace("rope_length = 4.0", "rope_length = -4.0");
+    let text = example("crane-payload").replace("rope_length = 4.0", "rope_length = -4.0");
     let file = dir.path().join("bad.toml");
     std::fs::write(&file, text).unwrap();
     let out_dir = dir.path().join("out");
-    let out = cmd()
-        .arg("simulate")
-        .arg(&file)
-        .arg("--out")
-        .arg(&out_dir)
-        .output()
-        .unwrap();
+    let out = simulate_into(&file, &out_dir);
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(err.lines().count(), 1, "{err}");

@@ -1,10 +1,8 @@
 //! `moving-mass profile`: the drive table, its JSON segments, and `[drive]` warnings.
 
-use assert_cmd::Command;
+mod common;
 
-fn cmd() -> Command {
-    Command::cargo_bin("moving-mass").unwrap()
-}
+use common::{assert_success, cmd};
 
 /// The README's gantry beam (3 m aluminium box, 5 kg carriage to mid-span), with `profile` as
 /// its [profile] body and `extra` appended.
@@ -26,11 +24,7 @@ fn summary(path: &std::path::Path) -> serde_json::Value {
         .arg("--json")
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_success(&out);
     serde_json::from_slice(&out.stdout).unwrap()
 }
 
@@ -53,11 +47,7 @@ fn drive_table_is_exact_and_replays_as_a_table_profile() {
         .arg(&csv)
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_success(&out);
     let text = std::fs::read_to_string(&csv).unwrap();
     let mut lines = text.lines();
     assert_eq!(

@@ -6,41 +6,9 @@
 
 use std::path::{Path, PathBuf};
 
-use assert_cmd::Command;
+mod common;
 
-fn cmd() -> Command {
-    Command::cargo_bin("moving-mass").unwrap()
-}
-
-/// `table2-unshaped` with n_fe = 20, written into `dir`.
-fn small_scenario(dir: &Path) -> PathBuf {
-    let out = cmd().args(["example", "table2-unshaped"]).output().unwrap();
-    let text = String::from_utf8(out.stdout).unwrap();
-    assert!(text.contains("elements = 200"));
-    let path = dir.join("small.toml");
-    std::fs::write(&path, text.replacen("elements = 200", "elements = 20", 1)).unwrap();
-    path
-}
-
-struct Run {
-    code: i32,
-    stdout: String,
-    stderr: String,
-}
-
-fn run(args: &[&str], env: &[(&str, &str)]) -> Run {
-    let mut c = cmd();
-    c.args(args);
-    for (k, v) in env {
-        c.env(k, v);
-    }
-    let o = c.output().unwrap();
-    Run {
-        code: o.status.code().unwrap(),
-        stdout: String::from_utf8(o.stdout).unwrap(),
-        stderr: String::from_utf8(o.stderr).unwrap(),
-    }
-}
+use common::{Run, refused, run, small_scenario};
 
 fn s(p: &Path) -> &str {
     p.to_str().unwrap()
@@ -96,12 +64,6 @@ fn assert_same_files(a: &Path, b: &Path) {
             b.display()
         );
     }
-}
-
-fn refused(r: &Run, needle: &str) {
-    assert_eq!(r.code, 2, "{}", r.stderr);
-    assert_eq!(r.stderr.trim_end().lines().count(), 1, "{}", r.stderr);
-    assert!(r.stderr.contains(needle), "wanted {needle:?}: {}", r.stderr);
 }
 
 #[test]

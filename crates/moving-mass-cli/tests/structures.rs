@@ -2,11 +2,9 @@
 //! `modal`, its summary names the structure with the masses worked out here by hand, and the
 //! structure keys are refused where they do not apply.
 
-use assert_cmd::Command;
+mod common;
 
-fn cmd() -> Command {
-    Command::cargo_bin("moving-mass").unwrap()
-}
+use common::{cmd, example, simulate_into};
 
 /// (example, supports, span lengths in m, total beam mass in kg = (ρA + added) L + point masses)
 const EXAMPLES: [(&str, &str, &[f64], f64); 3] = [
@@ -96,19 +94,12 @@ fn the_cantilever_sensor_is_its_tip() {
 
 /// Runs `simulate` on `example1` edited by `(from, to)`: (exit code, stderr).
 fn edited(from: &str, to: &str) -> (i32, String) {
-    let text =
-        String::from_utf8(cmd().args(["example", "example1"]).output().unwrap().stdout).unwrap();
+    let text = example("example1");
     assert!(text.contains(from), "{from}");
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("s.toml");
     std::fs::write(&path, text.replacen(from, to, 1)).unwrap();
-    let o = cmd()
-        .arg("simulate")
-        .arg(&path)
-        .arg("--out")
-        .arg(dir.path().join("out"))
-        .output()
-        .unwrap();
+    let o = simulate_into(&path, &dir.path().join("out"));
     assert!(!dir.path().join("out").exists(), "nothing is written");
     (
         o.status.code().unwrap(),

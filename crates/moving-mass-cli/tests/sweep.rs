@@ -1,34 +1,16 @@
 //! `moving-mass sweep`: the grid, the files, resuming, refusing a different command, failed
 //! points and bad arguments. Small meshes (n_fe = 20) keep every test well under a second.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
-use assert_cmd::Command;
+mod common;
+
+use common::{Run, assert_success, cmd, refused, small_scenario};
 
 const TIE: &str = "profile.accel_time=profile.decel_time";
 const HEADER: &str = "profile.decel_time,profile.accel_time,rms_motion_dynamic_deflection_m,\
 rms_motion_acceleration_m_s2,rms_residual_dynamic_deflection_m,rms_residual_acceleration_m_s2,\
 f1_stop_hz,t1_stop_s,peak_velocity_m_s,peak_acceleration_m_s2,peak_dynamic_deflection_m,error";
-
-fn cmd() -> Command {
-    Command::cargo_bin("moving-mass").unwrap()
-}
-
-/// `table2-unshaped` with n_fe = 20, written into `dir`.
-fn small_scenario(dir: &Path) -> PathBuf {
-    let out = cmd().args(["example", "table2-unshaped"]).output().unwrap();
-    let text = String::from_utf8(out.stdout).unwrap();
-    assert!(text.contains("elements = 200"));
-    let path = dir.join("small.toml");
-    std::fs::write(&path, text.replacen("elements = 200", "elements = 20", 1)).unwrap();
-    path
-}
-
-struct Run {
-    code: i32,
-    stdout: String,
-    stderr: String,
-}
 
 fn sweep(scenario: &Path, out: &Path, extra: &[&str]) -> Run {
     let o = cmd()
@@ -39,11 +21,7 @@ fn sweep(scenario: &Path, out: &Path, extra: &[&str]) -> Run {
         .args(extra)
         .output()
         .unwrap();
-    Run {
-        code: o.status.code().unwrap(),
-        stdout: String::from_utf8(o.stdout).unwrap(),
-        stderr: String::from_utf8(o.stderr).unwrap(),
-    }
+    Run::of(o)
 }
 
 fn json(run: &Run) -> serde_json::Value {
@@ -343,7 +321,7 @@ fn reproduce_writes_the_report_with_the_papers_numbers() {
         .arg(&out)
         .output()
         .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_success(&o);
     let stdout = String::from_utf8(o.stdout).unwrap();
     for f in [
         "report.md",
@@ -384,9 +362,7 @@ fn results(out: &Path) -> Vec<Vec<String>> {
 }
 
 fn refused_without_writing(r: &Run, out: &Path, needle: &str) {
-    assert_eq!(r.code, 2, "{}", r.stderr);
-    assert_eq!(r.stderr.trim_end().lines().count(), 1, "{}", r.stderr);
-    assert!(r.stderr.contains(needle), "{}", r.stderr);
+    refused(r, needle);
     assert!(!out.exists(), "wrote {}", out.display());
 }
 
