@@ -22,7 +22,7 @@ use std::f64::consts::PI;
 use common::{EI, L, RHO_A};
 use moving_mass::analysis::simulate;
 use moving_mass::scenario::{AxleSection, Scenario};
-use reference::galerkin::{GalerkinState, modal_deflection};
+use reference::galerkin::{GalerkinState, deflection_at};
 use reference::{
     GalerkinParams, TrapezoidalProfile, fryba_modal_state, galerkin_moving_mass_states,
     speed_from_parameter,
@@ -159,20 +159,7 @@ fn two_force_axles_entering_and_leaving_match_fryba() {
 
 /// The oracle's mid-span history at t by cubic Hermite interpolation between its RK4 steps.
 fn oracle_at(states: &[GalerkinState], t: f64) -> f64 {
-    let k = states
-        .partition_point(|s| s.t <= t)
-        .clamp(1, states.len() - 1);
-    let (a, b) = (&states[k - 1], &states[k]);
-    let h = b.t - a.t;
-    let x = 0.5 * L;
-    let (w0, w1) = (modal_deflection(&a.q, L, x), modal_deflection(&b.q, L, x));
-    let (v0, v1) = (modal_deflection(&a.qd, L, x), modal_deflection(&b.qd, L, x));
-    let s = ((t - a.t) / h).clamp(0.0, 1.0);
-    let (s2, s3) = (s * s, s * s * s);
-    (2.0 * s3 - 3.0 * s2 + 1.0) * w0
-        + (s3 - 2.0 * s2 + s) * h * v0
-        + (-2.0 * s3 + 3.0 * s2) * w1
-        + (s3 - s2) * h * v1
+    deflection_at(states, L, 0.5 * L, t)
 }
 
 /// The full moving-mass model with two heavy axles (each ρAL/2, so the pair weighs as much

@@ -254,11 +254,13 @@ fn bare_beam_matches_the_closed_form() {
     }
 }
 
-#[test]
-fn point_mass_on_nodes_matches_the_exact_frequency_equation() {
+/// The first two bending frequencies of the 10 m beam on 200 elements with a 70 kg and a
+/// 350 kg point mass at rest at each of `positions` (m), by `scheme`, against the exact
+/// frequency equation: within 1e-5.
+fn point_mass_matches_the_exact_frequency_equation(scheme: &str, positions: [f64; 3]) {
     for mass in [70.0, 350.0] {
-        let model = model(10.0, 200, mass, "nodal", None);
-        for a in [2.0, 3.5, 5.0] {
+        let model = model(10.0, 200, mass, scheme, None);
+        for a in positions {
             let exact = exact_frequencies(10.0, mass, a, 2);
             let modes = modal::modes_at(&model, a, 4).unwrap();
             let fe = bending(&modes);
@@ -276,25 +278,14 @@ fn point_mass_on_nodes_matches_the_exact_frequency_equation() {
 }
 
 #[test]
+fn point_mass_on_nodes_matches_the_exact_frequency_equation() {
+    point_mass_matches_the_exact_frequency_equation("nodal", [2.0, 3.5, 5.0]);
+}
+
+#[test]
 fn point_mass_inside_elements_matches_the_exact_frequency_equation() {
-    for mass in [70.0, 350.0] {
-        let model = model(10.0, 200, mass, "continuous", None);
-        // off the nodes (h = 0.05 m): ξ = 0.4, 0.25, 0.8
-        for a in [2.02, 3.5125, 4.99] {
-            let exact = exact_frequencies(10.0, mass, a, 2);
-            let modes = modal::modes_at(&model, a, 4).unwrap();
-            let fe = bending(&modes);
-            for k in 0..2 {
-                assert!(
-                    rel(fe[k].frequency_hz, exact[k]) < 1e-5,
-                    "m = {mass}, a = {a}: f{} = {} vs exact {}",
-                    k + 1,
-                    fe[k].frequency_hz,
-                    exact[k]
-                );
-            }
-        }
-    }
+    // off the nodes (h = 0.05 m): ξ = 0.4, 0.25, 0.8
+    point_mass_matches_the_exact_frequency_equation("continuous", [2.02, 3.5125, 4.99]);
 }
 
 #[test]

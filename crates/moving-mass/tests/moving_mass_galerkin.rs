@@ -26,7 +26,7 @@ use std::f64::consts::PI;
 
 use common::{EI, L, RHO_A};
 use moving_mass::analysis::simulate;
-use reference::galerkin::{GalerkinState, modal_deflection};
+use reference::galerkin::{GalerkinState, deflection_at};
 use reference::{GalerkinParams, TrapezoidalProfile, galerkin_moving_mass_states};
 
 const G: f64 = 9.81;
@@ -71,21 +71,7 @@ impl Oracle {
     }
 
     fn at(&self, t: f64) -> f64 {
-        let k = self
-            .states
-            .partition_point(|s| s.t <= t)
-            .clamp(1, self.states.len() - 1);
-        let (a, b) = (&self.states[k - 1], &self.states[k]);
-        let h = b.t - a.t;
-        let x = 0.5 * L;
-        let (w0, w1) = (modal_deflection(&a.q, L, x), modal_deflection(&b.q, L, x));
-        let (v0, v1) = (modal_deflection(&a.qd, L, x), modal_deflection(&b.qd, L, x));
-        let s = ((t - a.t) / h).clamp(0.0, 1.0);
-        let (s2, s3) = (s * s, s * s * s);
-        (2.0 * s3 - 3.0 * s2 + 1.0) * w0
-            + (s3 - 2.0 * s2 + s) * h * v0
-            + (-2.0 * s3 + 3.0 * s2) * w1
-            + (s3 - s2) * h * v1
+        deflection_at(&self.states, L, 0.5 * L, t)
     }
 }
 

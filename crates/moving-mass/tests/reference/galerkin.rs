@@ -229,6 +229,25 @@ pub fn modal_deflection(q: &[f64], l: f64, x: f64) -> f64 {
         .sum()
 }
 
+/// The deflection at x (m) of a recorded history `states` at any time t (s), by cubic
+/// Hermite interpolation between its steps (w and ẇ at both ends; error O(dt⁴) in the step
+/// dt); t outside the history takes the nearest end step's value.
+pub fn deflection_at(states: &[GalerkinState], l: f64, x: f64, t: f64) -> f64 {
+    let k = states
+        .partition_point(|s| s.t <= t)
+        .clamp(1, states.len() - 1);
+    let (a, b) = (&states[k - 1], &states[k]);
+    let h = b.t - a.t;
+    let (w0, w1) = (modal_deflection(&a.q, l, x), modal_deflection(&b.q, l, x));
+    let (v0, v1) = (modal_deflection(&a.qd, l, x), modal_deflection(&b.qd, l, x));
+    let s = ((t - a.t) / h).clamp(0.0, 1.0);
+    let (s2, s3) = (s * s, s * s * s);
+    (2.0 * s3 - 3.0 * s2 + 1.0) * w0
+        + (s3 - 2.0 * s2 + s) * h * v0
+        + (-2.0 * s3 + 3.0 * s2) * w1
+        + (s3 - s2) * h * v1
+}
+
 /// Self-weight sag w_sw(x) = −ρA g x (L³ − 2L x² + x³)/(24 EI), m (upward positive).
 pub fn self_weight_sag(ei: f64, rho_a: f64, l: f64, g: f64, x: f64) -> f64 {
     -rho_a * g * x * (l.powi(3) - 2.0 * l * x * x + x.powi(3)) / (24.0 * ei)
