@@ -642,9 +642,28 @@ impl TwistedFactor {
     /// `y = L_{[0,q)}⁻¹ b`, and rows `q..q+bw` get `b_i −= Σ_{k<q} l_ik y_k`.
     #[inline]
     fn forward_top(&self, q: usize, b: &mut [f64]) {
+        match self.bw {
+            3 => self.forward_top_fixed::<3>(q, b),
+            1 => self.forward_top_fixed::<1>(q, b),
+            _ => self.forward_top_fixed::<0>(q, b),
+        }
+    }
+
+    /// [`forward_top`](Self::forward_top); with `BW == bw` the rows whose band lies inside
+    /// `0..q` take a fixed-length dot in the same order (same bits, no loop over a run-time
+    /// length), and every other row (or every row, `BW ≠ bw`) the general one. So for all the
+    /// substitutions below.
+    #[inline]
+    fn forward_top_fixed<const BW: usize>(&self, q: usize, b: &mut [f64]) {
         let (n, bw) = (self.n, self.bw);
         let w = 2 * bw + 1;
         for i in 0..(q + bw).min(n) {
+            if BW == bw && i >= BW && i < q {
+                let l: &[f64; BW] = self.lu[i * w..i * w + BW].try_into().expect("BW");
+                let x: &[f64; BW] = b[i - BW..i].try_into().expect("BW");
+                b[i] = sub_dot(b[i], l, x);
+                continue;
+            }
             let lo = i.saturating_sub(bw);
             let hi = i.min(q);
             if lo < hi {
@@ -658,12 +677,28 @@ impl TwistedFactor {
     /// `x_j` for `j ≥ q`: `x_i = (y_i − Σ_{j>i} u_ij x_j) / u_ii`.
     #[inline]
     fn backward_top(&self, q: usize, b: &mut [f64]) {
+        match self.bw {
+            3 => self.backward_top_fixed::<3>(q, b),
+            1 => self.backward_top_fixed::<1>(q, b),
+            _ => self.backward_top_fixed::<0>(q, b),
+        }
+    }
+
+    #[inline]
+    fn backward_top_fixed<const BW: usize>(&self, q: usize, b: &mut [f64]) {
         let (n, bw) = (self.n, self.bw);
         let w = 2 * bw + 1;
         for i in (0..q).rev() {
-            let hi = (i + bw + 1).min(n);
             let s0 = i * w + bw + 1;
-            b[i] = sub_dot_rev(b[i], &self.lu[s0..s0 + hi - i - 1], &b[i + 1..hi]) * self.inv_u[i];
+            let acc = if BW == bw && i + BW < n {
+                let u: &[f64; BW] = self.lu[s0..s0 + BW].try_into().expect("BW");
+                let x: &[f64; BW] = b[i + 1..i + 1 + BW].try_into().expect("BW");
+                sub_dot_rev(b[i], u, x)
+            } else {
+                let hi = (i + bw + 1).min(n);
+                sub_dot_rev(b[i], &self.lu[s0..s0 + hi - i - 1], &b[i + 1..hi])
+            };
+            b[i] = acc * self.inv_u[i];
         }
     }
 
@@ -671,9 +706,25 @@ impl TwistedFactor {
     /// `y = Ũ_{[q,n)}⁻¹ b`, and rows `q−bw..q` get `b_i −= Σ_{k≥q} ũ_ik y_k`.
     #[inline]
     fn forward_bottom(&self, q: usize, b: &mut [f64]) {
+        match self.bw {
+            3 => self.forward_bottom_fixed::<3>(q, b),
+            1 => self.forward_bottom_fixed::<1>(q, b),
+            _ => self.forward_bottom_fixed::<0>(q, b),
+        }
+    }
+
+    #[inline]
+    fn forward_bottom_fixed<const BW: usize>(&self, q: usize, b: &mut [f64]) {
         let (n, bw) = (self.n, self.bw);
         let w = 2 * bw + 1;
         for i in (q.saturating_sub(bw)..n).rev() {
+            if BW == bw && i + 1 >= q && i + BW < n {
+                let s0 = i * w + bw + 1;
+                let u: &[f64; BW] = self.ul[s0..s0 + BW].try_into().expect("BW");
+                let x: &[f64; BW] = b[i + 1..i + 1 + BW].try_into().expect("BW");
+                b[i] = sub_dot_rev(b[i], u, x);
+                continue;
+            }
             let lo = (i + 1).max(q);
             let hi = (i + bw + 1).min(n);
             if lo < hi {
@@ -687,12 +738,28 @@ impl TwistedFactor {
     /// `j < q`: `x_i = (y_i − Σ_{j<i} l̃_ij x_j) / l̃_ii`.
     #[inline]
     fn backward_bottom(&self, q: usize, b: &mut [f64]) {
+        match self.bw {
+            3 => self.backward_bottom_fixed::<3>(q, b),
+            1 => self.backward_bottom_fixed::<1>(q, b),
+            _ => self.backward_bottom_fixed::<0>(q, b),
+        }
+    }
+
+    #[inline]
+    fn backward_bottom_fixed<const BW: usize>(&self, q: usize, b: &mut [f64]) {
         let bw = self.bw;
         let w = 2 * bw + 1;
         for i in q..self.n {
-            let lo = i.saturating_sub(bw);
-            let s0 = i * w + lo + bw - i;
-            b[i] = sub_dot(b[i], &self.ul[s0..s0 + i - lo], &b[lo..i]) * self.inv_l[i];
+            let acc = if BW == bw && i >= BW {
+                let l: &[f64; BW] = self.ul[i * w..i * w + BW].try_into().expect("BW");
+                let x: &[f64; BW] = b[i - BW..i].try_into().expect("BW");
+                sub_dot(b[i], l, x)
+            } else {
+                let lo = i.saturating_sub(bw);
+                let s0 = i * w + lo + bw - i;
+                sub_dot(b[i], &self.ul[s0..s0 + i - lo], &b[lo..i])
+            };
+            b[i] = acc * self.inv_l[i];
         }
     }
 }

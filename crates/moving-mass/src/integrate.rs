@@ -555,11 +555,14 @@ impl<'a> Stepper<'a> {
         let a = &c.a;
         let s = &mut self.state;
         let (eta, beta) = (self.eta, self.beta);
-        for i in 0..s.d.len() {
-            let y1 = a[0] * s.d[i] + a[2] * s.v[i] + a[3] * s.a[i];
-            let y2 = a[1] * s.d[i] + a[4] * s.v[i] + a[5] * s.a[i];
-            self.y1[i] = y1 + eta * y2;
-            self.y2[i] = y2;
+        // element by element over zipped slices (no index checks, so the loop vectorizes;
+        // the same operations, so the same bits)
+        let ys = self.y1.iter_mut().zip(self.y2.iter_mut());
+        for ((o1, o2), ((d, v), acc)) in ys.zip(s.d.iter().zip(&s.v).zip(&s.a)) {
+            let y1 = a[0] * d + a[2] * v + a[3] * acc;
+            let y2 = a[1] * d + a[4] * v + a[5] * acc;
+            *o1 = y1 + eta * y2;
+            *o2 = y2;
         }
         // rhs = f + M₀(y1 + η y2) + β K₀ y2 + Σ [ΔM(y1 + η y2) + ΔC y2 + f_k (+ ΔK d_sw)]
         self.rhs.copy_from_slice(&self.sys.load);
@@ -597,12 +600,12 @@ impl<'a> Stepper<'a> {
             }
             Some(h) => h.step_solve(f, &blocks, &mut self.rhs, s, c, self.camber.as_deref())?,
         }
-        for i in 0..s.d.len() {
-            let dn = self.rhs[i];
-            let an = a[0] * (dn - s.d[i]) - a[2] * s.v[i] - a[3] * s.a[i];
-            s.v[i] += a[6] * s.a[i] + a[7] * an;
-            s.a[i] = an;
-            s.d[i] = dn;
+        let dva = s.d.iter_mut().zip(s.v.iter_mut()).zip(s.a.iter_mut());
+        for (((d, v), acc), &dn) in dva.zip(&self.rhs) {
+            let an = a[0] * (dn - *d) - a[2] * *v - a[3] * *acc;
+            *v += a[6] * *acc + a[7] * an;
+            *acc = an;
+            *d = dn;
         }
         self.bodies.recover(a, &s.d, &s.v, self.camber.as_deref());
         Ok(())
