@@ -200,30 +200,36 @@ impl BandMatrix {
             1 => self.mul_vec_add_fixed::<3>(alpha, x, y),
             _ => {
                 for (i, yi) in y.iter_mut().enumerate() {
-                    let (lo, hi, s) = self.row_range(i);
-                    *yi += alpha * dot(&self.data[s..s + hi - lo], &x[lo..hi]);
+                    *yi += alpha * self.row_dot(i, x);
                 }
             }
         }
     }
 
+    /// Row `i` of `A` times `x`, over the row's band inside the matrix.
+    #[inline]
+    fn row_dot(&self, i: usize, x: &[f64]) -> f64 {
+        let (lo, hi, s) = self.row_range(i);
+        dot(&self.data[s..s + hi - lo], &x[lo..hi])
+    }
+
     /// [`BandMatrix::mul_vec_add`] for a band of width `W = 2 bw + 1`: the rows whose band
-    /// lies inside the matrix take a dot product of fixed length `W`, summed in the same order
-    /// as the general path, so the result is bit-identical and the loop unrolls.
+    /// lies inside the matrix (`bw ≤ i < n − bw`) take a dot product of fixed length `W`, as
+    /// whole band rows against windows of `x` (no index arithmetic or checks per row), summed
+    /// in the same order as the general path, so the result is bit-identical and the loop
+    /// unrolls; the first and last `bw` rows take the general path.
     fn mul_vec_add_fixed<const W: usize>(&self, alpha: f64, x: &[f64], y: &mut [f64]) {
-        let bw = self.bw;
+        let (n, bw) = (self.n, self.bw);
         debug_assert_eq!(W, 2 * bw + 1);
-        for (i, yi) in y.iter_mut().enumerate() {
-            if i < bw || i + bw >= self.n {
-                let (lo, hi, s) = self.row_range(i);
-                *yi += alpha * dot(&self.data[s..s + hi - lo], &x[lo..hi]);
-            } else {
-                let a: &[f64; W] = self.data[i * W..(i + 1) * W]
-                    .try_into()
-                    .expect("a band row");
-                let b: &[f64; W] = x[i - bw..i - bw + W].try_into().expect("W entries");
-                *yi += alpha * dot(a, b);
-            }
+        let inner = if n >= W { bw..n - bw } else { n..n };
+        let rows = self.data[inner.start * W..inner.end * W].chunks_exact(W);
+        for ((yi, a), b) in y[inner.clone()].iter_mut().zip(rows).zip(x.windows(W)) {
+            let a: &[f64; W] = a.try_into().expect("a band row");
+            let b: &[f64; W] = b.try_into().expect("W entries");
+            *yi += alpha * dot(a, b);
+        }
+        for i in (0..inner.start).chain(inner.end..n) {
+            y[i] += alpha * self.row_dot(i, x);
         }
     }
 
