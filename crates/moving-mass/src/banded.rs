@@ -491,8 +491,7 @@ impl TwistedFactor {
         let w = 2 * bw + 1;
 
         // 1. Eliminate T (top-down) and R (bottom-up) from the right-hand side.
-        self.forward_top(p, b);
-        self.forward_bottom(p + m, b);
+        self.forward_both(p, b);
 
         // 2. Assemble the dense Schur complement S.
         let mut s = [0.0_f64; MAX_BLOCK * MAX_BLOCK];
@@ -539,9 +538,7 @@ impl TwistedFactor {
     /// left it, back-substitutes through `T` (upwards) and `R` (downwards), so that `b` holds
     /// the whole solution `x`. Cost `O(n·bw)`.
     pub fn back_substitute_from_block(&self, p: usize, b: &mut [f64]) {
-        let m = self.bw + 1;
-        self.backward_top(p, b);
-        self.backward_bottom(p + m, b);
+        self.backward_both(p, b);
     }
 
     /// Solves `(A0 + Σ_k E_k) x = b` in place for several dense `m×m` blocks `E_k` at
@@ -646,7 +643,6 @@ impl TwistedFactor {
 
     /// Forward substitution with `L` over columns `0..q`: rows `0..q` become
     /// `y = L_{[0,q)}⁻¹ b`, and rows `q..q+bw` get `b_i −= Σ_{k<q} l_ik y_k`.
-    #[inline]
     fn forward_top(&self, q: usize, b: &mut [f64]) {
         match self.bw {
             3 => self.forward_top_fixed::<3>(q, b),
@@ -655,33 +651,14 @@ impl TwistedFactor {
         }
     }
 
-    /// [`forward_top`](Self::forward_top); with `BW == bw` the rows whose band lies inside
-    /// `0..q` take a fixed-length dot in the same order (same bits, no loop over a run-time
-    /// length), and every other row (or every row, `BW ≠ bw`) the general one. So for all the
-    /// substitutions below.
-    #[inline]
     fn forward_top_fixed<const BW: usize>(&self, q: usize, b: &mut [f64]) {
-        let (n, bw) = (self.n, self.bw);
-        let w = 2 * bw + 1;
-        for i in 0..(q + bw).min(n) {
-            if BW == bw && i >= BW && i < q {
-                let l: &[f64; BW] = self.lu[i * w..i * w + BW].try_into().expect("BW");
-                let x: &[f64; BW] = b[i - BW..i].try_into().expect("BW");
-                b[i] = sub_dot(b[i], l, x);
-                continue;
-            }
-            let lo = i.saturating_sub(bw);
-            let hi = i.min(q);
-            if lo < hi {
-                let s0 = i * w + lo + bw - i;
-                b[i] = sub_dot(b[i], &self.lu[s0..s0 + hi - lo], &b[lo..hi]);
-            }
+        for i in 0..(q + self.bw).min(self.n) {
+            self.forward_top_row::<BW>(q, i, b);
         }
     }
 
     /// Back substitution with `U` over rows `q−1` down to `0`, using the already known
     /// `x_j` for `j ≥ q`: `x_i = (y_i − Σ_{j>i} u_ij x_j) / u_ii`.
-    #[inline]
     fn backward_top(&self, q: usize, b: &mut [f64]) {
         match self.bw {
             3 => self.backward_top_fixed::<3>(q, b),
@@ -690,83 +667,154 @@ impl TwistedFactor {
         }
     }
 
-    #[inline]
     fn backward_top_fixed<const BW: usize>(&self, q: usize, b: &mut [f64]) {
-        let (n, bw) = (self.n, self.bw);
-        let w = 2 * bw + 1;
         for i in (0..q).rev() {
-            let s0 = i * w + bw + 1;
-            let acc = if BW == bw && i + BW < n {
-                let u: &[f64; BW] = self.lu[s0..s0 + BW].try_into().expect("BW");
-                let x: &[f64; BW] = b[i + 1..i + 1 + BW].try_into().expect("BW");
-                sub_dot_rev(b[i], u, x)
-            } else {
-                let hi = (i + bw + 1).min(n);
-                sub_dot_rev(b[i], &self.lu[s0..s0 + hi - i - 1], &b[i + 1..hi])
-            };
-            b[i] = acc * self.inv_u[i];
+            self.backward_top_row::<BW>(i, b);
         }
     }
 
-    /// Forward substitution with `Ũ` over columns `n−1` down to `q`: rows `q..n` become
-    /// `y = Ũ_{[q,n)}⁻¹ b`, and rows `q−bw..q` get `b_i −= Σ_{k≥q} ũ_ik y_k`.
-    #[inline]
-    fn forward_bottom(&self, q: usize, b: &mut [f64]) {
+    /// Step 1 of the block solve: [`forward_top`](Self::forward_top) over `0..p` and the
+    /// bottom-up forward substitution with `Ũ` over columns `n−1` down to `q = p + bw + 1`
+    /// (rows `q..n` become `y = Ũ_{[q,n)}⁻¹ b`, rows `q−bw..q` get `b_i −= Σ_{k≥q} ũ_ik y_k`).
+    /// The two recurrences are independent on `T` and `R`, so their rows are taken in turn,
+    /// one of each: the processor overlaps the two dependency chains. Every row sees the
+    /// same operations in the same order as one sweep after the other (the rows of `B`
+    /// that both update, the top sweep's first), so the result is bit-identical.
+    fn forward_both(&self, p: usize, b: &mut [f64]) {
         match self.bw {
-            3 => self.forward_bottom_fixed::<3>(q, b),
-            1 => self.forward_bottom_fixed::<1>(q, b),
-            _ => self.forward_bottom_fixed::<0>(q, b),
+            3 => self.forward_both_fixed::<3>(p, b),
+            1 => self.forward_both_fixed::<1>(p, b),
+            _ => self.forward_both_fixed::<0>(p, b),
         }
     }
 
-    #[inline]
-    fn forward_bottom_fixed<const BW: usize>(&self, q: usize, b: &mut [f64]) {
-        let (n, bw) = (self.n, self.bw);
-        let w = 2 * bw + 1;
-        for i in (q.saturating_sub(bw)..n).rev() {
-            if BW == bw && i + 1 >= q && i + BW < n {
-                let s0 = i * w + bw + 1;
-                let u: &[f64; BW] = self.ul[s0..s0 + BW].try_into().expect("BW");
-                let x: &[f64; BW] = b[i + 1..i + 1 + BW].try_into().expect("BW");
-                b[i] = sub_dot_rev(b[i], u, x);
-                continue;
+    fn forward_both_fixed<const BW: usize>(&self, p: usize, b: &mut [f64]) {
+        let q = p + self.bw + 1;
+        let mut top = 0..p;
+        let mut bottom = (q..self.n).rev();
+        loop {
+            let (t, u) = (top.next(), bottom.next());
+            if t.is_none() && u.is_none() {
+                break;
             }
-            let lo = (i + 1).max(q);
-            let hi = (i + bw + 1).min(n);
-            if lo < hi {
-                let s0 = i * w + lo + bw - i;
-                b[i] = sub_dot_rev(b[i], &self.ul[s0..s0 + hi - lo], &b[lo..hi]);
+            if let Some(i) = t {
+                self.forward_top_row::<BW>(p, i, b);
+            }
+            if let Some(i) = u {
+                self.forward_bottom_row::<BW>(q, i, b);
             }
         }
-    }
-
-    /// Back substitution with `L̃` over rows `q..n`, using the already known `x_j` for
-    /// `j < q`: `x_i = (y_i − Σ_{j<i} l̃_ij x_j) / l̃_ii`.
-    #[inline]
-    fn backward_bottom(&self, q: usize, b: &mut [f64]) {
-        match self.bw {
-            3 => self.backward_bottom_fixed::<3>(q, b),
-            1 => self.backward_bottom_fixed::<1>(q, b),
-            _ => self.backward_bottom_fixed::<0>(q, b),
+        for i in p..p + self.bw {
+            self.forward_top_row::<BW>(p, i, b);
+        }
+        for i in (p + 1..q).rev() {
+            self.forward_bottom_row::<BW>(q, i, b);
         }
     }
 
+    /// Step 3 of the block solve: back substitution with `U` over rows `p−1` down to `0`
+    /// and with `L̃` over rows `q..n` (`x_i = (y_i − Σ_{j<i} l̃_ij x_j) / l̃_ii`), both from the
+    /// known `x_B`; independent, so taken row by row in turn as in
+    /// [`forward_both`](Self::forward_both) (same bits).
+    fn backward_both(&self, p: usize, b: &mut [f64]) {
+        match self.bw {
+            3 => self.backward_both_fixed::<3>(p, b),
+            1 => self.backward_both_fixed::<1>(p, b),
+            _ => self.backward_both_fixed::<0>(p, b),
+        }
+    }
+
+    fn backward_both_fixed<const BW: usize>(&self, p: usize, b: &mut [f64]) {
+        let mut top = (0..p).rev();
+        let mut bottom = p + self.bw + 1..self.n;
+        loop {
+            let (t, u) = (top.next(), bottom.next());
+            if t.is_none() && u.is_none() {
+                break;
+            }
+            if let Some(i) = t {
+                self.backward_top_row::<BW>(i, b);
+            }
+            if let Some(i) = u {
+                self.backward_bottom_row::<BW>(i, b);
+            }
+        }
+    }
+
+    /// Row `i` of [`forward_top`](Self::forward_top) (columns `< q`). With `BW == bw` a row
+    /// whose band lies inside `0..q` takes a fixed-length dot in the same order (same bits,
+    /// no loop over a run-time length); every other row (or every row, `BW ≠ bw`) the
+    /// general one. So for the three other rows below.
     #[inline]
-    fn backward_bottom_fixed<const BW: usize>(&self, q: usize, b: &mut [f64]) {
+    fn forward_top_row<const BW: usize>(&self, q: usize, i: usize, b: &mut [f64]) {
         let bw = self.bw;
         let w = 2 * bw + 1;
-        for i in q..self.n {
-            let acc = if BW == bw && i >= BW {
-                let l: &[f64; BW] = self.ul[i * w..i * w + BW].try_into().expect("BW");
-                let x: &[f64; BW] = b[i - BW..i].try_into().expect("BW");
-                sub_dot(b[i], l, x)
-            } else {
-                let lo = i.saturating_sub(bw);
-                let s0 = i * w + lo + bw - i;
-                sub_dot(b[i], &self.ul[s0..s0 + i - lo], &b[lo..i])
-            };
-            b[i] = acc * self.inv_l[i];
+        if BW == bw && i >= BW && i < q {
+            let l: &[f64; BW] = self.lu[i * w..i * w + BW].try_into().expect("BW");
+            let x: &[f64; BW] = b[i - BW..i].try_into().expect("BW");
+            b[i] = sub_dot(b[i], l, x);
+            return;
         }
+        let lo = i.saturating_sub(bw);
+        let hi = i.min(q);
+        if lo < hi {
+            let s0 = i * w + lo + bw - i;
+            b[i] = sub_dot(b[i], &self.lu[s0..s0 + hi - lo], &b[lo..hi]);
+        }
+    }
+
+    /// Row `i` of [`backward_top`](Self::backward_top).
+    #[inline]
+    fn backward_top_row<const BW: usize>(&self, i: usize, b: &mut [f64]) {
+        let (n, bw) = (self.n, self.bw);
+        let s0 = i * (2 * bw + 1) + bw + 1;
+        let acc = if BW == bw && i + BW < n {
+            let u: &[f64; BW] = self.lu[s0..s0 + BW].try_into().expect("BW");
+            let x: &[f64; BW] = b[i + 1..i + 1 + BW].try_into().expect("BW");
+            sub_dot_rev(b[i], u, x)
+        } else {
+            let hi = (i + bw + 1).min(n);
+            sub_dot_rev(b[i], &self.lu[s0..s0 + hi - i - 1], &b[i + 1..hi])
+        };
+        b[i] = acc * self.inv_u[i];
+    }
+
+    /// Row `i` of the bottom-up forward substitution over columns `≥ q`
+    /// ([`forward_both`](Self::forward_both)).
+    #[inline]
+    fn forward_bottom_row<const BW: usize>(&self, q: usize, i: usize, b: &mut [f64]) {
+        let (n, bw) = (self.n, self.bw);
+        let w = 2 * bw + 1;
+        if BW == bw && i + 1 >= q && i + BW < n {
+            let s0 = i * w + bw + 1;
+            let u: &[f64; BW] = self.ul[s0..s0 + BW].try_into().expect("BW");
+            let x: &[f64; BW] = b[i + 1..i + 1 + BW].try_into().expect("BW");
+            b[i] = sub_dot_rev(b[i], u, x);
+            return;
+        }
+        let lo = (i + 1).max(q);
+        let hi = (i + bw + 1).min(n);
+        if lo < hi {
+            let s0 = i * w + lo + bw - i;
+            b[i] = sub_dot_rev(b[i], &self.ul[s0..s0 + hi - lo], &b[lo..hi]);
+        }
+    }
+
+    /// Row `i` of the back substitution with `L̃` ([`backward_both`](Self::backward_both)).
+    #[inline]
+    fn backward_bottom_row<const BW: usize>(&self, i: usize, b: &mut [f64]) {
+        let bw = self.bw;
+        let w = 2 * bw + 1;
+        let acc = if BW == bw && i >= BW {
+            let l: &[f64; BW] = self.ul[i * w..i * w + BW].try_into().expect("BW");
+            let x: &[f64; BW] = b[i - BW..i].try_into().expect("BW");
+            sub_dot(b[i], l, x)
+        } else {
+            let lo = i.saturating_sub(bw);
+            let s0 = i * w + lo + bw - i;
+            sub_dot(b[i], &self.ul[s0..s0 + i - lo], &b[lo..i])
+        };
+        b[i] = acc * self.inv_l[i];
     }
 }
 
