@@ -9,9 +9,14 @@
 # the same beam, mesh, Newmark parameters and step, with the mass as a moving force (OpenSees
 # has no moving mass), factorized once. moving-mass runs `simulate
 # scenarios/example1-continuous.toml --json` (the moving mass with all its terms, the summary
-# with f_1m). Both wall time and CPU time (user + sys) are reported: on a loaded machine the CPU
-# time is the fairer measure. The same move as a force in moving-mass checks that the two
-# models agree (minimum mid-span deflection). OpenSees is not a test dependency.
+# with f_1m). Outputs: neither side writes a file. OpenSees reads the mid-span deflection after
+# every step (one analyze(1) per step) and prints its minimum; moving-mass keeps every sample
+# in memory (the time series it would write with --out), reduces them to the summary (rms by
+# region, peaks, f_1m by a Lanczos solve, about 2 % of its instructions) and prints it as JSON:
+# it does at least the work OpenSees does. Both wall time and CPU time (user + sys) are
+# reported: on a loaded machine the CPU time is the fairer measure. The same move as a force
+# in moving-mass checks that the two models agree (minimum mid-span deflection). OpenSees is
+# not a test dependency.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 TARGET=${CARGO_TARGET_DIR:-target}

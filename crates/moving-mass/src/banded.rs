@@ -422,8 +422,8 @@ impl TwistedFactor {
     /// Cost `O(n·bw)`. Panics unless `b.len() == n`.
     pub fn solve_in_place(&self, b: &mut [f64]) {
         assert_eq!(b.len(), self.n, "b must have length n");
-        self.forward_top(self.n, b);
-        self.backward_top(self.n, b);
+        self.sweep(Sweep::ForwardTop, self.n, b);
+        self.sweep(Sweep::BackwardTop, self.n, b);
     }
 
     /// Solves `(A0 + E) x = b` in place (`b` is overwritten with `x`), where `E` is the dense
@@ -491,7 +491,7 @@ impl TwistedFactor {
         let w = 2 * bw + 1;
 
         // 1. Eliminate T (top-down) and R (bottom-up) from the right-hand side.
-        self.forward_both(p, b);
+        self.sweep(Sweep::ForwardBoth, p, b);
 
         // 2. Assemble the dense Schur complement S.
         let mut s = [0.0_f64; MAX_BLOCK * MAX_BLOCK];
@@ -538,7 +538,7 @@ impl TwistedFactor {
     /// left it, back-substitutes through `T` (upwards) and `R` (downwards), so that `b` holds
     /// the whole solution `x`. Cost `O(n·bw)`.
     pub fn back_substitute_from_block(&self, p: usize, b: &mut [f64]) {
-        self.backward_both(p, b);
+        self.sweep(Sweep::BackwardBoth, p, b);
     }
 
     /// Solves `(A0 + Σ_k E_k) x = b` in place for several dense `m×m` blocks `E_k` at
@@ -641,107 +641,58 @@ impl TwistedFactor {
         Ok(())
     }
 
-    /// Forward substitution with `L` over columns `0..q`: rows `0..q` become
-    /// `y = L_{[0,q)}⁻¹ b`, and rows `q..q+bw` get `b_i −= Σ_{k<q} l_ik y_k`.
-    fn forward_top(&self, q: usize, b: &mut [f64]) {
+    /// Runs one of the substitutions of [`Sweep`] on `b`, with the fixed-length rows of the
+    /// band's half-bandwidth where it has them (3 for the bending system, 1).
+    fn sweep(&self, which: Sweep, q: usize, b: &mut [f64]) {
         match self.bw {
-            3 => self.forward_top_fixed::<3>(q, b),
-            1 => self.forward_top_fixed::<1>(q, b),
-            _ => self.forward_top_fixed::<0>(q, b),
+            3 => self.sweep_fixed::<3>(which, q, b),
+            1 => self.sweep_fixed::<1>(which, q, b),
+            _ => self.sweep_fixed::<0>(which, q, b),
         }
     }
 
-    fn forward_top_fixed<const BW: usize>(&self, q: usize, b: &mut [f64]) {
-        for i in 0..(q + self.bw).min(self.n) {
-            self.forward_top_row::<BW>(q, i, b);
-        }
-    }
-
-    /// Back substitution with `U` over rows `q−1` down to `0`, using the already known
-    /// `x_j` for `j ≥ q`: `x_i = (y_i − Σ_{j>i} u_ij x_j) / u_ii`.
-    fn backward_top(&self, q: usize, b: &mut [f64]) {
-        match self.bw {
-            3 => self.backward_top_fixed::<3>(q, b),
-            1 => self.backward_top_fixed::<1>(q, b),
-            _ => self.backward_top_fixed::<0>(q, b),
-        }
-    }
-
-    fn backward_top_fixed<const BW: usize>(&self, q: usize, b: &mut [f64]) {
-        for i in (0..q).rev() {
-            self.backward_top_row::<BW>(i, b);
-        }
-    }
-
-    /// Step 1 of the block solve: [`forward_top`](Self::forward_top) over `0..p` and the
-    /// bottom-up forward substitution with `Ũ` over columns `n−1` down to `q = p + bw + 1`
-    /// (rows `q..n` become `y = Ũ_{[q,n)}⁻¹ b`, rows `q−bw..q` get `b_i −= Σ_{k≥q} ũ_ik y_k`).
-    /// The two recurrences are independent on `T` and `R`, so their rows are taken in turn,
-    /// one of each: the processor overlaps the two dependency chains. Every row sees the
-    /// same operations in the same order as one sweep after the other (the rows of `B`
-    /// that both update, the top sweep's first), so the result is bit-identical.
-    fn forward_both(&self, p: usize, b: &mut [f64]) {
-        match self.bw {
-            3 => self.forward_both_fixed::<3>(p, b),
-            1 => self.forward_both_fixed::<1>(p, b),
-            _ => self.forward_both_fixed::<0>(p, b),
-        }
-    }
-
-    fn forward_both_fixed<const BW: usize>(&self, p: usize, b: &mut [f64]) {
-        let q = p + self.bw + 1;
-        let mut top = 0..p;
-        let mut bottom = (q..self.n).rev();
-        loop {
-            let (t, u) = (top.next(), bottom.next());
-            if t.is_none() && u.is_none() {
-                break;
+    fn sweep_fixed<const BW: usize>(&self, which: Sweep, q: usize, b: &mut [f64]) {
+        let (n, bw) = (self.n, self.bw);
+        match which {
+            Sweep::ForwardTop => {
+                for i in 0..(q + bw).min(n) {
+                    self.forward_top_row::<BW>(q, i, b);
+                }
             }
-            if let Some(i) = t {
-                self.forward_top_row::<BW>(p, i, b);
+            Sweep::BackwardTop => {
+                for i in (0..q).rev() {
+                    self.backward_top_row::<BW>(i, b);
+                }
             }
-            if let Some(i) = u {
-                self.forward_bottom_row::<BW>(q, i, b);
+            Sweep::ForwardBoth => {
+                let (p, r) = (q, q + bw + 1);
+                in_turn(
+                    b,
+                    (0..p, |i, b: &mut [f64]| self.forward_top_row::<BW>(p, i, b)),
+                    ((r..n).rev(), |i, b: &mut [f64]| {
+                        self.forward_bottom_row::<BW>(r, i, b)
+                    }),
+                );
+                for i in p..p + bw {
+                    self.forward_top_row::<BW>(p, i, b);
+                }
+                for i in (p + 1..r).rev() {
+                    self.forward_bottom_row::<BW>(r, i, b);
+                }
             }
-        }
-        for i in p..p + self.bw {
-            self.forward_top_row::<BW>(p, i, b);
-        }
-        for i in (p + 1..q).rev() {
-            self.forward_bottom_row::<BW>(q, i, b);
-        }
-    }
-
-    /// Step 3 of the block solve: back substitution with `U` over rows `p−1` down to `0`
-    /// and with `L̃` over rows `q..n` (`x_i = (y_i − Σ_{j<i} l̃_ij x_j) / l̃_ii`), both from the
-    /// known `x_B`; independent, so taken row by row in turn as in
-    /// [`forward_both`](Self::forward_both) (same bits).
-    fn backward_both(&self, p: usize, b: &mut [f64]) {
-        match self.bw {
-            3 => self.backward_both_fixed::<3>(p, b),
-            1 => self.backward_both_fixed::<1>(p, b),
-            _ => self.backward_both_fixed::<0>(p, b),
-        }
-    }
-
-    fn backward_both_fixed<const BW: usize>(&self, p: usize, b: &mut [f64]) {
-        let mut top = (0..p).rev();
-        let mut bottom = p + self.bw + 1..self.n;
-        loop {
-            let (t, u) = (top.next(), bottom.next());
-            if t.is_none() && u.is_none() {
-                break;
-            }
-            if let Some(i) = t {
-                self.backward_top_row::<BW>(i, b);
-            }
-            if let Some(i) = u {
-                self.backward_bottom_row::<BW>(i, b);
-            }
+            Sweep::BackwardBoth => in_turn(
+                b,
+                ((0..q).rev(), |i, b: &mut [f64]| {
+                    self.backward_top_row::<BW>(i, b)
+                }),
+                (q + bw + 1..n, |i, b: &mut [f64]| {
+                    self.backward_bottom_row::<BW>(i, b)
+                }),
+            ),
         }
     }
 
-    /// Row `i` of [`forward_top`](Self::forward_top) (columns `< q`). With `BW == bw` a row
+    /// Row `i` of [`Sweep::ForwardTop`] (columns `< q`). With `BW == bw` a row
     /// whose band lies inside `0..q` takes a fixed-length dot in the same order (same bits,
     /// no loop over a run-time length); every other row (or every row, `BW ≠ bw`) the
     /// general one. So for the three other rows below.
@@ -763,7 +714,7 @@ impl TwistedFactor {
         }
     }
 
-    /// Row `i` of [`backward_top`](Self::backward_top).
+    /// Row `i` of [`Sweep::BackwardTop`].
     #[inline]
     fn backward_top_row<const BW: usize>(&self, i: usize, b: &mut [f64]) {
         let (n, bw) = (self.n, self.bw);
@@ -780,7 +731,7 @@ impl TwistedFactor {
     }
 
     /// Row `i` of the bottom-up forward substitution over columns `≥ q`
-    /// ([`forward_both`](Self::forward_both)).
+    /// ([`Sweep::ForwardBoth`]).
     #[inline]
     fn forward_bottom_row<const BW: usize>(&self, q: usize, i: usize, b: &mut [f64]) {
         let (n, bw) = (self.n, self.bw);
@@ -800,7 +751,7 @@ impl TwistedFactor {
         }
     }
 
-    /// Row `i` of the back substitution with `L̃` ([`backward_both`](Self::backward_both)).
+    /// Row `i` of the back substitution with `L̃` ([`Sweep::BackwardBoth`]).
     #[inline]
     fn backward_bottom_row<const BW: usize>(&self, i: usize, b: &mut [f64]) {
         let bw = self.bw;
@@ -815,6 +766,57 @@ impl TwistedFactor {
             sub_dot(b[i], &self.ul[s0..s0 + i - lo], &b[lo..i])
         };
         b[i] = acc * self.inv_l[i];
+    }
+}
+
+/// The substitutions of [`TwistedFactor`]'s solves, each over the rows it names (`q` as
+/// [`TwistedFactor::sweep`] takes it).
+#[derive(Clone, Copy, Debug)]
+enum Sweep {
+    /// Forward substitution with `L` over columns `0..q`: rows `0..q` become
+    /// `y = L_{[0,q)}⁻¹ b`, and rows `q..q+bw` get `b_i −= Σ_{k<q} l_ik y_k`.
+    ForwardTop,
+    /// Back substitution with `U` over rows `q−1` down to `0`, using the already known
+    /// `x_j` for `j ≥ q`: `x_i = (y_i − Σ_{j>i} u_ij x_j) / u_ii`.
+    BackwardTop,
+    /// Step 1 of the block solve at `p = q`: `ForwardTop` over `0..p` and the bottom-up
+    /// forward substitution with `Ũ` over columns `n−1` down to `r = p + bw + 1` (rows `r..n`
+    /// become `y = Ũ_{[r,n)}⁻¹ b`, rows `r−bw..r` get `b_i −= Σ_{k≥r} ũ_ik y_k`). The two
+    /// recurrences are independent on `T` and `R`, so their rows are taken in turn
+    /// ([`in_turn`]): the processor overlaps the two dependency chains. Every row sees the same
+    /// operations in the same order as one sweep after the other (the rows of `B` that both
+    /// update, the top sweep's first), so the result is bit-identical.
+    ForwardBoth,
+    /// Step 3 of the block solve at `p = q`: back substitution with `U` over rows `p−1` down
+    /// to `0` and with `L̃` over rows `r..n` (`x_i = (y_i − Σ_{j<i} l̃_ij x_j) / l̃_ii`), both
+    /// from the known `x_B`; independent, so taken in turn as in `ForwardBoth` (same bits).
+    BackwardBoth,
+}
+
+/// Runs two independent row recurrences on `b` in turn, one row of each (then the rest of the
+/// longer): `first.1(i, b)` for the rows `i` of `first.0`, `second.1` for those of `second.0`.
+/// Each recurrence sees its rows in its own order, so the result is that of one after the
+/// other when they touch disjoint rows, and the processor overlaps the two dependency chains.
+#[inline]
+fn in_turn<A, B, F, G>(b: &mut [f64], first: (A, F), second: (B, G))
+where
+    A: Iterator<Item = usize>,
+    B: Iterator<Item = usize>,
+    F: Fn(usize, &mut [f64]),
+    G: Fn(usize, &mut [f64]),
+{
+    let ((mut rows_a, f), (mut rows_b, g)) = (first, second);
+    loop {
+        let (i, j) = (rows_a.next(), rows_b.next());
+        if i.is_none() && j.is_none() {
+            return;
+        }
+        if let Some(i) = i {
+            f(i, b);
+        }
+        if let Some(j) = j {
+            g(j, b);
+        }
     }
 }
 
