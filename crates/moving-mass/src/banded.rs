@@ -200,30 +200,36 @@ impl BandMatrix {
             1 => self.mul_vec_add_fixed::<3>(alpha, x, y),
             _ => {
                 for (i, yi) in y.iter_mut().enumerate() {
-                    let (lo, hi, s) = self.row_range(i);
-                    *yi += alpha * dot(&self.data[s..s + hi - lo], &x[lo..hi]);
+                    *yi += alpha * self.row_dot(i, x);
                 }
             }
         }
     }
 
+    /// Row `i` of `A` times `x`, over the row's band inside the matrix.
+    #[inline]
+    fn row_dot(&self, i: usize, x: &[f64]) -> f64 {
+        let (lo, hi, s) = self.row_range(i);
+        dot(&self.data[s..s + hi - lo], &x[lo..hi])
+    }
+
     /// [`BandMatrix::mul_vec_add`] for a band of width `W = 2 bw + 1`: the rows whose band
-    /// lies inside the matrix take a dot product of fixed length `W`, summed in the same order
-    /// as the general path, so the result is bit-identical and the loop unrolls.
+    /// lies inside the matrix (`bw ≤ i < n − bw`) take a dot product of fixed length `W`, as
+    /// whole band rows against windows of `x` (no index arithmetic or checks per row), summed
+    /// in the same order as the general path, so the result is bit-identical and the loop
+    /// unrolls; the first and last `bw` rows take the general path.
     fn mul_vec_add_fixed<const W: usize>(&self, alpha: f64, x: &[f64], y: &mut [f64]) {
-        let bw = self.bw;
+        let (n, bw) = (self.n, self.bw);
         debug_assert_eq!(W, 2 * bw + 1);
-        for (i, yi) in y.iter_mut().enumerate() {
-            if i < bw || i + bw >= self.n {
-                let (lo, hi, s) = self.row_range(i);
-                *yi += alpha * dot(&self.data[s..s + hi - lo], &x[lo..hi]);
-            } else {
-                let a: &[f64; W] = self.data[i * W..(i + 1) * W]
-                    .try_into()
-                    .expect("a band row");
-                let b: &[f64; W] = x[i - bw..i - bw + W].try_into().expect("W entries");
-                *yi += alpha * dot(a, b);
-            }
+        let inner = if n >= W { bw..n - bw } else { n..n };
+        let rows = self.data[inner.start * W..inner.end * W].chunks_exact(W);
+        for ((yi, a), b) in y[inner.clone()].iter_mut().zip(rows).zip(x.windows(W)) {
+            let a: &[f64; W] = a.try_into().expect("a band row");
+            let b: &[f64; W] = b.try_into().expect("W entries");
+            *yi += alpha * dot(a, b);
+        }
+        for i in (0..inner.start).chain(inner.end..n) {
+            y[i] += alpha * self.row_dot(i, x);
         }
     }
 
@@ -416,8 +422,8 @@ impl TwistedFactor {
     /// Cost `O(n·bw)`. Panics unless `b.len() == n`.
     pub fn solve_in_place(&self, b: &mut [f64]) {
         assert_eq!(b.len(), self.n, "b must have length n");
-        self.forward_top(self.n, b);
-        self.backward_top(self.n, b);
+        self.sweep(Sweep::ForwardTop, self.n, b);
+        self.sweep(Sweep::BackwardTop, self.n, b);
     }
 
     /// Solves `(A0 + E) x = b` in place (`b` is overwritten with `x`), where `E` is the dense
@@ -485,8 +491,7 @@ impl TwistedFactor {
         let w = 2 * bw + 1;
 
         // 1. Eliminate T (top-down) and R (bottom-up) from the right-hand side.
-        self.forward_top(p, b);
-        self.forward_bottom(p + m, b);
+        self.sweep(Sweep::ForwardBoth, p, b);
 
         // 2. Assemble the dense Schur complement S.
         let mut s = [0.0_f64; MAX_BLOCK * MAX_BLOCK];
@@ -533,9 +538,7 @@ impl TwistedFactor {
     /// left it, back-substitutes through `T` (upwards) and `R` (downwards), so that `b` holds
     /// the whole solution `x`. Cost `O(n·bw)`.
     pub fn back_substitute_from_block(&self, p: usize, b: &mut [f64]) {
-        let m = self.bw + 1;
-        self.backward_top(p, b);
-        self.backward_bottom(p + m, b);
+        self.sweep(Sweep::BackwardBoth, p, b);
     }
 
     /// Solves `(A0 + Σ_k E_k) x = b` in place for several dense `m×m` blocks `E_k` at
@@ -638,61 +641,181 @@ impl TwistedFactor {
         Ok(())
     }
 
-    /// Forward substitution with `L` over columns `0..q`: rows `0..q` become
-    /// `y = L_{[0,q)}⁻¹ b`, and rows `q..q+bw` get `b_i −= Σ_{k<q} l_ik y_k`.
-    #[inline]
-    fn forward_top(&self, q: usize, b: &mut [f64]) {
+    /// Runs one of the substitutions of [`Sweep`] on `b`, with the fixed-length rows of the
+    /// band's half-bandwidth where it has them (3 for the bending system, 1).
+    fn sweep(&self, which: Sweep, q: usize, b: &mut [f64]) {
+        match self.bw {
+            3 => self.sweep_fixed::<3>(which, q, b),
+            1 => self.sweep_fixed::<1>(which, q, b),
+            _ => self.sweep_fixed::<0>(which, q, b),
+        }
+    }
+
+    fn sweep_fixed<const BW: usize>(&self, which: Sweep, q: usize, b: &mut [f64]) {
         let (n, bw) = (self.n, self.bw);
-        let w = 2 * bw + 1;
-        for i in 0..(q + bw).min(n) {
-            let lo = i.saturating_sub(bw);
-            let hi = i.min(q);
-            if lo < hi {
-                let s0 = i * w + lo + bw - i;
-                b[i] = sub_dot(b[i], &self.lu[s0..s0 + hi - lo], &b[lo..hi]);
+        match which {
+            Sweep::ForwardTop => {
+                for i in 0..(q + bw).min(n) {
+                    self.forward_top_row::<BW>(q, i, b);
+                }
             }
-        }
-    }
-
-    /// Back substitution with `U` over rows `q−1` down to `0`, using the already known
-    /// `x_j` for `j ≥ q`: `x_i = (y_i − Σ_{j>i} u_ij x_j) / u_ii`.
-    #[inline]
-    fn backward_top(&self, q: usize, b: &mut [f64]) {
-        let (n, bw) = (self.n, self.bw);
-        let w = 2 * bw + 1;
-        for i in (0..q).rev() {
-            let hi = (i + bw + 1).min(n);
-            let s0 = i * w + bw + 1;
-            b[i] = sub_dot_rev(b[i], &self.lu[s0..s0 + hi - i - 1], &b[i + 1..hi]) * self.inv_u[i];
-        }
-    }
-
-    /// Forward substitution with `Ũ` over columns `n−1` down to `q`: rows `q..n` become
-    /// `y = Ũ_{[q,n)}⁻¹ b`, and rows `q−bw..q` get `b_i −= Σ_{k≥q} ũ_ik y_k`.
-    #[inline]
-    fn forward_bottom(&self, q: usize, b: &mut [f64]) {
-        let (n, bw) = (self.n, self.bw);
-        let w = 2 * bw + 1;
-        for i in (q.saturating_sub(bw)..n).rev() {
-            let lo = (i + 1).max(q);
-            let hi = (i + bw + 1).min(n);
-            if lo < hi {
-                let s0 = i * w + lo + bw - i;
-                b[i] = sub_dot_rev(b[i], &self.ul[s0..s0 + hi - lo], &b[lo..hi]);
+            Sweep::BackwardTop => {
+                for i in (0..q).rev() {
+                    self.backward_top_row::<BW>(i, b);
+                }
             }
+            Sweep::ForwardBoth => {
+                let (p, r) = (q, q + bw + 1);
+                in_turn(
+                    b,
+                    (0..p, |i, b: &mut [f64]| self.forward_top_row::<BW>(p, i, b)),
+                    ((r..n).rev(), |i, b: &mut [f64]| {
+                        self.forward_bottom_row::<BW>(r, i, b)
+                    }),
+                );
+                for i in p..p + bw {
+                    self.forward_top_row::<BW>(p, i, b);
+                }
+                for i in (p + 1..r).rev() {
+                    self.forward_bottom_row::<BW>(r, i, b);
+                }
+            }
+            Sweep::BackwardBoth => in_turn(
+                b,
+                ((0..q).rev(), |i, b: &mut [f64]| {
+                    self.backward_top_row::<BW>(i, b)
+                }),
+                (q + bw + 1..n, |i, b: &mut [f64]| {
+                    self.backward_bottom_row::<BW>(i, b)
+                }),
+            ),
         }
     }
 
-    /// Back substitution with `L̃` over rows `q..n`, using the already known `x_j` for
-    /// `j < q`: `x_i = (y_i − Σ_{j<i} l̃_ij x_j) / l̃_ii`.
+    /// Row `i` of [`Sweep::ForwardTop`] (columns `< q`). With `BW == bw` a row
+    /// whose band lies inside `0..q` takes a fixed-length dot in the same order (same bits,
+    /// no loop over a run-time length); every other row (or every row, `BW ≠ bw`) the
+    /// general one. So for the three other rows below.
     #[inline]
-    fn backward_bottom(&self, q: usize, b: &mut [f64]) {
+    fn forward_top_row<const BW: usize>(&self, q: usize, i: usize, b: &mut [f64]) {
         let bw = self.bw;
         let w = 2 * bw + 1;
-        for i in q..self.n {
+        if BW == bw && i >= BW && i < q {
+            let l: &[f64; BW] = self.lu[i * w..i * w + BW].try_into().expect("BW");
+            let x: &[f64; BW] = b[i - BW..i].try_into().expect("BW");
+            b[i] = sub_dot(b[i], l, x);
+            return;
+        }
+        let lo = i.saturating_sub(bw);
+        let hi = i.min(q);
+        if lo < hi {
+            let s0 = i * w + lo + bw - i;
+            b[i] = sub_dot(b[i], &self.lu[s0..s0 + hi - lo], &b[lo..hi]);
+        }
+    }
+
+    /// Row `i` of [`Sweep::BackwardTop`].
+    #[inline]
+    fn backward_top_row<const BW: usize>(&self, i: usize, b: &mut [f64]) {
+        let (n, bw) = (self.n, self.bw);
+        let s0 = i * (2 * bw + 1) + bw + 1;
+        let acc = if BW == bw && i + BW < n {
+            let u: &[f64; BW] = self.lu[s0..s0 + BW].try_into().expect("BW");
+            let x: &[f64; BW] = b[i + 1..i + 1 + BW].try_into().expect("BW");
+            sub_dot_rev(b[i], u, x)
+        } else {
+            let hi = (i + bw + 1).min(n);
+            sub_dot_rev(b[i], &self.lu[s0..s0 + hi - i - 1], &b[i + 1..hi])
+        };
+        b[i] = acc * self.inv_u[i];
+    }
+
+    /// Row `i` of the bottom-up forward substitution over columns `≥ q`
+    /// ([`Sweep::ForwardBoth`]).
+    #[inline]
+    fn forward_bottom_row<const BW: usize>(&self, q: usize, i: usize, b: &mut [f64]) {
+        let (n, bw) = (self.n, self.bw);
+        let w = 2 * bw + 1;
+        if BW == bw && i + 1 >= q && i + BW < n {
+            let s0 = i * w + bw + 1;
+            let u: &[f64; BW] = self.ul[s0..s0 + BW].try_into().expect("BW");
+            let x: &[f64; BW] = b[i + 1..i + 1 + BW].try_into().expect("BW");
+            b[i] = sub_dot_rev(b[i], u, x);
+            return;
+        }
+        let lo = (i + 1).max(q);
+        let hi = (i + bw + 1).min(n);
+        if lo < hi {
+            let s0 = i * w + lo + bw - i;
+            b[i] = sub_dot_rev(b[i], &self.ul[s0..s0 + hi - lo], &b[lo..hi]);
+        }
+    }
+
+    /// Row `i` of the back substitution with `L̃` ([`Sweep::BackwardBoth`]).
+    #[inline]
+    fn backward_bottom_row<const BW: usize>(&self, i: usize, b: &mut [f64]) {
+        let bw = self.bw;
+        let w = 2 * bw + 1;
+        let acc = if BW == bw && i >= BW {
+            let l: &[f64; BW] = self.ul[i * w..i * w + BW].try_into().expect("BW");
+            let x: &[f64; BW] = b[i - BW..i].try_into().expect("BW");
+            sub_dot(b[i], l, x)
+        } else {
             let lo = i.saturating_sub(bw);
             let s0 = i * w + lo + bw - i;
-            b[i] = sub_dot(b[i], &self.ul[s0..s0 + i - lo], &b[lo..i]) * self.inv_l[i];
+            sub_dot(b[i], &self.ul[s0..s0 + i - lo], &b[lo..i])
+        };
+        b[i] = acc * self.inv_l[i];
+    }
+}
+
+/// The substitutions of [`TwistedFactor`]'s solves, each over the rows it names (`q` as
+/// [`TwistedFactor::sweep`] takes it).
+#[derive(Clone, Copy, Debug)]
+enum Sweep {
+    /// Forward substitution with `L` over columns `0..q`: rows `0..q` become
+    /// `y = L_{[0,q)}⁻¹ b`, and rows `q..q+bw` get `b_i −= Σ_{k<q} l_ik y_k`.
+    ForwardTop,
+    /// Back substitution with `U` over rows `q−1` down to `0`, using the already known
+    /// `x_j` for `j ≥ q`: `x_i = (y_i − Σ_{j>i} u_ij x_j) / u_ii`.
+    BackwardTop,
+    /// Step 1 of the block solve at `p = q`: `ForwardTop` over `0..p` and the bottom-up
+    /// forward substitution with `Ũ` over columns `n−1` down to `r = p + bw + 1` (rows `r..n`
+    /// become `y = Ũ_{[r,n)}⁻¹ b`, rows `r−bw..r` get `b_i −= Σ_{k≥r} ũ_ik y_k`). The two
+    /// recurrences are independent on `T` and `R`, so their rows are taken in turn
+    /// ([`in_turn`]): the processor overlaps the two dependency chains. Every row sees the same
+    /// operations in the same order as one sweep after the other (the rows of `B` that both
+    /// update, the top sweep's first), so the result is bit-identical.
+    ForwardBoth,
+    /// Step 3 of the block solve at `p = q`: back substitution with `U` over rows `p−1` down
+    /// to `0` and with `L̃` over rows `r..n` (`x_i = (y_i − Σ_{j<i} l̃_ij x_j) / l̃_ii`), both
+    /// from the known `x_B`; independent, so taken in turn as in `ForwardBoth` (same bits).
+    BackwardBoth,
+}
+
+/// Runs two independent row recurrences on `b` in turn, one row of each (then the rest of the
+/// longer): `first.1(i, b)` for the rows `i` of `first.0`, `second.1` for those of `second.0`.
+/// Each recurrence sees its rows in its own order, so the result is that of one after the
+/// other when they touch disjoint rows, and the processor overlaps the two dependency chains.
+#[inline]
+fn in_turn<A, B, F, G>(b: &mut [f64], first: (A, F), second: (B, G))
+where
+    A: Iterator<Item = usize>,
+    B: Iterator<Item = usize>,
+    F: Fn(usize, &mut [f64]),
+    G: Fn(usize, &mut [f64]),
+{
+    let ((mut rows_a, f), (mut rows_b, g)) = (first, second);
+    loop {
+        let (i, j) = (rows_a.next(), rows_b.next());
+        if i.is_none() && j.is_none() {
+            return;
+        }
+        if let Some(i) = i {
+            f(i, b);
+        }
+        if let Some(j) = j {
+            g(j, b);
         }
     }
 }
