@@ -9,7 +9,10 @@
 # REPEATS times (default 3) into a fresh directory; the best time is kept (other load on the
 # machine only ever slows a run down). Times are the sweep's own (`--json` "seconds": the points,
 # the journal, results.csv and the plots).
+#
+# SWEEPS=modal runs only the modal-scheme grid (the issue-14 goal), SWEEPS=all (default) all three.
 set -euo pipefail
+SWEEPS=${SWEEPS:-all}
 BIN=${BIN:-${CARGO_TARGET_DIR:-target}/release/moving-mass}
 REPEATS=${1:-3}
 CORES=$(nproc)
@@ -54,9 +57,9 @@ report() { # name, points, sweep args...
 }
 
 echo "moving-mass sweep benchmark on $CORES cores ($(uname -m)), best of $REPEATS; load: $(cut -d' ' -f1-3 /proc/loadavg)"
-report "table2-unshaped t_d sweep (n_fe=200)" 31 --example table2-unshaped \
+[ "$SWEEPS" = modal ] || report "table2-unshaped t_d sweep (n_fe=200)" 31 --example table2-unshaped \
   --vary profile.decel_time=0:1.5:0.05 --tie profile.accel_time=profile.decel_time
-report "40x25 t_d x mass grid (n_fe=50)" 1000 "$work/small.toml" \
+[ "$SWEEPS" = modal ] || report "40x25 t_d x mass grid (n_fe=50)" 1000 "$work/small.toml" \
   --vary profile.decel_time=0:1.4625:0.0375 --vary load.mass=20:140:5 \
   --tie profile.accel_time=profile.decel_time
 # the same grid with the modal scheme (issue 14) at the nodal run's residual step, 5 ms

@@ -54,6 +54,19 @@
 //! O(K k² + k³) per step. The mode loops run over padded chunks of four modes with four
 //! partial sums combined in a fixed order, so the results do not depend on vectorization.
 //!
+//! # Region 2 at rest
+//!
+//! After the stop, while the load stays at rest at one position (no breakpoint, a fixed Δt,
+//! at most one contact on the beam), the modal equations have constant coefficients,
+//! M_q = I + m φ φᵀ, C_q = η M_q + β Ω², K_q = Ω². Their real modes (the coupled modes at the
+//! stop, from the secular equation of the rank-one pencil, O(K²), verified orthonormal)
+//! diagonalize all three, and Newmark commutes with the change of coordinates, so each coupled
+//! mode is stepped as a scalar 2-state recurrence about its static equilibrium and the sample's
+//! outputs are fixed linear combinations of the states: O(K) per step with a small constant,
+//! the same discrete solution as the full step up to rounding (`Rest`; the unit tests compare
+//! it with stepping, 1e-10). Elsewhere (several axles on the beam, a cycle of moves) the run
+//! steps throughout.
+//!
 //! # Static correction
 //!
 //! The modes left out respond quasi-statically to the forces on the beam (the
@@ -319,13 +332,17 @@ impl Contact {
         let (r0, rest) = rows.split_at(k);
         let (r1, rest) = rest.split_at(k);
         let (r2, r3) = rest.split_at(k);
-        let (phi, d1, d2) = (&mut self.phi[..k], &mut self.d1[..k], &mut self.d2[..k]);
         let (n, dn, ddn) = (h.n, h.dn, h.ddn);
-        for j in 0..k {
-            let r = [r0[j], r1[j], r2[j], r3[j]];
-            phi[j] = n[0] * r[0] + n[1] * r[1] + n[2] * r[2] + n[3] * r[3];
-            d1[j] = dn[0] * r[0] + dn[1] * r[1] + dn[2] * r[2] + dn[3] * r[3];
-            d2[j] = ddn[0] * r[0] + ddn[1] * r[1] + ddn[2] * r[2] + ddn[3] * r[3];
+        // one zipped pass (no index, no bounds check: the compiler vectorizes it)
+        let rows = r0.iter().zip(r1).zip(r2.iter().zip(&r3[..k]));
+        let out = self.phi[..k]
+            .iter_mut()
+            .zip(&mut self.d1[..k])
+            .zip(&mut self.d2[..k]);
+        for (((phi, d1), d2), ((&a, &b), (&c, &d))) in out.zip(rows) {
+            *phi = n[0] * a + n[1] * b + n[2] * c + n[3] * d;
+            *d1 = dn[0] * a + dn[1] * b + dn[2] * c + dn[3] * d;
+            *d2 = ddn[0] * a + ddn[1] * b + ddn[2] * c + ddn[3] * d;
         }
         if let Some(d) = camber {
             let w = &d[self.start..self.start + 4];
@@ -407,6 +424,8 @@ struct ModalRun<'a> {
     inertial: bool,
     convective: bool,
     eta: f64,
+    /// β of the Rayleigh damping.
+    beta: f64,
     /// ω_j², and β ω_j².
     w2: Vec<f64>,
     bw2: Vec<f64>,
@@ -470,6 +489,7 @@ impl<'a> ModalRun<'a> {
             inertial: load.model != LoadModel::Force,
             convective: load.model == LoadModel::Mass,
             eta: model.damping().mass_coefficient,
+            beta,
             bw2: w2.iter().map(|w| beta * w).collect(),
             w2,
             weight_q,
@@ -672,17 +692,21 @@ impl<'a> ModalRun<'a> {
         let mut s_d1 = [[0.0; LANES]; R];
         let mut s_uc = [[0.0; LANES]; R];
         let mut s_uw = [[[0.0; LANES]; R]; R];
+        // the vectors as local slices of length kp: no reload through `self` per chunk
+        let (q_all, qd_all, qdd_all) = (&self.q[..kp], &self.qd[..kp], &self.qdd[..kp]);
+        let (dinv_all, wq_all, bw2_all) = (&self.dinv[..kp], &self.weight_q[..kp], &self.bw2[..kp]);
+        let c_all = &mut self.c[..kp];
         for ch in 0..kp / LANES {
-            let q = lanes(&self.q, ch);
-            let qd = lanes(&self.qd, ch);
-            let qdd = lanes(&self.qdd, ch);
-            let dinv = lanes(&self.dinv, ch);
-            let wq = lanes(&self.weight_q, ch);
-            let bw2 = lanes(&self.bw2, ch);
+            let q = lanes(q_all, ch);
+            let qd = lanes(qd_all, ch);
+            let qdd = lanes(qdd_all, ch);
+            let dinv = lanes(dinv_all, ch);
+            let wq = lanes(wq_all, ch);
+            let bw2 = lanes(bw2_all, ch);
             let p: [&[f64; LANES]; R] = std::array::from_fn(|c| lanes(phi[c], ch));
             let p1: [&[f64; LANES]; R] = std::array::from_fn(|c| lanes(d1[c], ch));
             let p2: [&[f64; LANES]; R] = std::array::from_fn(|c| lanes(d2[c], ch));
-            let cv = lanes_mut(&mut self.c, ch);
+            let cv = lanes_mut(c_all, ch);
             for l in 0..LANES {
                 let v2 = a[1] * q[l] + a[4] * qd[l] + a[5] * qdd[l];
                 let v1 = a[0] * q[l] + a[2] * qd[l] + a[3] * qdd[l] + eta * v2;
@@ -743,17 +767,20 @@ impl<'a> ModalRun<'a> {
         let mut s_g = [[0.0; LANES]; 3];
         let mut s_under = [[0.0; LANES]; R];
         let mut s_flex = [[0.0; LANES]; R];
+        let (c_all, dinv_all) = (&self.c[..kp], &self.dinv[..kp]);
+        let (g_all, flex_all) = (&self.sensor_q[..kp], &self.sensor_flex[..kp]);
+        let (q_all, qd_all, qdd_all) = (&mut self.q[..kp], &mut self.qd[..kp], &mut self.qdd[..kp]);
         for ch in 0..kp / LANES {
-            let cv = lanes(&self.c, ch);
-            let dinv = lanes(&self.dinv, ch);
-            let g = lanes(&self.sensor_q, ch);
-            let flex = lanes(&self.sensor_flex, ch);
+            let cv = lanes(c_all, ch);
+            let dinv = lanes(dinv_all, ch);
+            let g = lanes(g_all, ch);
+            let flex = lanes(flex_all, ch);
             let p: [&[f64; LANES]; R] = std::array::from_fn(|c| lanes(phi[c], ch));
             let p1: [&[f64; LANES]; R] = std::array::from_fn(|c| lanes(d1[c], ch));
             let p2: [&[f64; LANES]; R] = std::array::from_fn(|c| lanes(d2[c], ch));
-            let mut qv = *lanes(&self.q, ch);
-            let mut qdv = *lanes(&self.qd, ch);
-            let qdd = lanes_mut(&mut self.qdd, ch);
+            let mut qv = *lanes(q_all, ch);
+            let mut qdv = *lanes(qd_all, ch);
+            let qdd = lanes_mut(qdd_all, ch);
             for l in 0..LANES {
                 let mut qn = cv[l];
                 for c in 0..R {
@@ -776,8 +803,8 @@ impl<'a> ModalRun<'a> {
                     s_flex[c][l] += flex[l] * p[c][l];
                 }
             }
-            *lanes_mut(&mut self.qd, ch) = qdv;
-            *lanes_mut(&mut self.q, ch) = qv;
+            *lanes_mut(qd_all, ch) = qdv;
+            *lanes_mut(q_all, ch) = qv;
         }
         let mut sums = Sums {
             sensor: [lane_sum(s_g[0]), lane_sum(s_g[1]), lane_sum(s_g[2])],
@@ -1144,6 +1171,311 @@ pub fn stop_frequency(model: &Model, matrices: &BeamMatrices, modes: Option<usiz
     Ok(hi.sqrt() / std::f64::consts::TAU)
 }
 
+/// The coupled modes of the mass at rest, the real modes of the pencil (Ω², I + m φ φᵀ):
+/// Ω² ψ_i = λ_i (I + m φ φᵀ) ψ_i, ψ_iᵀ (I + m φ φᵀ) ψ_k = δ_ik (`w2` = ω_j², `phi` = φ_j,
+/// the first K entries). With μ = 1/λ, y = Ω ψ this is the symmetric rank-one update
+/// (D + m z zᵀ) y = μ y, D = Ω⁻², z = Ω⁻¹ φ (Golub, *Some modified matrix eigenvalue
+/// problems*, SIAM Review 15, 1973): a mode with φ_j = 0 is its own coupled mode (λ = ω_j²,
+/// ψ = e_j); the others' μ are the roots of the secular equation 1 + m Σ z_j² / (d_j − μ) = 0,
+/// one in each gap of the ascending d_j and the last in (d_max, d_max + m zᵀz], with
+/// y ∝ (D − μ)⁻¹ z scaled to |y|² = 1/μ. Each root is found in the variable τ = μ − d_r from
+/// the gap's left pole, so the differences d_j − μ = (d_j − d_r) − τ keep their relative
+/// accuracy near the pole. O(K²) work; the orthonormality of the result is then verified
+/// (O(K³)), and `None` (keep stepping) if it fails or two poles coincide.
+///
+/// Returns λ (K) and Ψ with ψ_i = `psi[i K .. (i + 1) K]`.
+fn coupled_modes(w2: &[f64], phi: &[f64], m: f64) -> Option<(Vec<f64>, Vec<f64>)> {
+    let k = w2.len();
+    let mut lambda = w2.to_vec();
+    let mut psi = vec![0.0; k * k];
+    for i in 0..k {
+        psi[i * k + i] = 1.0;
+    }
+    // ascending d_j = 1/ω_j²: descending ω
+    let active: Vec<usize> = (0..k)
+        .rev()
+        .filter(|&j| m != 0.0 && phi[j] != 0.0)
+        .collect();
+    let d: Vec<f64> = active.iter().map(|&j| 1.0 / w2[j]).collect();
+    let z: Vec<f64> = active.iter().map(|&j| phi[j] / w2[j].sqrt()).collect();
+    let zz: f64 = z.iter().map(|x| x * x).sum();
+    let n = active.len();
+    for r in 0..n {
+        let gap = if r + 1 < n { d[r + 1] - d[r] } else { m * zz };
+        if !(gap > 0.0 && gap.is_finite()) {
+            return None;
+        }
+        let tau = secular_root(&d, &z, m, r, gap)?;
+        let mu = d[r] + tau;
+        let slot = active[r];
+        let col = &mut psi[slot * k..(slot + 1) * k];
+        col[slot] = 0.0;
+        let mut norm2 = 0.0;
+        for (a, &j) in active.iter().enumerate() {
+            let y = z[a] / ((d[a] - d[r]) - tau);
+            norm2 += y * y;
+            col[j] = y;
+        }
+        let scale = 1.0 / (norm2 * mu).sqrt();
+        for &j in &active {
+            // ψ_j = y_j / ω_j
+            col[j] *= scale / w2[j].sqrt();
+        }
+        lambda[slot] = 1.0 / mu;
+    }
+    verified(w2, phi, m, &lambda, &psi).then_some((lambda, psi))
+}
+
+/// The root τ ∈ (0, gap) of 1 + m Σ_a z_a² / ((d_a − d_r) − τ) (increasing in τ, from −∞ to
+/// +∞ or to a positive value at the last gap's end): Newton's step, or bisection where the step
+/// leaves the bracket or does not halve |f|, to the last bits of τ.
+fn secular_root(d: &[f64], z: &[f64], m: f64, r: usize, gap: f64) -> Option<f64> {
+    let f = |tau: f64| -> (f64, f64) {
+        let (mut s, mut ds) = (0.0, 0.0);
+        for (a, za) in z.iter().enumerate() {
+            let t = za / ((d[a] - d[r]) - tau);
+            s += za * t;
+            ds += t * t;
+        }
+        (1.0 + m * s, m * ds)
+    };
+    let (mut lo, mut hi) = (0.0, gap);
+    let mut tau = 0.5 * gap;
+    let mut last = f64::INFINITY;
+    for _ in 0..200 {
+        let (v, dv) = f(tau);
+        if !v.is_finite() || !dv.is_finite() {
+            return None;
+        }
+        if v == 0.0 {
+            return Some(tau);
+        }
+        if v > 0.0 {
+            hi = tau;
+        } else {
+            lo = tau;
+        }
+        let newton = tau - v / dv;
+        let next = if newton > lo && newton < hi && v.abs() < 0.5 * last {
+            newton
+        } else {
+            0.5 * (lo + hi)
+        };
+        last = v.abs();
+        if next <= lo || next >= hi || (next - tau).abs() <= 2.0 * f64::EPSILON * tau {
+            return Some(next.clamp(lo, hi)).filter(|t| *t > 0.0);
+        }
+        tau = next;
+    }
+    None
+}
+
+/// Whether Ψᵀ (I + m φ φᵀ) Ψ = I and Ψᵀ Ω² Ψ = Λ to 1e-10 (relative to the largest λ for the
+/// second): the gate of the Region-2 recurrence, which is exact only for true modes.
+fn verified(w2: &[f64], phi: &[f64], m: f64, lambda: &[f64], psi: &[f64]) -> bool {
+    const TOL: f64 = 1e-10;
+    let k = w2.len();
+    let col = |i: usize| &psi[i * k..(i + 1) * k];
+    let h: Vec<f64> = (0..k)
+        .map(|i| col(i).iter().zip(phi).map(|(a, b)| a * b).sum())
+        .collect();
+    let top = lambda.iter().fold(0.0_f64, |a, &b| a.max(b));
+    for a in 0..k {
+        for b in 0..=a {
+            let (pa, pb) = (col(a), col(b));
+            let mut mass = m * h[a] * h[b];
+            let mut stiff = 0.0;
+            for j in 0..k {
+                mass += pa[j] * pb[j];
+                stiff += pa[j] * w2[j] * pb[j];
+            }
+            let (want_m, want_k) = if a == b { (1.0, lambda[a]) } else { (0.0, 0.0) };
+            let ok = (mass - want_m).abs() <= TOL && (stiff - want_k).abs() <= TOL * top;
+            if !ok {
+                return false;
+            }
+        }
+    }
+    true
+}
+
+/// Region 2 in the coupled modes at rest. After the stop, with the load at rest (v = a = 0) at
+/// one position, no breakpoint and a fixed Δt, the modal equations have constant coefficients:
+/// M_q = I + m φ φᵀ, C_q = η M_q + β Ω², K_q = Ω², f_q = Φᵀ f_w − m g φ (at most one contact on
+/// the beam, so that M_q is a rank-one update). In the coupled modes q = Ψ p (see
+/// [`coupled_modes`]; they diagonalize C_q too) each mode is the scalar equation
+/// p̈_i + (η + β λ_i) ṗ_i + λ_i p_i = f̂_i, f̂ = Ψᵀ f_q, and Newmark commutes with the change of
+/// coordinates, so stepping it is the same discrete solution as the full step, up to rounding.
+/// About its equilibrium p*_i = f̂_i / λ_i the mode's state x = (p − p*, ṗ) follows the fixed
+/// 2×2 recurrence x ← T_i x (Newmark enforces the equation of motion at every step, so p̈ = f̂ −
+/// c ṗ − λ p), and every output of a sample is a fixed linear function of the x_i: O(K) per
+/// step with a small constant, no mode shapes and no solve.
+struct Rest {
+    /// T_i by rows (t₀₀, t₀₁, t₁₀, t₁₁), padded with zero.
+    t: [Vec<f64>; 4],
+    /// p − p* and ṗ.
+    u: Vec<f64>,
+    v: Vec<f64>,
+    /// deflection = base + Σ (du u + dv v); velocity = Σ s v; acceleration = Σ (au u + av v).
+    du: Vec<f64>,
+    dv: Vec<f64>,
+    s: Vec<f64>,
+    au: Vec<f64>,
+    av: Vec<f64>,
+    base: f64,
+    static_deflection: f64,
+    /// Ψ, λ and p* (for going back to q, [`Rest::restore`]).
+    psi: Vec<f64>,
+    lambda: Vec<f64>,
+    p_star: Vec<f64>,
+}
+
+impl Rest {
+    /// The recurrence from the run's state after the stop, or `None` where it does not apply
+    /// (more than one contact, coinciding modes) or the coupled modes fail their check.
+    fn new(run: &ModalRun, cs: &Contacts, nc: &NewmarkCoefficients) -> Option<Self> {
+        let on = cs.on_beam();
+        if on.len() > 1 || cs.kin.velocity != 0.0 || cs.kin.acceleration != 0.0 {
+            return None;
+        }
+        let k = run.basis.len();
+        let kp = run.q.len();
+        let zeros = vec![0.0; kp];
+        let contact = on.first();
+        let phi = contact.map_or(&zeros[..], |c| &c.phi[..]);
+        let m = contact.map_or(0.0, |c| run.inertia(c));
+        let (lambda, psi) = coupled_modes(&run.w2[..k], &phi[..k], m)?;
+        let col = |i: usize| &psi[i * k..(i + 1) * k];
+        let dotk =
+            |a: &[f64], b: &[f64]| -> f64 { a[..k].iter().zip(&b[..k]).map(|(x, y)| x * y).sum() };
+        // the correction's constants, as [`ModalRun::sample`] forms them at rest
+        let (mut base, mut static_deflection) =
+            (run.self_weight_correction, run.static_self_weight);
+        let (mut load, mut lever) = (0.0, 0.0);
+        if let Some(c) = contact {
+            let (zn, weight) = run.static_weight(c);
+            lever = zn - dot(&run.sensor_flex, &c.phi);
+            base += -c.mass * run.gravity * lever;
+            static_deflection += weight;
+            load = run.contact_load(c, 0.0, 0.0);
+        }
+        let (phi_q, phi_qd) = (dotk(phi, &run.q), dotk(phi, &run.qd));
+        let mut r = Rest {
+            t: std::array::from_fn(|_| vec![0.0; kp]),
+            u: vec![0.0; kp],
+            v: vec![0.0; kp],
+            du: vec![0.0; kp],
+            dv: vec![0.0; kp],
+            s: vec![0.0; kp],
+            au: vec![0.0; kp],
+            av: vec![0.0; kp],
+            base,
+            static_deflection,
+            p_star: vec![0.0; k],
+            psi: Vec::new(),
+            lambda: Vec::new(),
+        };
+        let a = &nc.a;
+        for i in 0..k {
+            let (p, l) = (col(i), lambda[i]);
+            let h = dotk(p, phi);
+            let s = dotk(p, &run.sensor_q);
+            let c = run.eta + run.beta * l;
+            r.p_star[i] = (dotk(p, &run.weight_q) + load * h) / l;
+            base += s * r.p_star[i];
+            // p = ψᵀ M_q q
+            r.u[i] = dotk(p, &run.q) + m * h * phi_q - r.p_star[i];
+            r.v[i] = dotk(p, &run.qd) + m * h * phi_qd;
+            // one homogeneous Newmark step from (1, 0) and from (0, 1)
+            let dinv = 1.0 / (a[0] + a[1] * c + l);
+            let step = |x: f64, xd: f64| -> (f64, f64) {
+                let xdd = -c * xd - l * x;
+                let v2 = a[1] * x + a[4] * xd + a[5] * xdd;
+                let xn = dinv * (a[0] * x + a[2] * xd + a[3] * xdd + c * v2);
+                let an = a[0] * (xn - x) - a[2] * xd - a[3] * xdd;
+                (xn, xd + a[6] * xdd + a[7] * an)
+            };
+            let (e0, e1) = (step(1.0, 0.0), step(0.0, 1.0));
+            (r.t[0][i], r.t[1][i], r.t[2][i], r.t[3][i]) = (e0.0, e1.0, e0.1, e1.1);
+            // deflection: s·p − m lever h·p̈, with p̈ = −c ṗ − λ (p − p*)
+            r.du[i] = s + m * lever * h * l;
+            r.dv[i] = m * lever * h * c;
+            r.s[i] = s;
+            r.au[i] = -s * l;
+            r.av[i] = -s * c;
+        }
+        r.base = base;
+        r.psi = psi;
+        r.lambda = lambda;
+        Some(r)
+    }
+
+    /// One step; the sample's deflection, velocity and acceleration at its end.
+    fn step(&mut self) -> [f64; 3] {
+        let mut acc = [[0.0; LANES]; 3];
+        for ch in 0..self.u.len() / LANES {
+            let (t0, t1) = (lanes(&self.t[0], ch), lanes(&self.t[1], ch));
+            let (t2, t3) = (lanes(&self.t[2], ch), lanes(&self.t[3], ch));
+            let (du, dv, s) = (lanes(&self.du, ch), lanes(&self.dv, ch), lanes(&self.s, ch));
+            let (au, av) = (lanes(&self.au, ch), lanes(&self.av, ch));
+            let mut u = *lanes(&self.u, ch);
+            let mut v = *lanes(&self.v, ch);
+            for l in 0..LANES {
+                let (un, vn) = (t0[l] * u[l] + t1[l] * v[l], t2[l] * u[l] + t3[l] * v[l]);
+                u[l] = un;
+                v[l] = vn;
+                acc[0][l] += du[l] * un + dv[l] * vn;
+                acc[1][l] += s[l] * vn;
+                acc[2][l] += au[l] * un + av[l] * vn;
+            }
+            *lanes_mut(&mut self.u, ch) = u;
+            *lanes_mut(&mut self.v, ch) = v;
+        }
+        [
+            self.base + lane_sum(acc[0]),
+            lane_sum(acc[1]),
+            lane_sum(acc[2]),
+        ]
+    }
+
+    /// The sample of the last step.
+    fn sample(&self, index: usize, time: f64, kin: Kinematics, out: [f64; 3]) -> Sample {
+        Sample {
+            index,
+            time,
+            kinematics: kin,
+            deflection: out[0],
+            static_deflection: self.static_deflection,
+            velocity: out[1],
+            acceleration: out[2],
+            payload: None,
+            body: None,
+        }
+    }
+
+    /// Puts the state back into the run's modal coordinates: q = Ψ p, q̇ = Ψ ṗ, q̈ = Ψ p̈ (and
+    /// the sums of the sample, recomputed from them).
+    fn restore(&self, run: &mut ModalRun, cs: &Contacts) {
+        let k = self.lambda.len();
+        for x in [&mut run.q, &mut run.qd, &mut run.qdd] {
+            x.iter_mut().for_each(|v| *v = 0.0);
+        }
+        for i in 0..k {
+            let p = &self.psi[i * k..(i + 1) * k];
+            let (u, v) = (self.u[i], self.v[i]);
+            let c = run.eta + run.beta * self.lambda[i];
+            let a = -c * v - self.lambda[i] * u;
+            let x = self.p_star[i] + u;
+            for j in 0..k {
+                run.q[j] += p[j] * x;
+                run.qd[j] += p[j] * v;
+                run.qdd[j] += p[j] * a;
+            }
+        }
+        run.sums = run.sensor_sums(cs);
+    }
+}
+
 /// Runs a model in the modal scheme on its matrices and grid (called by
 /// [`crate::integrate::run_on`] for [`crate::model::Scheme::Modal`]).
 pub(crate) fn run_on(
@@ -1174,6 +1506,21 @@ pub fn run_with_basis(
     basis: &ModalBasis,
     observer: &mut dyn Observer,
 ) -> Result<RunInfo> {
+    Ok(run_stepping(model, matrices, grid, basis, observer, true)?.0)
+}
+
+/// [`run_with_basis`], with Region 2 by the coupled modes' recurrence ([`Rest`]) where it
+/// applies if `region_two_recurrence`, else stepped throughout (the tests compare the two);
+/// also the number of steps the recurrence took.
+fn run_stepping(
+    model: &Model,
+    matrices: &BeamMatrices,
+    grid: &TimeGrid,
+    basis: &ModalBasis,
+    observer: &mut dyn Observer,
+    region_two_recurrence: bool,
+) -> Result<(RunInfo, usize)> {
+    let mut recurrence_steps = 0;
     let mut run = ModalRun::new(model, matrices, basis)?;
     let camber = run.camber.clone();
     let camber = camber.as_deref();
@@ -1183,14 +1530,33 @@ pub fn run_with_basis(
     run.start(model.initial(), &cs)?;
     emit(run.sample(0, 0.0, &cs), observer)?;
     let mut clock = StepClock::for_motion(motion, model.gamma());
+    // Region 2 by the coupled modes' recurrence (`Rest`) while the load stays at rest
+    let mut rest: Option<Rest> = None;
+    let mut rest_tried = !region_two_recurrence || motion.as_cycle().is_some();
     for i in 1..grid.times.len() {
         let t = grid.times[i];
         let tick = clock.tick(grid.times[i - 1], t);
         let nc = *clock.coefficients();
+        let kin = motion.at(t);
+        let still = !tick.new_step && !tick.at_breakpoint && same_rest(kin, cs.kin);
+        if !rest_tried && i > grid.stop_index && still {
+            rest_tried = true;
+            rest = Rest::new(&run, &cs, &nc);
+        }
+        if let Some(r) = &mut rest {
+            if still {
+                let out = r.step();
+                emit(r.sample(i, t, kin, out), observer)?;
+                recurrence_steps += 1;
+                continue;
+            }
+            r.restore(&mut run, &cs);
+            rest = None;
+        }
         if tick.new_step {
             run.set_step(&nc);
         }
-        cs.set(basis, model, motion.at(t), camber);
+        cs.set(basis, model, kin, camber);
         let jump = if run.convective && tick.at_breakpoint {
             let l = left_limit(motion, t);
             (l.velocity != cs.kin.velocity || l.acceleration != cs.kin.acceleration).then_some(l)
@@ -1207,15 +1573,42 @@ pub fn run_with_basis(
         .map_err(|e| e.at_step(i))?;
         emit(run.sample(i, t, &cs), observer)?;
     }
-    Ok(RunInfo {
+    let info = RunInfo {
         steps: grid.steps(),
         stop_index: grid.stop_index,
         end_time: *grid.times.last().expect("grid is never empty"),
         modes_used: Some(basis.len()),
-    })
+    };
+    Ok((info, recurrence_steps))
+}
+
+/// Whether `kin` is the load at rest where `at` was: the same position, bit for bit, and no
+/// speed or acceleration in either.
+fn same_rest(kin: Kinematics, at: Kinematics) -> bool {
+    kin.position.to_bits() == at.position.to_bits()
+        && kin.velocity == 0.0
+        && kin.acceleration == 0.0
+        && at.velocity == 0.0
+        && at.acceleration == 0.0
 }
 
 fn emit(sample: Sample, observer: &mut dyn Observer) -> Result<()> {
+    // a sum of finite values is finite unless it overflows: only then, or at a non-finite
+    // value, the column-by-column search (the modal scheme has no payload and no body)
+    let k = &sample.kinematics;
+    let sum = sample.time
+        + k.position
+        + k.velocity
+        + k.acceleration
+        + sample.deflection
+        + sample.static_deflection
+        + sample.dynamic_deflection()
+        + sample.velocity
+        + sample.acceleration;
+    if sum.is_finite() && sample.payload.is_none() && sample.body.is_none() {
+        observer.observe(&sample);
+        return Ok(());
+    }
     match sample.first_non_finite() {
         Some(column) => Err(non_finite_sample(&sample, column)),
         None => {
@@ -1234,6 +1627,11 @@ mod tests {
     /// A 10-element beam with Rayleigh damping and a trapezoid whose corners fall on the grid
     /// (so the breakpoint restart runs), in the given scheme and load model.
     fn model(scheme: &str, load_model: &str, modes: Option<usize>) -> Model {
+        model_stopping_at(scheme, load_model, modes, 7.0)
+    }
+
+    /// [`model`] with the load stopping at `stop` (m from A).
+    fn model_stopping_at(scheme: &str, load_model: &str, modes: Option<usize>, stop: f64) -> Model {
         let mut s = Scenario::from_toml_str(
             r#"
             [beam]
@@ -1264,6 +1662,7 @@ mod tests {
         )
         .unwrap();
         s.solver.scheme = Some(scheme.into());
+        s.load.stop = Some(stop);
         s.solver.modes = modes.map(|k| k as u64);
         s.load.model = Some(load_model.into());
         s.validate().unwrap()
@@ -1345,5 +1744,135 @@ mod tests {
         let rel = f1 / m.beam().bare_frequency(1) - 1.0;
         println!("f1 {f1} Hz, relative to the closed form {rel:e}");
         assert!(rel.abs() < 2e-5, "{rel}");
+    }
+
+    /// Two modes: the coupled modes are the roots of the quadratic det(Ω² − λ M_q) = 0 with
+    /// M_q = I + m φ φᵀ, written out here. Both are well conditioned, so the secular-equation
+    /// roots agree to rounding (1e-13 relative); Ψ must be M_q-orthonormal and Ω²-diagonal.
+    #[test]
+    fn coupled_modes_solve_the_two_mode_pencil() {
+        let (w2, phi, m): ([f64; 2], [f64; 2], f64) = ([1.0, 4.0], [0.5, -0.3], 2.0);
+        let (m11, m12, m22) = (
+            1.0 + m * phi[0] * phi[0],
+            m * phi[0] * phi[1],
+            1.0 + m * phi[1] * phi[1],
+        );
+        // (w2₀ − λ m11)(w2₁ − λ m22) − λ² m12² = 0
+        let a = m11 * m22 - m12 * m12;
+        let b = -(w2[0] * m22 + w2[1] * m11);
+        let c = w2[0] * w2[1];
+        let disc = (b * b - 4.0 * a * c).sqrt();
+        let mut want = [(-b - disc) / (2.0 * a), (-b + disc) / (2.0 * a)];
+        want.sort_by(f64::total_cmp);
+        let (lambda, psi) = coupled_modes(&w2, &phi, m).expect("two distinct modes");
+        let mut got = lambda.clone();
+        got.sort_by(f64::total_cmp);
+        for (g, w) in got.iter().zip(&want) {
+            assert!((g / w - 1.0).abs() < 1e-13, "{g} vs {w}");
+        }
+        for i in 0..2 {
+            let p = &psi[2 * i..2 * i + 2];
+            let r0 = w2[0] * p[0] - lambda[i] * (m11 * p[0] + m12 * p[1]);
+            let r1 = w2[1] * p[1] - lambda[i] * (m12 * p[0] + m22 * p[1]);
+            assert!(
+                r0.abs().max(r1.abs()) < 1e-13,
+                "residual of mode {i}: {r0} {r1}"
+            );
+        }
+        // a node of a mode (φ_j = 0) leaves that mode alone
+        let (lambda, psi) = coupled_modes(&w2, &[0.5, 0.0], m).unwrap();
+        assert_eq!(lambda[1], 4.0);
+        assert_eq!(&psi[2..4], &[0.0, 1.0]);
+        assert!((lambda[0] - 1.0 / (1.0 + m * 0.25)).abs() < 1e-15);
+    }
+
+    /// Region 2 by the coupled modes' recurrence is the stepped Region 2 up to rounding:
+    /// Newmark commutes with the change of coordinates q = Ψ p, so only the order of the
+    /// sums differs, and each coupled mode ψ_i is exact only to the 1e-10 its orthonormality
+    /// check allows ([`verified`]); an output sums K modes, so the bound is K · 1e-10 of each
+    /// column's largest magnitude (for the dynamic deflection, of the deflection's: the static
+    /// part is the same bits in both; measured: at most 2e-10 relative, the velocity with all
+    /// 20 modes of the 10-element beam). The
+    /// stepped acceleration has a larger rounding floor of its own: Newmark forms it by
+    /// differencing, a₀ (q_{n+1} − q_n) − …, so each mode's q̈ carries about a₀ ε |q| (a₀ =
+    /// 1/(αΔt²) = 4e6 here), summed over the modes at the sensor; the recurrence takes p̈ from
+    /// the equation of motion instead. The acceleration bound adds 1e3 a₀ ε max|deflection|
+    /// (~1e-8 relative: a rounding floor, far below the scheme's 0.5 % accuracy). The
+    /// cases: an interior stop with damping, a stop near a support (weak coupling, roots close
+    /// to the bare ω²), a stop on a support (φ = 0: the modes are the bare ones), the default
+    /// basis, and the load models without convective terms and without inertia.
+    #[test]
+    fn region_two_recurrence_matches_stepping() {
+        let cases = [
+            ("mass", 7.0, Some(12)),
+            ("mass", 9.7, Some(12)),
+            ("mass", 10.0, Some(8)),
+            ("mass", 5.0, None),
+            ("mass-no-convective", 4.0, Some(12)),
+            ("force", 7.0, Some(12)),
+        ];
+        for (load_model, stop, modes) in cases {
+            let m = model_stopping_at("modal", load_model, modes, stop);
+            let matrices = BeamMatrices::assemble(m.beam(), m.load().gravity);
+            let grid = TimeGrid::of(&m).unwrap();
+            let (time_step, _) = m.scheme().fixed_step().unwrap();
+            let basis = basis_for(&matrices, modes, time_step).unwrap();
+            let run = |fast: bool| {
+                let mut out = Vec::new();
+                let (_, n) = run_stepping(
+                    &m,
+                    &matrices,
+                    &grid,
+                    &basis,
+                    &mut |s: &Sample| out.push(*s),
+                    fast,
+                )
+                .unwrap();
+                (out, n)
+            };
+            let (stepped, none) = run(false);
+            let (fast, n) = run(true);
+            assert_eq!(none, 0);
+            // every step after the one onto the stop
+            assert_eq!(
+                n,
+                grid.times.len() - 1 - grid.stop_index,
+                "{load_model} at {stop}"
+            );
+            let scale = |f: Column| stepped.iter().map(|s| f(s).abs()).fold(0.0, f64::max);
+            let checks: [(&str, Column, Column); 4] = [
+                (
+                    "dynamic deflection",
+                    |s| s.dynamic_deflection(),
+                    |s| s.deflection,
+                ),
+                (
+                    "static deflection",
+                    |s| s.static_deflection,
+                    |s| s.static_deflection,
+                ),
+                ("velocity", |s| s.velocity, |s| s.velocity),
+                ("acceleration", |s| s.acceleration, |s| s.acceleration),
+            ];
+            let a0 = NewmarkCoefficients::new(time_step, m.gamma()).a[0];
+            let floor = 1e3 * a0 * f64::EPSILON * scale(|s| s.deflection);
+            for (name, f, scale_of) in checks {
+                let tol = basis.len() as f64 * 1e-10 * scale(scale_of)
+                    + if name == "acceleration" { floor } else { 0.0 };
+                let worst = stepped
+                    .iter()
+                    .zip(&fast)
+                    .map(|(a, b)| (f(a) - f(b)).abs())
+                    .fold(0.0, f64::max);
+                println!("{load_model} stop {stop}: {name} worst {worst:e} (tolerance {tol:e})");
+                assert!(
+                    worst <= tol,
+                    "{load_model} stop {stop}: {name} off by {worst:e}"
+                );
+            }
+            assert!(stepped.iter().zip(&fast).all(|(a, b)| a.time == b.time
+                && a.kinematics == b.kinematics
+                && a.static_deflection == b.static_deflection));
+        }
     }
 }

@@ -109,7 +109,11 @@ pub struct Summary {
     pub rms: Levels,
     /// Peaks by region.
     pub peak: Peaks,
-    /// f_1m: the first bending frequency with the mass at rest at the stop, Hz.
+    /// f_1m: the first bending frequency with the mass at rest at the stop, Hz. The nodal and
+    /// continuous schemes report the FE eigensolution ([`crate::modal::first_bending`]); the
+    /// modal scheme its own model's, from the secular equation of its kept modes with the
+    /// static flexibility of the rest ([`crate::modal_scheme::stop_frequency`], no FE eigen
+    /// solve per run; within 1e-9 of the FE value in `tests/modal_scheme.rs`).
     pub f1_stop_hz: Option<f64>,
     /// T_1m = 1/f_1m, s.
     pub t1_stop_s: Option<f64>,
