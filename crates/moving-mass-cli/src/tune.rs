@@ -36,6 +36,19 @@ pub struct TuneArgs {
     /// Bound on the Region-2 deflection rms, m: search the shortest move time that meets it.
     #[arg(long, value_name = "X", allow_hyphen_values = true)]
     pub max_residual: Option<String>,
+    /// With --max-residual and a [payload]: a bound on the Region-2 sway-angle rms too, rad
+    /// in (0, π/2].
+    #[arg(long, value_name = "X", allow_hyphen_values = true)]
+    pub max_sway: Option<String>,
+    /// The residual minimised: girder (deflection rms), sway (sway-angle rms) or both (the
+    /// larger of the two, each over the unshaped move's); default both with a [payload],
+    /// girder without.
+    #[arg(long, value_name = "OBJ")]
+    pub objective: Option<String>,
+    /// With a [payload]: rope-length factors of the robustness band, LO:HI (default 0.9:1.1;
+    /// 0 < LO ≤ HI ≤ 10).
+    #[arg(long, value_name = "LO:HI", allow_hyphen_values = true)]
+    pub rope_range: Option<String>,
     /// Directory for recommended.toml, tune.json and residual.svg/png.
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
@@ -127,19 +140,31 @@ pub fn options(args: &TuneArgs) -> Result<Options, CliError> {
             .collect();
     }
     if let Some(r) = &args.payload_range {
-        let (lo, hi) = r.split_once(':').ok_or_else(|| {
+        o.payload_range = factors("--payload-range", r, "0.8:1.2", f64::INFINITY)?;
+    }
+    if let Some(r) = &args.rope_range {
+        o.rope_range = factors("--rope-range", r, "0.9:1.1", 10.0)?;
+    }
+    if let Some(name) = &args.objective {
+        o.objective = Some(tune::ResidualObjective::parse(name.trim()).ok_or_else(|| {
             CliError::Input(format!(
-                "--payload-range: must be LO:HI, e.g. 0.8:1.2 (got \"{r}\")"
+                "--objective: must be girder, sway or both (got \"{name}\")"
             ))
-        })?;
-        let lo = number("--payload-range", lo, "LO:HI with numbers")?;
-        let hi = number("--payload-range", hi, "LO:HI with numbers")?;
-        if lo <= 0.0 || lo > hi {
+        })?);
+    }
+    if let Some(x) = &args.max_sway {
+        let v = number("--max-sway", x, "a sway rms in rad, in (0, π/2]")?;
+        if !(v > 0.0 && v <= std::f64::consts::FRAC_PI_2) {
             return Err(CliError::Input(format!(
-                "--payload-range: must be LO:HI with 0 < LO ≤ HI (got {lo}:{hi})"
+                "--max-sway: must be a sway rms in (0, π/2] rad (got {v})"
             )));
         }
-        o.payload_range = (lo, hi);
+        if args.max_residual.is_none() {
+            return Err(CliError::Input(
+                "--max-sway: bounds the sway beside the girder: give --max-residual too".into(),
+            ));
+        }
+        o.max_sway = Some(v);
     }
     if let Some(r) = &args.stop_range {
         let (lo, hi) = r.split_once(':').ok_or_else(|| {
@@ -166,6 +191,28 @@ pub fn options(args: &TuneArgs) -> Result<Options, CliError> {
         o.max_residual = Some(v);
     }
     Ok(o)
+}
+
+/// Factors LO:HI of a robustness range, 0 < LO ≤ HI ≤ `top`; errors name `flag`.
+fn factors(flag: &str, text: &str, example: &str, top: f64) -> Result<(f64, f64), CliError> {
+    let (lo, hi) = text.split_once(':').ok_or_else(|| {
+        CliError::Input(format!(
+            "{flag}: must be LO:HI, e.g. {example} (got \"{text}\")"
+        ))
+    })?;
+    let lo = number(flag, lo, "LO:HI with numbers")?;
+    let hi = number(flag, hi, "LO:HI with numbers")?;
+    if lo <= 0.0 || lo > hi || hi > top {
+        let most = if top.is_finite() {
+            format!(" ≤ {top}")
+        } else {
+            String::new()
+        };
+        return Err(CliError::Input(format!(
+            "{flag}: must be LO:HI with 0 < LO ≤ HI{most} (got {lo}:{hi})"
+        )));
+    }
+    Ok((lo, hi))
 }
 
 /// Runs `tune`.
@@ -267,6 +314,9 @@ fn flag_error(e: &moving_mass::InputError) -> String {
         "payload_range" => "--payload-range",
         "stop_range" => "--stop-range",
         "max_residual" => "--max-residual",
+        "max_sway" => "--max-sway",
+        "objective" => "--objective",
+        "rope_range" => "--rope-range",
         "max_velocity" => "--max-velocity",
         "max_acceleration" | "max_deceleration" => "--max-acceleration",
         "max_jerk" => "--max-jerk",
@@ -340,12 +390,17 @@ pub fn print_report(name: &str, r: &Report) {
     }
     match r.objective {
         Objective::MinResidual { move_time_s } => println!(
-            "  objective: lowest Region-2 dynamic-deflection rms at t_m = {} s",
+            "  objective: lowest {} at t_m = {} s",
+            match r.residual_objective {
+                tune::ResidualObjective::Girder => "Region-2 dynamic-deflection rms",
+                _ => "residual cost",
+            },
             sig(move_time_s, FIGURES)
         ),
         Objective::ShortestMoveTime {
             max_residual_m,
             range_s,
+            ..
         } => println!(
             "  objective: shortest t_m with Region-2 dynamic-deflection rms ≤ {} mm; t_m searched in [{}, {}] s \
              ({}{} move times, then {} bisections below the first feasible one)",
@@ -361,10 +416,41 @@ pub fn print_report(name: &str, r: &Report) {
             r.options.move_time_bisections
         ),
     }
+    match r.residual_objective {
+        tune::ResidualObjective::Girder => {}
+        tune::ResidualObjective::Sway => {
+            println!("  residual objective: sway (Region-2 rms of the payload's sway angle)")
+        }
+        tune::ResidualObjective::Both => println!(
+            "  residual objective: both (the larger of the Region-2 deflection and sway rms, each over the unshaped move's)"
+        ),
+    }
+    if let Some(fp) = m.pendulum_frequency_hz {
+        println!(
+            "  payload: f_p = {} Hz; shaped rows convolve each shaper at f_1m with the same shaper at f_p (ζ = 0)",
+            sig(fp, FIGURES)
+        );
+    }
+    if let Objective::ShortestMoveTime {
+        max_sway_rad: Some(b),
+        ..
+    } = r.objective
+    {
+        println!("  and Region-2 sway rms ≤ {} mrad", sig(b * 1e3, FIGURES));
+    }
     let cases: Vec<String> = r
         .cases
         .iter()
-        .map(|c| format!("{}×m@{}m", sig(c.payload_factor, 3), sig(c.stop_m, FIGURES)))
+        .map(|c| {
+            let rope = c
+                .rope_factor
+                .map_or(String::new(), |f| format!("@{}×l", sig(f, 3)));
+            format!(
+                "{}×m@{}m{rope}",
+                sig(c.payload_factor, 3),
+                sig(c.stop_m, FIGURES)
+            )
+        })
         .collect();
     println!(
         "  robustness band: worst reduction over {} cases, profiles frozen: {}",
@@ -385,8 +471,14 @@ pub fn print_report(name: &str, r: &Report) {
     }
     println!();
     let drive = r.drive.is_some();
+    let sway = r.rows.iter().any(|x| x.residual_sway_rms_rad.is_some());
+    let sway_head = if sway {
+        format!(" {:>9} {:>9}", "R2 θ mrad", "sway red.")
+    } else {
+        String::new()
+    };
     println!(
-        "  {:<16} {:>7} {:>8} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>8} {:>15}{}  parameters",
+        "  {:<16} {:>7} {:>8} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9}{sway_head} {:>8} {:>15}{}  parameters",
         "kind",
         "t_m s",
         "v_pk m/s",
@@ -415,8 +507,17 @@ pub fn print_report(name: &str, r: &Report) {
             Some(x) if drive => format!(" {:>9}", pct(x)),
             _ => String::new(),
         };
+        let sway_cols = if sway {
+            format!(
+                " {:>9} {:>9}",
+                sig_or_dash(row.residual_sway_rms_rad.map(|x| x * 1e3), FIGURES),
+                row.sway_reduction.map_or("-".into(), pct)
+            )
+        } else {
+            String::new()
+        };
         println!(
-            "{mark} {:<16} {:>7} {:>8} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>8} {:>15}{vs}  {}",
+            "{mark} {:<16} {:>7} {:>8} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9}{sway_cols} {:>8} {:>15}{vs}  {}",
             row.label,
             sig(row.move_time_s, FIGURES),
             sig(row.peak_velocity_m_s, FIGURES),
@@ -463,6 +564,13 @@ pub fn print_report(name: &str, r: &Report) {
             "unshaped move"
         }
     );
+    if sway {
+        println!(
+            "  R2 θ: Region-2 rms of the payload's sway angle; sway red.: its reduction against the rule move of the same t_m \
+             (the unshaped move's velocity steps are impulses the pendulum does not see: its sway is 0 in the model); \
+             robust: the worst reduction of the objective's cost"
+        );
+    }
     for note in &r.skipped {
         println!("  skipped {note}");
     }
@@ -485,8 +593,14 @@ pub fn print_report(name: &str, r: &Report) {
         Some(i) => {
             let row = &r.rows[i];
             let rule = r.rows.iter().find(|x| x.role == Role::Rule);
+            let sway = match (row.residual_sway_rms_rad, row.sway_reduction) {
+                (Some(s), Some(x)) => {
+                    format!("; sway rms {} mrad, {}", sig(s * 1e3, FIGURES), below(x))
+                }
+                _ => String::new(),
+            };
             println!(
-                "* recommended: {} ({}), t_m = {} s: Region-2 rms {} mm, {} the unshaped move{}; robust to {}",
+                "* recommended: {} ({}), t_m = {} s: Region-2 rms {} mm, {} the unshaped move{sway}{}; robust to {}",
                 row.label,
                 row.design.describe(),
                 sig(row.move_time_s, FIGURES),

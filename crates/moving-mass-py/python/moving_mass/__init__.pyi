@@ -116,6 +116,9 @@ def tune(
     move_time: Optional[float] = ...,
     payload_range: Tuple[float, float] = ...,
     max_residual: Optional[float] = ...,
+    objective: Optional[str] = ...,
+    rope_range: Tuple[float, float] = ...,
+    max_sway: Optional[float] = ...,
     **options: Any,
 ) -> Dict[str, Any]:
     """Designs a profile: a dict with the structure of ``tune.json`` plus ``recommended_toml``.
@@ -124,6 +127,10 @@ def tune(
     defaults): ``kinds`` from ``trapezoidal``, ``s-curve``, ``shaped``, ``cycloidal`` (default:
     all); ``move_time`` in s (default: the scenario's); ``payload_range`` (LO, HI) factors of
     the robustness band; ``max_residual`` a bound on the Region-2 deflection rms, m (the
-    objective becomes the shortest move). ``threads`` limits the cores; Ctrl-C stops it
+    objective becomes the shortest move). With a ``[payload]``: ``objective`` ``"girder"``,
+    ``"sway"`` or ``"both"`` (default ``"both"``; ``"girder"`` without a payload);
+    ``rope_range`` (LO, HI) rope-length factors of the robustness band (default (0.9, 1.1),
+    0 < LO ≤ HI ≤ 10); ``max_sway`` with ``max_residual`` a bound on the Region-2 sway-angle
+    rms, rad in (0, π/2]. ``threads`` limits the cores; Ctrl-C stops it
     (``KeyboardInterrupt``).
     """

@@ -81,7 +81,7 @@ pub struct Peaks {
 }
 
 /// The summary of a run (the `summary.json` of the command line tool).
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
 pub struct Summary {
     /// Sensor position, m from A.
     pub sensor_position_m: f64,

@@ -63,13 +63,16 @@
 //! never recommended. See [`recommend`].
 
 pub mod bounds;
+pub mod cost;
 pub mod edit;
 pub mod recommend;
 pub mod robustness;
 pub mod search;
 pub mod setup;
 
+use std::collections::HashMap;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::{Arc, Mutex};
 
 use crate::parallel::*;
 use serde::{Deserialize, Serialize};
@@ -84,6 +87,7 @@ use crate::profile::{
 };
 use crate::scenario::Scenario;
 
+pub use cost::{ResidualObjective, Residuals};
 pub use edit::recommended_toml;
 pub use recommend::RECOMMENDATION_RULE;
 pub use robustness::{CaseResult, Perturbation, Robustness};
@@ -141,6 +145,10 @@ pub enum Design {
         shaper_frequency: f64,
         /// Design damping ratio.
         shaper_damping: f64,
+        /// With a payload: the pendulum frequency f_p, Hz, of a second shaper of the same
+        /// family (undamped, ζ = 0) convolved with the first.
+        #[serde(skip_serializing_if = "Option::is_none")]
+        sway_frequency: Option<f64>,
     },
     /// Cycloidal.
     Cycloidal,
@@ -182,20 +190,26 @@ impl Design {
                 jerk_time,
                 shaper_frequency,
                 shaper_damping,
-            } => ProfileSpec::Shaped {
-                move_time,
-                accel_time: Some(accel_time),
-                decel_time: Some(decel_time),
-                jerk_time,
-                base: Some(if jerk_time.is_some() {
-                    BaseKind::SCurve
-                } else {
-                    BaseKind::Trapezoidal
-                }),
-                shaper: Some(shaper),
-                shaper_frequency: Some(shaper_frequency),
-                shaper_damping: Some(shaper_damping),
-            },
+                sway_frequency,
+            } => {
+                let (single, lists) = shaper_keys(shaper_frequency, shaper_damping, sway_frequency);
+                ProfileSpec::Shaped {
+                    move_time,
+                    accel_time: Some(accel_time),
+                    decel_time: Some(decel_time),
+                    jerk_time,
+                    base: Some(if jerk_time.is_some() {
+                        BaseKind::SCurve
+                    } else {
+                        BaseKind::Trapezoidal
+                    }),
+                    shaper: Some(shaper),
+                    shaper_frequency: single.map(|x| x.0),
+                    shaper_damping: single.map(|x| x.1),
+                    shaper_frequencies: lists.as_ref().map(|x| x.0.clone()),
+                    shaper_dampings: lists.map(|x| x.1),
+                }
+            }
             Design::Cycloidal => ProfileSpec::Cycloidal { move_time },
             Design::Given { ref spec } => spec.clone(),
         }
@@ -227,9 +241,14 @@ impl Design {
                 jerk_time,
                 shaper_frequency,
                 shaper_damping,
+                sway_frequency,
             } => format!(
-                "{} at {shaper_frequency:.4} Hz, ζ = {shaper_damping:.4}; base {}{}",
+                "{} at {shaper_frequency:.4} Hz, ζ = {shaper_damping:.4}{}; base {}{}",
                 shaper.name().to_uppercase(),
+                sway_frequency.map_or(String::new(), |fp| format!(
+                    " × {} at {fp:.4} Hz, ζ = 0",
+                    shaper.name().to_uppercase()
+                )),
                 ad(accel_time, decel_time),
                 jerk_time.map_or(String::new(), |j| format!(", t_j = {j:.4} s"))
             ),
@@ -287,14 +306,26 @@ fn describe_given(spec: &ProfileSpec) -> String {
             shaper,
             shaper_frequency,
             shaper_damping,
+            ref shaper_frequencies,
+            ref shaper_dampings,
             ..
         } => {
             let f = |x: Option<f64>| x.map_or("-".into(), |v| format!("{v:.4}"));
+            let list = |x: &Option<Vec<f64>>| {
+                x.as_ref().map(|v| {
+                    v.iter()
+                        .map(|y| format!("{y:.4}"))
+                        .collect::<Vec<_>>()
+                        .join(" × ")
+                })
+            };
+            let name = shaper.map_or("-", |s| s.name()).to_uppercase();
+            let n = shaper_frequencies.as_ref().map_or(1, Vec::len);
             format!(
                 "{} at {} Hz, ζ = {}; base t_a = {} s, t_d = {} s{}, t_m = {} s",
-                shaper.map_or("-", |s| s.name()).to_uppercase(),
-                f(shaper_frequency),
-                f(shaper_damping),
+                vec![name; n].join("×"),
+                list(shaper_frequencies).unwrap_or_else(|| f(shaper_frequency)),
+                list(shaper_dampings).unwrap_or_else(|| f(shaper_damping)),
                 f(accel_time),
                 f(decel_time),
                 jerk_time.map_or(String::new(), |j| format!(", t_j = {j:.4} s")),
@@ -302,6 +333,17 @@ fn describe_given(spec: &ProfileSpec) -> String {
             )
         }
         ref other => format!("kind = \"{}\"", other.kind().name()),
+    }
+}
+
+/// The shaper keys of a shaped design: (f, ζ) of a single-mode shaper, or the lists
+/// ([f_1m, f_p], [ζ, 0]) of a two-frequency one (`profile.shaper_frequencies`).
+type ShaperKeys = (Option<(f64, f64)>, Option<(Vec<f64>, Vec<f64>)>);
+
+fn shaper_keys(f: f64, z: f64, sway: Option<f64>) -> ShaperKeys {
+    match sway {
+        None => (Some((f, z)), None),
+        Some(fp) => (None, Some((vec![f, fp], vec![z, 0.0]))),
     }
 }
 
@@ -335,6 +377,18 @@ pub struct Options {
     pub band_offsets: Vec<f64>,
     /// A bound on the residual rms, m: the objective becomes the shortest move time.
     pub max_residual: Option<f64>,
+    /// With [`Options::max_residual`] and a payload: a bound on the Region-2 rms of the sway
+    /// angle too, rad, in (0, π/2].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub max_sway: Option<f64>,
+    /// The residual minimised ([`ResidualObjective`]; None: `both` with a payload, `girder`
+    /// without).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub objective: Option<ResidualObjective>,
+    /// Rope-length factors (LO, HI) of the robustness band with a payload; 0 < LO ≤ HI ≤ 10.
+    pub rope_range: (f64, f64),
+    /// Number of rope-length factors, evenly spaced over the range (the nominal 1 left out).
+    pub rope_cases: usize,
     /// Move-time search range with a residual bound, as factors of the nominal t_m.
     pub move_time_range: (f64, f64),
     /// Number of move times scanned (geometrically spaced) before the bisection.
@@ -372,6 +426,10 @@ impl Default for Options {
             band_threshold: 0.05,
             band_offsets: robustness::BAND_OFFSETS.to_vec(),
             max_residual: None,
+            max_sway: None,
+            objective: None,
+            rope_range: (0.9, 1.1),
+            rope_cases: 3,
             move_time_range: (0.2, 3.0),
             move_time_scan: 12,
             move_time_bisections: 5,
@@ -468,6 +526,30 @@ impl Options {
                 );
             }
         }
+        if let Some(x) = self.max_sway {
+            if !(x.is_finite() && x > 0.0 && x <= std::f64::consts::FRAC_PI_2) {
+                return bad(
+                    "max_sway",
+                    format!("must be a sway rms in (0, π/2] rad (got {x})"),
+                );
+            }
+            if self.max_residual.is_none() {
+                return bad(
+                    "max_sway",
+                    "bounds the sway beside the girder: give max_residual too".into(),
+                );
+            }
+        }
+        let (lo, hi) = self.rope_range;
+        if !(lo.is_finite() && hi.is_finite() && lo > 0.0 && lo <= hi && hi <= 10.0) {
+            return bad(
+                "rope_range",
+                format!("must be LO:HI with 0 < LO ≤ HI ≤ 10 (got {lo}:{hi})"),
+            );
+        }
+        if self.rope_cases == 0 {
+            return bad("rope_cases", "must be at least 1".into());
+        }
         let (a, b) = self.move_time_range;
         if !(a.is_finite() && b.is_finite() && a > 0.0 && a < b) {
             return bad(
@@ -507,15 +589,34 @@ impl Options {
 
     /// The payload factors of the robustness band.
     pub fn payload_factors(&self) -> Vec<f64> {
-        let (lo, hi) = self.payload_range;
-        if lo == hi || self.payload_cases == 1 {
-            return vec![if lo == hi { lo } else { 0.5 * (lo + hi) }];
-        }
-        let n = self.payload_cases;
-        (0..n)
-            .map(|i| lo + (hi - lo) * i as f64 / (n - 1) as f64)
-            .collect()
+        spread(self.payload_range, self.payload_cases)
     }
+
+    /// The rope-length factors of the robustness band (with a payload).
+    pub fn rope_factors(&self) -> Vec<f64> {
+        spread(self.rope_range, self.rope_cases)
+    }
+
+    /// Whether a design meets the bounds of the shortest-move objective (girder, and sway when
+    /// bounded); a non-finite cost (a reference outside the drive's limits) never does.
+    fn meets(&self, value: f64, summary: &Summary) -> bool {
+        let r = Residuals::of(summary);
+        value.is_finite()
+            && self.max_residual.is_some_and(|b| r.girder_m <= b)
+            && self
+                .max_sway
+                .is_none_or(|b| r.sway_rad.is_some_and(|s| s <= b))
+    }
+}
+
+/// `n` factors evenly over [lo, hi] (the middle one if n = 1, one if lo = hi).
+fn spread((lo, hi): (f64, f64), n: usize) -> Vec<f64> {
+    if lo == hi || n == 1 {
+        return vec![if lo == hi { lo } else { 0.5 * (lo + hi) }];
+    }
+    (0..n)
+        .map(|i| lo + (hi - lo) * i as f64 / (n - 1) as f64)
+        .collect()
 }
 
 /// The first bending mode with the mass at rest at its stop.
@@ -529,6 +630,10 @@ pub struct StopMode {
     pub period_s: f64,
     /// Modal (Rayleigh) damping ratio of the mode, ζ = η/(2ω) + βω/2.
     pub damping_ratio: f64,
+    /// With a payload: its pendulum frequency f_p = √(g/l)/2π, Hz, the second frequency of
+    /// the shaped rows (the sway is undamped: ζ = 0).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub pendulum_frequency_hz: Option<f64>,
 }
 
 /// What a row is.
@@ -584,6 +689,17 @@ pub struct Row {
     pub rms: Levels,
     /// Region-2 deflection rms reduction against the unshaped move of the same move time.
     pub reduction: f64,
+    /// With a payload: the Region-2 rms of the sway angle, rad.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub residual_sway_rms_rad: Option<f64>,
+    /// With a payload: its reduction against the rule move (t_a = t_d = T_1m) of the same move
+    /// time, the sway's reference (module [`cost`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sway_reduction: Option<f64>,
+    /// The cost of [`Report::residual_objective`] when it is not the girder's rms (sway: rad;
+    /// both: the larger normalised residual); what the recommendation compares.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub cost: Option<f64>,
     /// Robustness band.
     pub robustness: Robustness,
     /// The insensitivity band, Hz: the frequencies f_1m·k (the structure's stiffness scaled
@@ -607,6 +723,11 @@ impl Row {
         self.rms.residual.dynamic_deflection_m.unwrap_or(f64::NAN)
     }
 
+    /// The objective's cost: [`Row::cost`], else the Region-2 deflection rms.
+    pub fn cost(&self) -> f64 {
+        self.cost.unwrap_or_else(|| self.residual_rms())
+    }
+
     /// Whether every number of the row is finite (a row that is not is never recommended).
     pub fn is_finite(&self) -> bool {
         let levels = [self.rms.motion, self.rms.residual]
@@ -623,6 +744,9 @@ impl Row {
             self.peak_acceleration_m_s2.unwrap_or(0.0),
             self.reduction,
             self.robustness.worst_reduction,
+            self.residual_sway_rms_rad.unwrap_or(0.0),
+            self.sway_reduction.unwrap_or(0.0),
+            self.cost.unwrap_or(0.0),
         ]
         .into_iter()
         .chain(levels.map(|v| v.unwrap_or(0.0)))
@@ -653,6 +777,9 @@ pub enum Objective {
     ShortestMoveTime {
         /// The bound, m.
         max_residual_m: f64,
+        /// The bound on the sway rms, rad, when given.
+        #[serde(skip_serializing_if = "Option::is_none")]
+        max_sway_rad: Option<f64>,
         /// Move times searched, s.
         range_s: (f64, f64),
     },
@@ -669,6 +796,8 @@ pub struct Report {
     pub rule: RuleNote,
     /// The objective.
     pub objective: Objective,
+    /// The residual minimised.
+    pub residual_objective: ResidualObjective,
     /// unshaped, rule, then the searched kinds (shaped: one row per shaper).
     pub rows: Vec<Row>,
     /// Index of the recommended row (None: no searched kind meets the residual bound).
@@ -711,6 +840,9 @@ pub fn stop_mode(model: &Model) -> Result<StopMode> {
         frequency_hz: mode.frequency_hz,
         period_s: 1.0 / mode.frequency_hz,
         damping_ratio: model.damping().ratio_at(mode.angular),
+        pendulum_frequency_hz: model
+            .payload()
+            .map(|p| p.pendulum_frequency_hz(model.load().gravity)),
     })
 }
 
@@ -730,6 +862,38 @@ struct Runner<'a> {
     /// The drive's limits backed off by [`bounds::DRIVE_MARGIN`]: what searched designs keep
     /// within.
     backed: Option<DriveLimits>,
+    /// The residual minimised.
+    objective: ResidualObjective,
+    /// The reference moves' summaries by (move time, case, unshaped or rule), for the `both`
+    /// cost and the reductions: each computed once, under its own lock (so the count of
+    /// simulations does not depend on the threads).
+    unshaped: Mutex<HashMap<CaseKey, Arc<Mutex<Option<Summary>>>>>,
+}
+
+/// A move time, a perturbed case by their bits, and whether the rule (else the unshaped move).
+type CaseKey = (u64, Option<(u64, u64, Option<u64>)>, bool);
+
+fn case_key(tm: f64, case: Option<&Perturbation>, rule: bool) -> CaseKey {
+    (
+        tm.to_bits(),
+        case.map(|c| {
+            (
+                c.payload_factor.to_bits(),
+                c.stop_m.to_bits(),
+                c.rope_factor.map(f64::to_bits),
+            )
+        }),
+        rule,
+    )
+}
+
+/// The summary standing for a design whose run failed numerically: infinite residuals (a row
+/// holding it is not finite, so never recommended).
+fn failed_summary() -> Summary {
+    let mut s = Summary::default();
+    s.rms.residual.dynamic_deflection_m = Some(f64::INFINITY);
+    s.rms.residual.sway_angle_rad = Some(f64::INFINITY);
+    s
 }
 
 /// The unwinding payload that stops a cancelled run ([`tune_cancellable`]).
@@ -752,6 +916,9 @@ impl Runner<'_> {
                 }
             }
             s.load.stop = Some(c.stop_m);
+            if let (Some(f), Some(p)) = (c.rope_factor, s.payload.as_mut()) {
+                p.rope_length = p.rope_length.map(|l| l * f);
+            }
         }
         s
     }
@@ -778,9 +945,53 @@ impl Runner<'_> {
         Ok(s)
     }
 
-    /// Region-2 deflection rms of a design, m.
-    fn residual(&self, design: &Design, tm: f64, case: Option<&Perturbation>) -> Result<f64> {
-        Ok(self.eval(design, tm, case)?.0)
+    /// The Region-2 residuals of a design.
+    fn residuals(
+        &self,
+        design: &Design,
+        tm: f64,
+        case: Option<&Perturbation>,
+    ) -> Result<Residuals> {
+        Ok(Residuals::of(&self.eval(design, tm, case)?.1))
+    }
+
+    /// The summary of the unshaped move (or with `rule` the rule's) at `tm` in `case`,
+    /// simulated once.
+    fn reference_summary(
+        &self,
+        tm: f64,
+        case: Option<&Perturbation>,
+        rule: bool,
+    ) -> Result<Summary> {
+        let cell = {
+            let mut map = self.unshaped.lock().expect("no panic while held");
+            map.entry(case_key(tm, case, rule)).or_default().clone()
+        };
+        let mut slot = cell.lock().expect("no panic while held");
+        if let Some(s) = slot.as_ref() {
+            return Ok(s.clone());
+        }
+        let design = if rule {
+            search::rule_design(tm, 1.0 / self.f1)
+        } else {
+            search::UNSHAPED
+        };
+        let s = self.summary(&self.scenario(&design, tm, case))?;
+        *slot = Some(s.clone());
+        Ok(s)
+    }
+
+    /// The reference residuals of the reductions and of the `both` cost at `tm` in `case`
+    /// (module [`cost`]): the girder's of the unshaped move; with a payload the sway's of the
+    /// rule move (t_a = t_d = T_1m), since the unshaped move's velocity steps are impulsive
+    /// accelerations that the prescribed-motion pendulum does not see (its sway is 0).
+    fn reference(&self, tm: f64, case: Option<&Perturbation>) -> Result<Residuals> {
+        let girder_m = Residuals::of(&self.reference_summary(tm, case, false)?).girder_m;
+        let sway_rad = match self.base.payload {
+            Some(_) => Residuals::of(&self.reference_summary(tm, case, true)?).sway_rad,
+            None => None,
+        };
+        Ok(Residuals { girder_m, sway_rad })
     }
 
     /// The travel |L_AD − L_AC|, m.
@@ -813,21 +1024,39 @@ impl Runner<'_> {
         self.eval(design, tm, None)
     }
 
-    /// Region-2 deflection rms (m) and the summary of a design.
+    /// The objective's cost (module [`cost`]; the Region-2 deflection rms, m, for `girder`)
+    /// and the summary of a design.
     fn eval(
         &self,
         design: &Design,
         tm: f64,
         case: Option<&Perturbation>,
     ) -> Result<(f64, Summary)> {
-        let s = self.summary(&self.scenario(design, tm, case))?;
-        let r = s.rms.residual.dynamic_deflection_m.ok_or_else(|| {
-            Error::Input(InputError::new(
+        let reference = if self.objective.needs_reference() {
+            Some(self.reference(tm, case)?)
+        } else {
+            None
+        };
+        let s = if self.base.payload.is_some() && *design == search::UNSHAPED {
+            self.reference_summary(tm, case, false)?
+        } else {
+            match self.summary(&self.scenario(design, tm, case)) {
+                // With a payload a hard acceleration can slacken the rope (the model keeps it
+                // taut and fails): such a design is infeasible, at an infinite cost.
+                Err(Error::Numerical { .. }) if self.base.payload.is_some() => {
+                    return Ok((f64::INFINITY, failed_summary()));
+                }
+                other => other?,
+            }
+        };
+        if s.rms.residual.dynamic_deflection_m.is_none() {
+            return Err(Error::Input(InputError::new(
                 "profile.residual_time",
                 "must be > 0 s for tune (the objective is the residual rms)",
-            ))
-        })?;
-        Ok((r, s))
+            )));
+        }
+        let cost = self.objective.cost(Residuals::of(&s), reference);
+        Ok((cost, s))
     }
 
     /// Whether the design at `tm` exceeds the drive's limits (false without limits).
@@ -928,6 +1157,14 @@ fn run(
             )));
         }
     }
+    let payload = base_model.payload().is_some();
+    let objective = ResidualObjective::resolve(opts.objective, payload)?;
+    if opts.max_sway.is_some() && !payload {
+        return Err(Error::Input(InputError::new(
+            "max_sway",
+            "bounds the payload's sway: the scenario has no [payload]",
+        )));
+    }
     observer(Event::Stage("modal analysis at the stop"));
     let mode = stop_mode(&base_model)?;
     let runner = Runner {
@@ -947,6 +1184,8 @@ fn run(
             .drive
             .or(base_model.drive().copied())
             .map(|d| bounds::backed_off(&d)),
+        objective,
+        unshaped: Mutex::new(HashMap::new()),
     };
     let (spaces, mut skipped) = usable_spaces(opts, &mode, tm)?;
     let (objective, mut entries, empty) = search_all(&runner, opts, &mode, &spaces, tm)?;
@@ -958,7 +1197,8 @@ fn run(
             .into_par_iter()
             .map(|(label, design, t)| {
                 let found = search::fixed(&runner, design, t)?;
-                let feasible = opts.max_residual.is_none_or(|b| found.value <= b);
+                let feasible =
+                    opts.max_residual.is_none() || opts.meets(found.value, &found.summary);
                 Ok(Entry {
                     label,
                     role: Role::Baseline,
@@ -1003,6 +1243,7 @@ fn run(
             capped: 2.0 * mode.period_s > tm,
         },
         objective,
+        residual_objective: runner.objective,
         rows,
         recommended,
         recommendation_rule: RECOMMENDATION_RULE,
@@ -1035,25 +1276,7 @@ pub const AS_GIVEN: &str = "as-given";
 
 /// The shaper of a shaped design (searched or a baseline), and its base move time, s.
 fn shaper_of(design: &Design, tm: f64) -> Option<(crate::profile::Shaper, f64)> {
-    let (kind, f, z) = match *design {
-        Design::Shaped {
-            shaper,
-            shaper_frequency,
-            shaper_damping,
-            ..
-        } => (shaper, shaper_frequency, shaper_damping),
-        Design::Given {
-            spec:
-                ProfileSpec::Shaped {
-                    shaper: Some(s),
-                    shaper_frequency: Some(f),
-                    shaper_damping,
-                    ..
-                },
-        } => (s, f, shaper_damping.unwrap_or(0.0)),
-        _ => return None,
-    };
-    let s = kind.design(f, z).ok()?;
+    let s = search::spec_shaper(&design.spec(tm))?;
     let tb = tm - s.duration();
     Some((s, tb))
 }
@@ -1134,8 +1357,13 @@ fn baselines(
             ),
             BaseShape::Cycloidal => unreachable!("a limits base is piecewise cubic"),
         };
+        let (single, lists) = shaper_keys(
+            mode.frequency_hz,
+            mode.damping_ratio,
+            mode.pendulum_frequency_hz,
+        );
         out.push((
-            format!("{TIME_OPTIMAL}+{}", s.name()),
+            format!("{TIME_OPTIMAL}+{}", search::shaper_name(s, mode)),
             Design::Given {
                 spec: ProfileSpec::Shaped {
                     move_time: Some(tm),
@@ -1144,8 +1372,10 @@ fn baselines(
                     jerk_time: tj,
                     base: Some(base_kind),
                     shaper: Some(s),
-                    shaper_frequency: Some(mode.frequency_hz),
-                    shaper_damping: Some(mode.damping_ratio),
+                    shaper_frequency: single.map(|x| x.0),
+                    shaper_damping: single.map(|x| x.1),
+                    shaper_frequencies: lists.as_ref().map(|x| x.0.clone()),
+                    shaper_dampings: lists.map(|x| x.1),
                 },
             },
             tm,
@@ -1197,7 +1427,7 @@ fn usable_spaces(
             if d * (1.0 + 1e-6) + opts.tolerance >= longest {
                 skipped.push(format!(
                     "{}: the shaper lasts {d:.4} s, not less than t_m = {longest:.4} s",
-                    space.label()
+                    space.label(mode)
                 ));
                 continue;
             }
@@ -1234,7 +1464,7 @@ fn search_all(
     jobs.extend(
         spaces
             .iter()
-            .map(|&f| (f.label(), Role::Searched(f.kind()), Some(f))),
+            .map(|&f| (f.label(mode), Role::Searched(f.kind()), Some(f))),
     );
     let best_at = |role: Role, space: Option<DesignSpace>, t: f64| -> Result<Option<Found>> {
         match (role, space) {
@@ -1300,7 +1530,8 @@ fn search_all(
                     };
                     let tms =
                         scan_times(opts, runner.backed.is_some(), mode.period_s, (lo, range.1));
-                    let r = search::shortest(opts, &within, &tms, bound)?;
+                    let meets = |f: &Found| opts.meets(f.value, &f.summary);
+                    let r = search::shortest(opts, &within, &tms, &meets)?;
                     Ok((label, role, r))
                 })
                 .collect::<Result<_>>()?;
@@ -1317,6 +1548,7 @@ fn search_all(
             }
             let objective = Objective::ShortestMoveTime {
                 max_residual_m: bound,
+                max_sway_rad: opts.max_sway,
                 range_s: range,
             };
             Ok((objective, entries, skipped))
@@ -1384,7 +1616,20 @@ fn build_row(
     let peaks = DrivePeaks::of(m.motion(), PEAK_SAMPLES);
     let jumps = e.found.design.has_velocity_jumps() || peaks.acceleration.is_infinite();
     let shaped = shaper_of(&e.found.design, e.move_time);
+    let nominal = &robustness.cases[0];
+    let sway_reduction = match (
+        nominal.residual_sway_rms_rad,
+        nominal.reference_residual_sway_rms_rad,
+    ) {
+        (Some(s), Some(s0)) => Some(1.0 - s / s0),
+        _ => None,
+    };
+    let cost = (runner.objective != ResidualObjective::Girder).then_some(e.found.value);
     Ok(Row {
+        reduction: 1.0 - nominal.residual_rms_m / nominal.unshaped_residual_rms_m,
+        residual_sway_rms_rad: e.found.summary.rms.residual.sway_angle_rad,
+        sway_reduction,
+        cost,
         label: e.label,
         role: e.role,
         peak_velocity_m_s: pv * distance,
@@ -1398,7 +1643,6 @@ fn build_row(
         design: e.found.design,
         move_time_s: e.move_time,
         rms: e.found.summary.rms,
-        reduction: robustness.cases[0].reduction,
         insensitivity_band_hz: band.map(|(a, b)| (a * runner.f1, b * runner.f1)),
         robustness,
         feasible: e.feasible,

@@ -1,5 +1,6 @@
 //! The recommendation: among the searched rows that meet the objective, the best score (the
-//! lowest residual rms, or with a residual bound the shortest move time) wins, unless another
+//! lowest cost of the residual objective — the Region-2 deflection rms for `girder`, see
+//! [`super::cost`] — or with a residual bound the shortest move time) wins, unless another
 //! row within [`Options::closeness`] (or [`Options::move_time_closeness`]) of it has a larger
 //! robustness band. A row with any non-finite number is never recommended. With a residual
 //! bound, the window never reaches past the shortest baseline that meets the bound (a
@@ -9,8 +10,8 @@
 use super::{Options, Role, Row};
 
 /// How the recommendation is chosen (printed by the command line tool).
-pub const RECOMMENDATION_RULE: &str = "lowest Region-2 deflection rms among the searched kinds \
-(shortest feasible move time with a residual bound); of the kinds close to it (rms ≤ closeness × \
+pub const RECOMMENDATION_RULE: &str = "lowest residual cost (the objective's: Region-2 deflection rms for girder) among the searched kinds \
+(shortest feasible move time with a residual bound); of the kinds close to it (cost ≤ closeness × \
 best, or move time ≤ move-time closeness × shortest) the one with the largest robustness band \
 (worst reduction over the perturbed cases) wins; with a residual bound the window ends before the \
 shortest baseline meeting the bound";
@@ -27,7 +28,7 @@ pub(super) fn recommend(rows: &[Row], opts: &Options) -> Option<usize> {
         })
         .collect();
     let score = |i: usize| match opts.max_residual {
-        None => rows[i].residual_rms(),
+        None => rows[i].cost(),
         Some(_) => rows[i].move_time_s,
     };
     let best = searched
@@ -100,12 +101,16 @@ mod tests {
                 residual: region,
             },
             reduction: 0.5,
+            residual_sway_rms_rad: None,
+            sway_reduction: None,
+            cost: None,
             insensitivity_band_hz: None,
             robustness: Robustness {
                 worst_reduction: worst,
                 worst_case: Perturbation {
                     payload_factor: 1.0,
                     stop_m: 5.0,
+                    rope_factor: None,
                 },
                 cases: Vec::new(),
             },

@@ -11,6 +11,12 @@
 //! longer travel raises its peaks in proportion (D'/D): the cases test the vibration, not the
 //! drive.
 //!
+//! With a `[payload]` the band also holds the rope lengths l × [`Options::rope_factors`]
+//! (`--rope-range`, default 0.9-1.1; nominal stop and mass): the pendulum frequency
+//! √(g/l)/2π moves with them while the profile, its second shaper frequency too, stays frozen.
+//! Every case's reduction is that of the run's objective ([`super::cost`]): 1 − cost/cost₀
+//! against the unshaped move of the same case.
+//!
 //! # Insensitivity band
 //!
 //! As input-shaper tables state it: the frequency range over which a row's residual stays
@@ -22,13 +28,14 @@
 //! whose ratio exceeds the threshold ends the band, its edge interpolated linearly in the ratio
 //! between it and the last offset inside ([`insensitivity_band`]); an edge at the last offset
 //! means the band reaches at least that far. Rows above the threshold at k = 1 have no band
-//! and are not run.
+//! and are not run. The band is the girder's (its residual deflection rms, whatever the
+//! objective): scaling the stiffness does not move a payload's pendulum frequency.
 
 use crate::parallel::*;
 use serde::Serialize;
 
 use super::search::UNSHAPED;
-use super::{Design, Entry, Options, Runner, TIME_OPTIMAL};
+use super::{Design, Entry, Options, Residuals, Runner, TIME_OPTIMAL};
 use crate::error::Result;
 
 /// A perturbed case of the robustness band.
@@ -38,6 +45,9 @@ pub struct Perturbation {
     pub payload_factor: f64,
     /// The stop used, m from A.
     pub stop_m: f64,
+    /// Rope-length factor (length = factor × nominal) of a rope case.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rope_factor: Option<f64>,
 }
 
 /// One perturbed case of a row.
@@ -49,7 +59,15 @@ pub struct CaseResult {
     pub residual_rms_m: f64,
     /// Region-2 deflection rms of the unshaped move of the same case, m.
     pub unshaped_residual_rms_m: f64,
-    /// 1 − residual / unshaped.
+    /// With a payload: Region-2 sway-angle rms of the row's frozen profile, rad.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub residual_sway_rms_rad: Option<f64>,
+    /// With a payload: Region-2 sway-angle rms of the reference of the sway, the rule move
+    /// (t_a = t_d = T_1m) of the same case, rad (module [`super::cost`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub reference_residual_sway_rms_rad: Option<f64>,
+    /// 1 − cost / unshaped cost of the run's objective (for `girder`, 1 − residual /
+    /// unshaped).
     pub reduction: f64,
 }
 
@@ -60,7 +78,7 @@ pub struct Robustness {
     pub worst_reduction: f64,
     /// The case where it happens.
     pub worst_case: Perturbation,
-    /// Every case, nominal first, then the payload factors, then the stop shifts.
+    /// Every case, nominal first, then the payload factors, the rope lengths, the stop shifts.
     pub cases: Vec<CaseResult>,
 }
 
@@ -70,15 +88,27 @@ pub(super) fn cases(runner: &Runner, opts: &Options) -> Vec<Perturbation> {
     let nominal = Perturbation {
         payload_factor: 1.0,
         stop_m: runner.stop,
+        rope_factor: None,
     };
     let mut cases = vec![nominal];
     for f in opts.payload_factors() {
         let c = Perturbation {
             payload_factor: f,
-            stop_m: runner.stop,
+            ..nominal
         };
         if !cases.contains(&c) {
             cases.push(c);
+        }
+    }
+    if runner.base.payload.is_some() {
+        for f in opts.rope_factors().into_iter().filter(|&f| f != 1.0) {
+            let c = Perturbation {
+                rope_factor: Some(f),
+                ..nominal
+            };
+            if !cases.contains(&c) {
+                cases.push(c);
+            }
         }
     }
     if let Some((lo, hi)) = opts.stop_range {
@@ -90,8 +120,8 @@ pub(super) fn cases(runner: &Runner, opts: &Options) -> Vec<Perturbation> {
                 lo + (hi - lo) * i as f64 / (n - 1) as f64
             };
             let c = Perturbation {
-                payload_factor: 1.0,
                 stop_m: runner.snapped_stop(x),
+                ..nominal
             };
             if c.stop_m != runner.start && !cases.contains(&c) {
                 cases.push(c);
@@ -100,8 +130,8 @@ pub(super) fn cases(runner: &Runner, opts: &Options) -> Vec<Perturbation> {
     } else if opts.stop_shift > 0.0 {
         for f in [1.0 - opts.stop_shift, 1.0 + opts.stop_shift] {
             let c = Perturbation {
-                payload_factor: 1.0,
                 stop_m: runner.shifted_stop(f),
+                ..nominal
             };
             if c.stop_m != runner.start && !cases.contains(&c) {
                 cases.push(c);
@@ -124,9 +154,9 @@ pub(super) fn bands(
     let ref_jobs: Vec<(usize, usize)> = (0..move_times.len())
         .flat_map(|i| (0..cases.len()).map(move |c| (i, c)))
         .collect();
-    let refs: Vec<f64> = ref_jobs
+    let refs: Vec<Residuals> = ref_jobs
         .par_iter()
-        .map(|&(i, c)| runner.residual(&UNSHAPED, move_times[i], Some(&cases[c])))
+        .map(|&(i, c)| runner.reference(move_times[i], Some(&cases[c])))
         .collect::<Result<_>>()?;
     let reference = |t: f64, c: usize| {
         let i = move_times.iter().position(|&m| m == t).expect("listed");
@@ -136,24 +166,18 @@ pub(super) fn bands(
     let row_jobs: Vec<(usize, usize)> = (0..entries.len())
         .flat_map(|r| (1..cases.len()).map(move |c| (r, c)))
         .collect();
-    let perturbed: Vec<f64> = row_jobs
+    let perturbed: Vec<Residuals> = row_jobs
         .par_iter()
         .map(|&(r, c)| {
             let e = &entries[r];
-            runner.residual(&e.found.design, e.move_time, Some(&cases[c]))
+            runner.residuals(&e.found.design, e.move_time, Some(&cases[c]))
         })
         .collect::<Result<_>>()?;
     let bands = entries
         .iter()
         .enumerate()
         .map(|(r, e)| {
-            let nominal = e
-                .found
-                .summary
-                .rms
-                .residual
-                .dynamic_deflection_m
-                .unwrap_or(f64::NAN);
+            let nominal = Residuals::of(&e.found.summary);
             let results: Vec<CaseResult> = cases
                 .iter()
                 .enumerate()
@@ -166,9 +190,11 @@ pub(super) fn bands(
                     let un = reference(e.move_time, c);
                     CaseResult {
                         case: *case,
-                        residual_rms_m: rms,
-                        unshaped_residual_rms_m: un,
-                        reduction: 1.0 - rms / un,
+                        residual_rms_m: rms.girder_m,
+                        unshaped_residual_rms_m: un.girder_m,
+                        residual_sway_rms_rad: rms.sway_rad,
+                        reference_residual_sway_rms_rad: un.sway_rad,
+                        reduction: runner.objective.reduction(rms, un),
                     }
                 })
                 .collect();
@@ -242,14 +268,16 @@ pub(super) fn frequency_bands(
             None => (UNSHAPED, e.move_time),
         }
     };
+    // The girder's residual: the band moves the girder's frequencies (not the pendulum's).
+    let girder = |e: &Entry| Residuals::of(&e.found.summary).girder_m;
     let nominal_ratio = |e: &Entry| -> f64 {
         let (d, t) = reference(e);
         let r0 = entries
             .iter()
             .find(|x| x.found.design == d && x.move_time == t)
-            .map(|x| x.found.value);
+            .map(girder);
         match r0 {
-            Some(r0) => e.found.value / r0,
+            Some(r0) => girder(e) / r0,
             // An unshaped move not in the table: computed with the others below.
             None => f64::NAN,
         }
@@ -268,8 +296,8 @@ pub(super) fn frequency_bands(
                 .iter()
                 .find(|x| &x.found.design == d && x.move_time == *t)
             {
-                Some(x) => Ok(x.found.value),
-                None => runner.residual(d, *t, None),
+                Some(x) => Ok(girder(x)),
+                None => Ok(runner.residuals(d, *t, None)?.girder_m),
             }
         })
         .collect::<Result<_>>()?;
@@ -282,7 +310,7 @@ pub(super) fn frequency_bands(
                     .iter()
                     .position(|x| *x == reference(e))
                     .expect("listed");
-                e.found.value / ref_nominal[i]
+                girder(e) / ref_nominal[i]
             } else {
                 r
             }

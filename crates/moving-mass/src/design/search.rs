@@ -8,7 +8,7 @@ use crate::parallel::*;
 use super::{Design, Options, Runner, SCURVE_RATIOS, StopMode, bounds};
 use crate::analysis::Summary;
 use crate::error::{Error, InputError, Result};
-use crate::profile::{ProfileKind, Shaper, ShaperKind};
+use crate::profile::{ProfileKind, ProfileSpec, Shaper, ShaperKind};
 
 /// A point of a search: the design and its objective.
 #[derive(Clone, Debug)]
@@ -370,10 +370,11 @@ impl DesignSpace {
         }
     }
 
-    /// The row label, e.g. `shaped-zvd`.
-    pub(super) fn label(self) -> String {
+    /// The row label, e.g. `shaped-zvd`, or `shaped-zvd×zvd` with a payload (the shaper at
+    /// f_1m convolved with the same shaper at f_p).
+    pub(super) fn label(self, mode: &StopMode) -> String {
         match self {
-            DesignSpace::Shaped(s) => format!("shaped-{}", s.name()),
+            DesignSpace::Shaped(s) => format!("shaped-{}", shaper_name(s, mode)),
             DesignSpace::Trapezoidal => "trapezoidal".into(),
             DesignSpace::SCurve => "s-curve".into(),
             DesignSpace::Cycloidal => "cycloidal".into(),
@@ -390,10 +391,60 @@ impl DesignSpace {
     }
 }
 
-/// The shaper `kind` designed at the stop mode's frequency and damping ratio.
+/// The shaper `kind` designed at the stop mode's frequency and damping ratio; with a payload
+/// convolved with the same shaper at the pendulum frequency (ζ = 0, the sway is undamped).
 pub(super) fn shaper(kind: ShaperKind, mode: &StopMode) -> Result<Shaper> {
-    kind.design(mode.frequency_hz, mode.damping_ratio)
-        .map_err(|e| Error::Input(InputError::new("profile.shaper", e.to_string())))
+    let design = |f: f64, z: f64| {
+        kind.design(f, z)
+            .map_err(|e| Error::Input(InputError::new("profile.shaper", e.to_string())))
+    };
+    let s = design(mode.frequency_hz, mode.damping_ratio)?;
+    match mode.pendulum_frequency_hz {
+        Some(fp) => Ok(s.convolve(&design(fp, 0.0)?)),
+        None => Ok(s),
+    }
+}
+
+/// The shaper's name in a row label: `zv`, or `zv×zv` with a payload (two frequencies).
+pub(super) fn shaper_name(kind: ShaperKind, mode: &StopMode) -> String {
+    match mode.pendulum_frequency_hz {
+        Some(_) => format!("{0}×{0}", kind.name()),
+        None => kind.name().to_string(),
+    }
+}
+
+/// The shaper of a shaped profile with its design frequencies and damping ratios given (one,
+/// or the list of `shaper_frequencies`, convolved); None for another profile, or when a key
+/// is missing or invalid (the profile's validation reports those).
+pub(super) fn spec_shaper(spec: &ProfileSpec) -> Option<Shaper> {
+    let ProfileSpec::Shaped {
+        shaper: Some(kind),
+        shaper_frequency,
+        shaper_damping,
+        shaper_frequencies,
+        shaper_dampings,
+        ..
+    } = spec
+    else {
+        return None;
+    };
+    match shaper_frequencies {
+        None => kind
+            .design((*shaper_frequency)?, shaper_damping.unwrap_or(0.0))
+            .ok(),
+        Some(fs) => {
+            let mut out = Shaper::identity();
+            for (i, &f) in fs.iter().enumerate() {
+                let z = shaper_dampings
+                    .as_ref()
+                    .and_then(|z| z.get(i).copied())
+                    .or(*shaper_damping)
+                    .unwrap_or(0.0);
+                out = out.convolve(&kind.design(f, z).ok()?);
+            }
+            Some(out)
+        }
+    }
 }
 
 /// The rule's t_a = t_d at move time `tm`: T_1m, capped at t_m/2.
@@ -422,6 +473,14 @@ pub(super) fn optimise(
     let period = mode.period_s;
     let sym = runner.sym();
     let d = runner.distance();
+    // With a payload x = 0 (velocity steps) is left out: the pendulum does not see their
+    // impulsive accelerations (module `cost`), so its zero sway there is no design.
+    let floor = |(lo, hi): (f64, f64)| -> (f64, f64) {
+        match runner.base.payload {
+            Some(_) => (lo.max(opts.tolerance).min(hi), hi),
+            None => (lo, hi),
+        }
+    };
     match space {
         DesignSpace::Trapezoidal => {
             let range = match &sym {
@@ -431,9 +490,11 @@ pub(super) fn optimise(
                     None => return Ok(None),
                 },
             };
-            search_1d(runner, opts, period, tm, range, &|x| Design::Trapezoidal {
-                accel_time: x,
-                decel_time: x,
+            search_1d(runner, opts, period, tm, floor(range), &|x| {
+                Design::Trapezoidal {
+                    accel_time: x,
+                    decel_time: x,
+                }
             })
             .map(Some)
         }
@@ -454,15 +515,18 @@ pub(super) fn optimise(
                     None => return Ok(None),
                 },
             };
-            search_1d(runner, opts, period, tm, range, &|x| Design::Shaped {
-                shaper: s,
-                accel_time: x,
-                decel_time: x,
-                jerk_time: sym
-                    .as_ref()
-                    .and_then(|sy| bounds::shaped_jerk_time(d, tb, x, sy)),
-                shaper_frequency: f,
-                shaper_damping: z,
+            search_1d(runner, opts, period, tm, floor(range), &|x| {
+                Design::Shaped {
+                    shaper: s,
+                    accel_time: x,
+                    decel_time: x,
+                    jerk_time: sym
+                        .as_ref()
+                        .and_then(|sy| bounds::shaped_jerk_time(d, tb, x, sy)),
+                    shaper_frequency: f,
+                    shaper_damping: z,
+                    sway_frequency: mode.pendulum_frequency_hz,
+                }
             })
             .map(Some)
         }
@@ -486,14 +550,14 @@ pub(super) fn fixed(runner: &Runner, design: Design, tm: f64) -> Result<Found> {
     })
 }
 
-/// The shortest move time of a space meeting the bound: scan `tms` (ascending), then
+/// The shortest move time of a space meeting the bounds (`meets`): scan `tms` (ascending), then
 /// bisection between the last infeasible and the first feasible scanned move time. A move time
 /// with no design (None) does not meet the bound; None when no scanned move time has a design.
 pub(super) fn shortest(
     opts: &Options,
     best_at: &(dyn Fn(f64) -> Result<Option<Found>> + Sync),
     tms: &[f64],
-    bound: f64,
+    meets: &(dyn Fn(&Found) -> bool + Sync),
 ) -> Result<Option<(f64, Found, bool)>> {
     let n = tms.len();
     const CHUNK: usize = 4;
@@ -509,7 +573,7 @@ pub(super) fn shortest(
             let Some(f) = f else { continue };
             evaluations += f.evaluations;
             if first_ok.is_none() {
-                if f.value <= bound {
+                if meets(&f) {
                     first_ok = Some(i);
                 }
                 last = Some((tms[i], f));
@@ -531,7 +595,7 @@ pub(super) fn shortest(
         for _ in 0..opts.move_time_bisections {
             let t = (t_bad * t_ok).sqrt();
             match best_at(t)? {
-                Some(f) if f.value <= bound => {
+                Some(f) if meets(&f) => {
                     evaluations += f.evaluations;
                     t_ok = t;
                     f_ok = f;

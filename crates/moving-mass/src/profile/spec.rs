@@ -191,6 +191,13 @@ pub enum ProfileSpec {
         shaper_frequency: Option<f64>,
         /// Design damping ratio (default: the modal damping of mode 1 at the stop).
         shaper_damping: Option<f64>,
+        /// Design frequencies of a multi-mode shaper, Hz (instead of `shaper_frequency`): the
+        /// shaper designed at each, convolved ([`Shaper::convolve`]), e.g. a crane girder's f_1m
+        /// and its payload's pendulum frequency. 1 to [`MAX_SHAPER_FREQUENCIES`] entries.
+        shaper_frequencies: Option<Vec<f64>>,
+        /// The design damping ratio at each of `shaper_frequencies` (same length; default
+        /// `shaper_damping`, else the modal damping of mode 1 at the stop, for each).
+        shaper_dampings: Option<Vec<f64>>,
     },
     /// `kind = "table"`.
     Table {
@@ -225,6 +232,9 @@ impl Default for ProfileSpec {
         }
     }
 }
+
+/// The most entries of `profile.shaper_frequencies` (each multiplies the shaper's impulses).
+pub const MAX_SHAPER_FREQUENCIES: usize = 4;
 
 /// Mode 1 with the mass at rest at the stop, the default design point of an input shaper.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -265,8 +275,9 @@ impl ProfileSpec {
     pub fn needs_design_point(&self) -> bool {
         matches!(
             self,
-            ProfileSpec::Shaped { shaper_frequency, shaper_damping, .. }
-                if shaper_frequency.is_none() || shaper_damping.is_none()
+            ProfileSpec::Shaped { shaper_frequency, shaper_damping, shaper_frequencies, shaper_dampings, .. }
+                if (shaper_frequency.is_none() && shaper_frequencies.is_none())
+                    || (shaper_damping.is_none() && shaper_dampings.is_none())
         )
     }
 
@@ -316,21 +327,21 @@ impl ProfileSpec {
                 .ok_or_else(|| InputError::new("profile.move_time", "is required (t_m, s > 0)"))?,
             "s",
         )?;
-        let shape: Arc<dyn UnitMotion> = match *self {
+        let shape: Arc<dyn UnitMotion> = match self {
             ProfileSpec::Trapezoidal {
                 accel_time,
                 decel_time,
                 ..
-            } => Arc::new(trapezoid(accel_time, decel_time, tm)?),
+            } => Arc::new(trapezoid(*accel_time, *decel_time, tm)?),
             ProfileSpec::SCurve {
                 accel_time,
                 decel_time,
                 jerk_time,
                 ..
             } => {
-                let t = trapezoid(accel_time, decel_time, tm)?;
+                let t = trapezoid(*accel_time, *decel_time, tm)?;
                 Arc::new(
-                    SCurve::new(tm, t.accel_time, t.decel_time, required_jerk(jerk_time)?)
+                    SCurve::new(tm, t.accel_time, t.decel_time, required_jerk(*jerk_time)?)
                         .map_err(profile_error)?,
                 )
             }
@@ -343,11 +354,23 @@ impl ProfileSpec {
                 shaper,
                 shaper_frequency,
                 shaper_damping,
+                shaper_frequencies,
+                shaper_dampings,
                 ..
             } => {
-                let base = base_shape(base, accel_time, decel_time, jerk_time)?;
-                let shaper =
-                    designed_shaper(shaper, shaper_frequency, shaper_damping, design_point)?;
+                let base = base_shape(*base, *accel_time, *decel_time, *jerk_time)?;
+                let shaper = match shaper_frequencies {
+                    None => {
+                        designed_shaper(*shaper, *shaper_frequency, *shaper_damping, design_point)?
+                    }
+                    Some(fs) => multi_mode_shaper(
+                        *shaper,
+                        fs,
+                        shaper_dampings.as_deref(),
+                        *shaper_damping,
+                        design_point,
+                    )?,
+                };
                 Arc::new(Shaped::new(tm, base, shaper).map_err(profile_error)?)
             }
             ProfileSpec::Table { .. } | ProfileSpec::Limits { .. } => {
@@ -385,6 +408,50 @@ fn designed_shaper(
         )
     })?;
     shaper.design(f, zeta).map_err(profile_error)
+}
+
+/// The shaper designed at each of `frequencies` (`profile.shaper_frequencies`) with its
+/// damping ratio (`dampings`, else `damping` or the design point's for all), convolved.
+fn multi_mode_shaper(
+    shaper: Option<ShaperKind>,
+    frequencies: &[f64],
+    dampings: Option<&[f64]>,
+    damping: Option<f64>,
+    design_point: Option<DesignPoint>,
+) -> Result<Shaper, InputError> {
+    let n = frequencies.len();
+    if n == 0 || n > MAX_SHAPER_FREQUENCIES {
+        return Err(InputError::new(
+            "profile.shaper_frequencies",
+            format!("must hold 1 to {MAX_SHAPER_FREQUENCIES} frequencies, Hz > 0 (got {n})"),
+        ));
+    }
+    if let Some(z) = dampings.filter(|z| z.len() != n) {
+        return Err(InputError::new(
+            "profile.shaper_dampings",
+            format!(
+                "must hold one damping ratio per entry of profile.shaper_frequencies ({n}; got {})",
+                z.len()
+            ),
+        ));
+    }
+    let mut out = Shaper::identity();
+    for (i, &f) in frequencies.iter().enumerate() {
+        let z = dampings
+            .map(|z| z[i])
+            .or(damping)
+            .or(design_point.map(|d| d.damping_ratio));
+        let one = designed_shaper(shaper, Some(f), z, design_point).map_err(|e| {
+            let field = match e.field.as_str() {
+                "profile.shaper_frequency" => "profile.shaper_frequencies",
+                "profile.shaper_damping" if dampings.is_some() => "profile.shaper_dampings",
+                other => other,
+            };
+            InputError::new(field, e.message)
+        })?;
+        out = out.convolve(&one);
+    }
+    Ok(out)
 }
 
 /// t_j, required by an s-curve.
@@ -609,6 +676,10 @@ pub(crate) struct ProfileTable {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub(crate) shaper_damping: Option<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub(crate) shaper_frequencies: Option<Vec<f64>>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub(crate) shaper_dampings: Option<Vec<f64>>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub(crate) times: Option<Vec<f64>>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub(crate) positions: Option<Vec<f64>>,
@@ -661,8 +732,12 @@ impl From<crate::scenario::ProfileSection> for ProfileTable {
                 shaper,
                 shaper_frequency,
                 shaper_damping,
+                shaper_frequencies,
+                shaper_dampings,
                 ..
             } => {
+                t.shaper_frequencies = shaper_frequencies;
+                t.shaper_dampings = shaper_dampings;
                 t.accel_time = accel_time;
                 t.decel_time = decel_time;
                 t.jerk_time = jerk_time;
@@ -711,6 +786,7 @@ impl TryFrom<ProfileTable> for crate::scenario::ProfileSection {
             )
         })?;
         t.refuse_unused(kind)?;
+        t.refuse_conflicts()?;
         let spec = match kind {
             ProfileKind::Trapezoidal => ProfileSpec::Trapezoidal {
                 move_time: t.move_time,
@@ -745,6 +821,8 @@ impl TryFrom<ProfileTable> for crate::scenario::ProfileSection {
                 )?,
                 shaper_frequency: t.shaper_frequency,
                 shaper_damping: t.shaper_damping,
+                shaper_frequencies: t.shaper_frequencies,
+                shaper_dampings: t.shaper_dampings,
             },
             ProfileKind::Table => ProfileSpec::Table {
                 move_time: t.move_time,
@@ -815,6 +893,31 @@ fn parse_named<T>(
 }
 
 impl ProfileTable {
+    /// Refuses a multi-mode shaper's list keys beside the single-mode keys they replace, and
+    /// `shaper_dampings` without `shaper_frequencies`.
+    fn refuse_conflicts(&self) -> Result<(), InputError> {
+        let lists = self.shaper_frequencies.is_some();
+        if lists && self.shaper_frequency.is_some() {
+            return Err(not_allowed(
+                "profile.shaper_frequency",
+                "with profile.shaper_frequencies (give every frequency in the list)",
+            ));
+        }
+        if self.shaper_dampings.is_some() && !lists {
+            return Err(not_allowed(
+                "profile.shaper_dampings",
+                "without profile.shaper_frequencies (use profile.shaper_damping)",
+            ));
+        }
+        if self.shaper_dampings.is_some() && self.shaper_damping.is_some() {
+            return Err(not_allowed(
+                "profile.shaper_damping",
+                "with profile.shaper_dampings (give every damping ratio in the list)",
+            ));
+        }
+        Ok(())
+    }
+
     /// Refuses the keys that `kind` does not use, naming the key and the kind.
     fn refuse_unused(&self, kind: ProfileKind) -> Result<(), InputError> {
         use ProfileKind as K;
@@ -844,6 +947,16 @@ impl ProfileTable {
             (
                 "shaper_damping",
                 self.shaper_damping.is_some(),
+                &[K::Shaped],
+            ),
+            (
+                "shaper_frequencies",
+                self.shaper_frequencies.is_some(),
+                &[K::Shaped],
+            ),
+            (
+                "shaper_dampings",
+                self.shaper_dampings.is_some(),
                 &[K::Shaped],
             ),
             ("times", self.times.is_some(), &[K::Table]),
@@ -952,6 +1065,8 @@ mod tests {
             shaper: Some(ShaperKind::Zvd),
             shaper_frequency: None,
             shaper_damping: None,
+            shaper_frequencies: None,
+            shaper_dampings: None,
         };
         let json = serde_json::to_string(&spec).unwrap();
         assert_eq!(
@@ -1110,6 +1225,8 @@ mod tests {
             shaper: Some(ShaperKind::Zv),
             shaper_frequency: Some(1.25),
             shaper_damping: Some(0.0),
+            shaper_frequencies: None,
+            shaper_dampings: None,
         };
         assert!(!given.needs_design_point());
         let g = given.motion(0.0, 5.0, None).unwrap();
@@ -1119,5 +1236,84 @@ mod tests {
         }
         // Validation runs the modal step itself.
         assert!(read(&body).unwrap().validate().is_ok());
+    }
+
+    /// `shaper_frequencies`: the shaper is the convolution of the shaper at each frequency
+    /// (checked against impulses built here: a ZV at f has A = 1/(1+K), K/(1+K) at 0 and
+    /// T_d/2, K = exp(−ζπ/√(1−ζ²)), T_d = 1/(f√(1−ζ²)); the product of two ZVs has four
+    /// impulses at the sums of times with the products of amplitudes); and the conflicting
+    /// keys are refused by name.
+    #[test]
+    fn a_two_frequency_shaper_is_the_convolution_of_both() {
+        let zv = |f: f64, z: f64| {
+            let k = (-z * std::f64::consts::PI / (1.0 - z * z).sqrt()).exp();
+            let td = 1.0 / (f * (1.0 - z * z).sqrt());
+            [(0.0, 1.0 / (1.0 + k)), (0.5 * td, k / (1.0 + k))]
+        };
+        let mut want: Vec<(f64, f64)> = Vec::new();
+        for (t1, a1) in zv(1.5, 0.02) {
+            for (t2, a2) in zv(0.25, 0.0) {
+                want.push((t1 + t2, a1 * a2));
+            }
+        }
+        want.sort_by(|p, q| p.0.total_cmp(&q.0));
+        let body = "kind = \"shaped\"\nmove_time = 6.0\naccel_time = 0.5\ndecel_time = 0.5\n\
+                    shaper = \"zv\"\nshaper_frequencies = [1.5, 0.25]\nshaper_dampings = [0.02, 0.0]";
+        let spec = read(body).unwrap().profile.spec;
+        let shaper = match &spec {
+            ProfileSpec::Shaped {
+                shaper,
+                shaper_frequencies: Some(f),
+                shaper_dampings,
+                shaper_damping,
+                ..
+            } => multi_mode_shaper(
+                *shaper,
+                f,
+                shaper_dampings.as_deref(),
+                *shaper_damping,
+                None,
+            )
+            .unwrap(),
+            other => panic!("{other:?}"),
+        };
+        assert_eq!(shaper.impulses().len(), 4);
+        // Sums and products of a few f64 operations: 1e-12 is far above their rounding.
+        for (got, want) in shaper.impulses().iter().zip(&want) {
+            assert!((got.0 - want.0).abs() < 1e-12 && (got.1 - want.1).abs() < 1e-12);
+        }
+        // The motion ends at t_m at rest and reads back unchanged from its TOML form.
+        let m = spec.motion(0.0, 5.0, None).unwrap();
+        assert_eq!(m.at(6.0).position, 5.0);
+        let sc = read(body).unwrap();
+        let back: Scenario = toml::from_str(&toml::to_string(&sc).unwrap()).unwrap();
+        assert_eq!(back.profile.spec, spec);
+        for (extra, field) in [
+            ("shaper_frequency = 1.0", "profile.shaper_frequency"),
+            ("shaper_damping = 0.0", "profile.shaper_damping"),
+        ] {
+            let e = read(&format!("{body}\n{extra}")).unwrap_err();
+            assert!(e.contains(field), "{e}");
+        }
+        let e =
+            read("kind = \"shaped\"\nmove_time = 6.0\nshaper = \"zv\"\nshaper_dampings = [0.0]")
+                .unwrap_err();
+        assert!(e.contains("profile.shaper_dampings"), "{e}");
+        let bad = "kind = \"shaped\"\nmove_time = 6.0\nshaper = \"zv\"\nshaper_frequencies = [1.0, 2.0]\nshaper_dampings = [0.0]";
+        let e = read(bad)
+            .unwrap()
+            .profile
+            .spec
+            .motion(0.0, 5.0, None)
+            .unwrap_err();
+        assert_eq!(e.field, "profile.shaper_dampings");
+        let bad = "kind = \"shaped\"\nmove_time = 6.0\nshaper = \"zv\"\nshaper_frequencies = []";
+        let e = read(bad)
+            .unwrap()
+            .profile
+            .spec
+            .motion(0.0, 5.0, None)
+            .unwrap_err();
+        assert_eq!(e.field, "profile.shaper_frequencies");
     }
 }

@@ -275,6 +275,20 @@ pub const KEYS: &[Key] = &[
         Some(SHAPED),
     ),
     key(
+        "profile.shaper_frequencies",
+        NumberList,
+        "Hz",
+        "1 to 4 entries, each in [1e-6, 1e9]: the shaper at each frequency, convolved (instead of shaper_frequency; e.g. f_1m and a payload's pendulum frequency)",
+        Some(SHAPED),
+    ),
+    key(
+        "profile.shaper_dampings",
+        NumberList,
+        "",
+        "one per shaper_frequencies entry, each in [0, 0.99] (instead of shaper_damping; default shaper_damping or the modal damping of mode 1 at the stop)",
+        Some(SHAPED),
+    ),
+    key(
         "profile.times",
         NumberList,
         "s",

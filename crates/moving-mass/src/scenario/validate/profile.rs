@@ -73,6 +73,22 @@ pub(super) fn check_ranges(p: &ProfileSection) -> Result<(), InputError> {
             range.check(field, v)?;
         }
     }
+    for (field, list, range) in [
+        (
+            "profile.shaper_frequencies",
+            &p.shaper_frequencies,
+            PROFILE_SHAPER_FREQUENCY,
+        ),
+        (
+            "profile.shaper_dampings",
+            &p.shaper_dampings,
+            PROFILE_SHAPER_DAMPING,
+        ),
+    ] {
+        for &v in list.iter().flatten() {
+            range.check(field, v)?;
+        }
+    }
     if let Some(tm) = p.move_time {
         for (field, value) in [
             ("profile.accel_time", p.accel_time),
