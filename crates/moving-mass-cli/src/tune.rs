@@ -566,8 +566,7 @@ pub fn print_report(name: &str, r: &Report) {
     );
     if sway {
         println!(
-            "  R2 θ: Region-2 rms of the payload's sway angle; sway red.: its reduction against the rule move of the same t_m \
-             (the unshaped move's velocity steps are impulses the pendulum does not see: its sway is 0 in the model); \
+            "  R2 θ: Region-2 rms of the payload's sway angle; sway red.: its reduction against the unshaped move of the same t_m; \
              robust: the worst reduction of the objective's cost"
         );
     }

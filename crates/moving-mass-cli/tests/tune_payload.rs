@@ -45,8 +45,7 @@ fn crane_payload_recommendation_cuts_both_residuals_and_replays() {
         serde_json::from_str(&std::fs::read_to_string(out.join("tune.json")).unwrap()).unwrap();
     assert_eq!(report["residual_objective"], "both");
     let best = &report["rows"][report["recommended"].as_u64().unwrap() as usize];
-    // The goal: both residuals at least 90 % below their references (the girder's
-    // against the unshaped move, the sway's against the rule move: module `design::cost`).
+    // The goal: both residuals at least 90 % below the unshaped move's.
     assert!(f(&best["reduction"]) >= 0.9, "{best}");
     assert!(f(&best["sway_reduction"]) >= 0.9, "{best}");
     // Every row shows both residuals.

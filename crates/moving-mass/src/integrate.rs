@@ -390,6 +390,24 @@ struct Hanging {
     state: PayloadState,
     /// The contact of the step being taken (set by the time loop before each solve).
     contact: Contact,
+    /// The motion's speed scale, m/s ([`speed_scale`]).
+    speed: f64,
+    /// ṡ(0⁺), m/s: a move that starts at speed (no ramp) jerks the payload at t = 0.
+    start_velocity: f64,
+}
+
+/// The largest |ṡ| at the motion's breakpoints (both limits) and half-way, m/s: the scale
+/// below which a velocity difference at a breakpoint is rounding.
+fn speed_scale(motion: &crate::profile::Motion) -> f64 {
+    let tm = motion.move_time();
+    motion
+        .shape()
+        .breakpoints()
+        .into_iter()
+        .filter(|&b| b > 0.0)
+        .flat_map(|b| [motion.at(b).velocity, left_limit(motion, b).velocity])
+        .chain([motion.at(0.5 * tm).velocity])
+        .fold(0.0, |m: f64, v| m.max(v.abs()))
 }
 
 /// The four entries of `x` on the block at `p` (zeros when there is no `x`).
@@ -482,6 +500,23 @@ impl Hanging {
         }
         mf.back_substitute_from_block(p, r);
         Ok(())
+    }
+
+    /// The payload just after the trolley's velocity jumps from `before` to `after` (m/s; a
+    /// breakpoint, or t = 0 from rest), on the beam state d ([`Pendulum::velocity_jump`]).
+    /// Jumps within 1e-9 of the motion's speed scale are the left limit's rounding (1e-12 of
+    /// the move time), not steps: no change.
+    fn velocity_jump(&mut self, before: f64, after: f64, d: &[f64], camber: Option<&[f64]>) {
+        let dv = after - before;
+        if dv.abs() <= 1e-9 * self.speed {
+            return;
+        }
+        let p = self.contact.start;
+        let dref = block_of(camber, p);
+        let slope = (0..4)
+            .map(|i| self.contact.shape.dn[i] * (d[p + i] - dref[i]))
+            .sum::<f64>();
+        self.state = self.pendulum.velocity_jump(&self.state, dv, slope);
     }
 
     /// w_c of the contact for the beam state d (the rolling surface: d − d_ref).
@@ -716,6 +751,8 @@ fn initial_state(
     if let Some(h) = payload.as_deref_mut() {
         let wc = h.contact_height(&d, camber);
         h.state = h.pendulum.at_rest(h.contact.kin.position, wc);
+        // A move that starts at speed jerks the payload, at rest before t = 0.
+        h.velocity_jump(0.0, h.start_velocity, &d, camber);
     }
     let mut r = sys.load.clone();
     add_loads(terms, &mut r);
@@ -914,6 +951,11 @@ pub fn run_on(
         },
         state: PayloadState::default(),
         contact: Contact::at(matrices, kin0),
+        speed: speed_scale(model.motion()),
+        start_velocity: model
+            .motion()
+            .at(1e-12 * model.motion().move_time())
+            .velocity,
     });
     let state0 = initial_state(
         &matrices.bending,
@@ -1018,6 +1060,10 @@ pub fn run_on(
                 }
                 bend.step(dt, &nc, &left).and_then(|()| {
                     bend.set_contact(matrices, kin);
+                    if let Some(h) = bend.payload.as_mut() {
+                        let (before, after) = (lk.velocity, kin.velocity);
+                        h.velocity_jump(before, after, &bend.state.d, bend.camber.as_deref());
+                    }
                     if !bend.bodies.is_empty() {
                         bend.bodies.set_contacts(bodies_at(kin));
                     }
@@ -1283,6 +1329,8 @@ mod tests {
                 },
                 state: PayloadState::default(),
                 contact: Contact::at(&m, kin),
+                speed: 0.0,
+                start_velocity: 0.0,
             };
             let k0 = TwistedFactor::new(&sys.stiffness).unwrap();
             let s0 = initial_state(&sys, &terms, Initial::Static, &k0, None, Some(&mut h)).unwrap();

@@ -57,6 +57,16 @@
 //! linear part; the pendulum's nonlinearity costs O((ωΔt)² θ²) fluctuations that do not grow).
 //! At a kinematic breakpoint and at t = 0 the accelerations come from the equations of motion
 //! with d, ḋ, q and q̇ known: linear in F for a rigid rope, explicit for an elastic one.
+//!
+//! # Velocity steps
+//!
+//! A profile whose velocity jumps (t_a = 0 or t_d = 0: the unshaped move) gives the payload an
+//! impulse that no sampled s̈ carries. A rigid rope passes it along itself, so the payload's
+//! velocity across the rope is continuous: l Δθ̇ = −(Δṡ cos θ + Δẇ_c sin θ), applied at the
+//! breakpoint and at t = 0 for a move that starts at speed (the payload was at rest before);
+//! an elastic rope's payload, in absolute coordinates, keeps its velocity
+//! ([`Pendulum::velocity_jump`]). On a rigid girder the unshaped move of speed V then leaves
+//! the small-angle residual sway (V/(l ω))·|2 sin(ω t_m/2)|, ω = √(g/l).
 
 use crate::assembly::BeamMatrices;
 use crate::element::Hermite;
@@ -183,6 +193,25 @@ impl Pendulum {
             q,
             ..Default::default()
         }
+    }
+
+    /// The state just after the trolley's velocity jumps by Δṡ = `dv` (m/s) at a breakpoint of
+    /// the profile (a move with no ramp: t = 0 of a move that starts at speed, or its stop),
+    /// on a rolling surface of slope `slope` = N′·(d − d_ref) under C.
+    ///
+    /// The step is an impulse the rope carries along itself, so the payload's velocity across
+    /// the rope, ṡ cos θ + ẇ_c sin θ + l θ̇, is continuous (Δẇ_c = Δṡ · slope): for a rigid rope
+    /// l Δθ̇ = −(Δṡ cos θ + Δẇ_c sin θ). Its velocity along the rope takes the trolley's, as the
+    /// trolley's own vertical velocity does on a sloped beam (no impulse reaches the beam, the
+    /// convention of the moving mass). An elastic rope's payload keeps its velocity (x_p, y_p
+    /// are absolute): no change.
+    pub fn velocity_jump(&self, state: &PayloadState, dv: f64, slope: f64) -> PayloadState {
+        let mut out = *state;
+        if self.elastic().is_none() {
+            let (sn, cs) = state.q[0].sin_cos();
+            out.qd[0] -= dv * (cs + slope * sn) / self.payload.rope_length;
+        }
+        out
     }
 
     /// The rope tension and its unit vector e (from C to the payload) of an elastic rope with

@@ -179,6 +179,62 @@ fn small_angle_residual_sway_matches_the_pulse_closed_form() {
     assert!(sm.peak.rope_force_n.unwrap() >= 200.0 * G);
 }
 
+/// The unshaped move (t_a = t_d = 0: velocity steps of V = D/t_m at t = 0 and at the stop) on
+/// the rigid girder: each step is an impulse across the rope, l Δθ̇ = ∓V, so after the stop
+/// θ(t) = −(V/(lω)) [sin ωt − sin ω(t − t_m)], of amplitude (V/(lω))·|2 sin(ω t_m/2)|
+/// (ω = √(g/l)), written here from the small-angle pendulum; to 1e-4 relative (θ ≈ 1.5e-3
+/// rad: the neglected θ²/8 is 3e-7, the sampled maximum misses at most (ωΔt)²/8 = 6e-7, the
+/// rigid support is exact to 1e-9). Without the impulse the payload would not sway at all.
+#[test]
+fn velocity_steps_of_the_unshaped_move_swing_the_payload() {
+    let text = format!(
+        r#"
+[beam]
+length = 8.0
+elements = 8
+youngs_modulus = 210e9
+density = 7850.0
+area = {}
+second_moment = {}
+
+[load]
+mass = 300.0
+start = 3.0
+stop = 3.02
+
+[payload]
+mass = 200.0
+rope_length = 2.0
+
+[profile]
+kind = "trapezoidal"
+move_time = 2.5
+accel_time = 0.0
+decel_time = 0.0
+residual_time = 6.0
+
+[solver]
+time_step = 1e-3
+gamma = 0.0
+"#,
+        RIGID.0, RIGID.1
+    );
+    let sim = run(&Scenario::from_toml_str(&text).unwrap());
+    let sm = &sim.summary;
+    let (l, tm) = (2.0, 2.5);
+    let omega = (G / l).sqrt();
+    let v = 0.02 / tm;
+    let exact_rad = v / (l * omega) * (2.0 * (omega * tm / 2.0).sin()).abs();
+    let got_rad = sm.residual_sway_amplitude_rad.unwrap();
+    let got_m = sm.residual_sway_amplitude_m.unwrap();
+    println!(
+        "unshaped residual sway {got_rad:.6e} rad vs {exact_rad:.6e} rad; {got_m:.6e} m vs {:.6e} m",
+        l * exact_rad
+    );
+    assert!(((got_rad - exact_rad) / exact_rad).abs() < 1e-4);
+    assert!(((got_m - l * exact_rad) / (l * exact_rad)).abs() < 1e-4);
+}
+
 /// Times of the upward zero crossings of `y` (linear interpolation between samples).
 fn up_crossings(t: &[f64], y: &[f64]) -> Vec<f64> {
     (1..y.len())

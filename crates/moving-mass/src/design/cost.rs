@@ -1,9 +1,8 @@
 //! What tune minimises: the residual objective ([`ResidualObjective`]) and its cost.
 //!
 //! With g the Region-2 rms of the dynamic deflection at the sensor (m) and s the Region-2 rms
-//! of the payload's sway angle (rad, `rms.residual.sway_angle_rad`), g₀ the girder's of the
-//! unshaped move (t_a = t_d = 0) and s₀ the sway's of the rule move (t_a = t_d = T_1m), both of
-//! the same case at the same move time:
+//! of the payload's sway angle (rad, `rms.residual.sway_angle_rad`), g₀ and s₀ those of the
+//! unshaped move (t_a = t_d = 0) of the same case at the same move time:
 //!
 //! - `girder`: cost = g (m), the default without a `[payload]`;
 //! - `sway`: cost = s (rad);
@@ -14,11 +13,8 @@
 //! cost₀ = 1), so that for `girder` it is the deflection rms reduction of the table, and for
 //! `both` it is the smaller of the two reductions. `sway` and `both` need a payload.
 //!
-//! Why the sway's reference is not the unshaped move: its velocity steps are impulsive
-//! accelerations, which the payload's pendulum, driven by the sampled s̈(t) of the prescribed
-//! motion, does not see, so the model gives it no sway at all (s₀ = 0 and every ratio
-//! infinite); a real step would jerk the payload, and slacken the rope at the stop. The rule
-//! move is the shortest-ramped reference in every table.
+//! The unshaped move's velocity steps swing the payload by impulses across the rope
+//! ([`crate::payload`], velocity steps), so s₀ > 0.
 
 use serde::{Deserialize, Serialize};
 

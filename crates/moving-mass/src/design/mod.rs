@@ -692,8 +692,8 @@ pub struct Row {
     /// With a payload: the Region-2 rms of the sway angle, rad.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub residual_sway_rms_rad: Option<f64>,
-    /// With a payload: its reduction against the rule move (t_a = t_d = T_1m) of the same move
-    /// time, the sway's reference (module [`cost`]).
+    /// With a payload: its reduction against the unshaped move of the same move time (module
+    /// [`cost`]).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub sway_reduction: Option<f64>,
     /// The cost of [`Report::residual_objective`] when it is not the girder's rms (sway: rad;
@@ -864,16 +864,16 @@ struct Runner<'a> {
     backed: Option<DriveLimits>,
     /// The residual minimised.
     objective: ResidualObjective,
-    /// The reference moves' summaries by (move time, case, unshaped or rule), for the `both`
-    /// cost and the reductions: each computed once, under its own lock (so the count of
+    /// The unshaped move's summaries by (move time, case), for the `both` cost and the
+    /// reductions: each computed once, under its own lock (so the count of
     /// simulations does not depend on the threads).
     unshaped: Mutex<HashMap<CaseKey, Arc<Mutex<Option<Summary>>>>>,
 }
 
-/// A move time, a perturbed case by their bits, and whether the rule (else the unshaped move).
-type CaseKey = (u64, Option<(u64, u64, Option<u64>)>, bool);
+/// A move time and a perturbed case, by their bits.
+type CaseKey = (u64, Option<(u64, u64, Option<u64>)>);
 
-fn case_key(tm: f64, case: Option<&Perturbation>, rule: bool) -> CaseKey {
+fn case_key(tm: f64, case: Option<&Perturbation>) -> CaseKey {
     (
         tm.to_bits(),
         case.map(|c| {
@@ -883,7 +883,6 @@ fn case_key(tm: f64, case: Option<&Perturbation>, rule: bool) -> CaseKey {
                 c.rope_factor.map(f64::to_bits),
             )
         }),
-        rule,
     )
 }
 
@@ -955,43 +954,25 @@ impl Runner<'_> {
         Ok(Residuals::of(&self.eval(design, tm, case)?.1))
     }
 
-    /// The summary of the unshaped move (or with `rule` the rule's) at `tm` in `case`,
-    /// simulated once.
-    fn reference_summary(
-        &self,
-        tm: f64,
-        case: Option<&Perturbation>,
-        rule: bool,
-    ) -> Result<Summary> {
+    /// The summary of the unshaped move at `tm` in `case`, simulated once.
+    fn reference_summary(&self, tm: f64, case: Option<&Perturbation>) -> Result<Summary> {
         let cell = {
             let mut map = self.unshaped.lock().expect("no panic while held");
-            map.entry(case_key(tm, case, rule)).or_default().clone()
+            map.entry(case_key(tm, case)).or_default().clone()
         };
         let mut slot = cell.lock().expect("no panic while held");
         if let Some(s) = slot.as_ref() {
             return Ok(s.clone());
         }
-        let design = if rule {
-            search::rule_design(tm, 1.0 / self.f1)
-        } else {
-            search::UNSHAPED
-        };
-        let s = self.summary(&self.scenario(&design, tm, case))?;
+        let s = self.summary(&self.scenario(&search::UNSHAPED, tm, case))?;
         *slot = Some(s.clone());
         Ok(s)
     }
 
     /// The reference residuals of the reductions and of the `both` cost at `tm` in `case`
-    /// (module [`cost`]): the girder's of the unshaped move; with a payload the sway's of the
-    /// rule move (t_a = t_d = T_1m), since the unshaped move's velocity steps are impulsive
-    /// accelerations that the prescribed-motion pendulum does not see (its sway is 0).
+    /// (module [`cost`]): the unshaped move's girder and (with a payload) sway residuals.
     fn reference(&self, tm: f64, case: Option<&Perturbation>) -> Result<Residuals> {
-        let girder_m = Residuals::of(&self.reference_summary(tm, case, false)?).girder_m;
-        let sway_rad = match self.base.payload {
-            Some(_) => Residuals::of(&self.reference_summary(tm, case, true)?).sway_rad,
-            None => None,
-        };
-        Ok(Residuals { girder_m, sway_rad })
+        Ok(Residuals::of(&self.reference_summary(tm, case)?))
     }
 
     /// The travel |L_AD − L_AC|, m.
@@ -1038,7 +1019,7 @@ impl Runner<'_> {
             None
         };
         let s = if self.base.payload.is_some() && *design == search::UNSHAPED {
-            self.reference_summary(tm, case, false)?
+            self.reference_summary(tm, case)?
         } else {
             match self.summary(&self.scenario(design, tm, case)) {
                 // With a payload a hard acceleration can slacken the rope (the model keeps it

@@ -62,8 +62,8 @@ pub struct CaseResult {
     /// With a payload: Region-2 sway-angle rms of the row's frozen profile, rad.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub residual_sway_rms_rad: Option<f64>,
-    /// With a payload: Region-2 sway-angle rms of the reference of the sway, the rule move
-    /// (t_a = t_d = T_1m) of the same case, rad (module [`super::cost`]).
+    /// With a payload: Region-2 sway-angle rms of the unshaped move of the same case, rad
+    /// (module [`super::cost`]).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub reference_residual_sway_rms_rad: Option<f64>,
     /// 1 − cost / unshaped cost of the run's objective (for `girder`, 1 − residual /

@@ -473,14 +473,6 @@ pub(super) fn optimise(
     let period = mode.period_s;
     let sym = runner.sym();
     let d = runner.distance();
-    // With a payload x = 0 (velocity steps) is left out: the pendulum does not see their
-    // impulsive accelerations (module `cost`), so its zero sway there is no design.
-    let floor = |(lo, hi): (f64, f64)| -> (f64, f64) {
-        match runner.base.payload {
-            Some(_) => (lo.max(opts.tolerance).min(hi), hi),
-            None => (lo, hi),
-        }
-    };
     match space {
         DesignSpace::Trapezoidal => {
             let range = match &sym {
@@ -490,11 +482,9 @@ pub(super) fn optimise(
                     None => return Ok(None),
                 },
             };
-            search_1d(runner, opts, period, tm, floor(range), &|x| {
-                Design::Trapezoidal {
-                    accel_time: x,
-                    decel_time: x,
-                }
+            search_1d(runner, opts, period, tm, range, &|x| Design::Trapezoidal {
+                accel_time: x,
+                decel_time: x,
             })
             .map(Some)
         }
@@ -515,18 +505,16 @@ pub(super) fn optimise(
                     None => return Ok(None),
                 },
             };
-            search_1d(runner, opts, period, tm, floor(range), &|x| {
-                Design::Shaped {
-                    shaper: s,
-                    accel_time: x,
-                    decel_time: x,
-                    jerk_time: sym
-                        .as_ref()
-                        .and_then(|sy| bounds::shaped_jerk_time(d, tb, x, sy)),
-                    shaper_frequency: f,
-                    shaper_damping: z,
-                    sway_frequency: mode.pendulum_frequency_hz,
-                }
+            search_1d(runner, opts, period, tm, range, &|x| Design::Shaped {
+                shaper: s,
+                accel_time: x,
+                decel_time: x,
+                jerk_time: sym
+                    .as_ref()
+                    .and_then(|sy| bounds::shaped_jerk_time(d, tb, x, sy)),
+                shaper_frequency: f,
+                shaper_damping: z,
+                sway_frequency: mode.pendulum_frequency_hz,
             })
             .map(Some)
         }
