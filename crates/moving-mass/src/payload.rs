@@ -65,7 +65,7 @@
 //! velocity across the rope is continuous: l Δθ̇ = −(Δṡ cos θ + Δẇ_c sin θ), applied at the
 //! breakpoint and at t = 0 for a move that starts at speed (the payload was at rest before);
 //! an elastic rope's payload, in absolute coordinates, keeps its velocity
-//! ([`Pendulum::velocity_jump`]). On a rigid girder the unshaped move of speed V then leaves
+//! (`Pendulum::velocity_jump`). On a rigid girder the unshaped move of speed V then leaves
 //! the small-angle residual sway (V/(l ω))·|2 sin(ω t_m/2)|, ω = √(g/l).
 
 use crate::assembly::BeamMatrices;
