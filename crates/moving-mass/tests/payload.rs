@@ -16,14 +16,19 @@ const RIGID: (f64, f64) = (1.0, 2.0);
 /// A simply supported 8 m beam of 8 elements (nodes every metre), a trolley from 1 m to 7 m
 /// in t_m = 3 s with 0.6 s ramps and 6 s of residual time, a payload of 200 kg on 2 m of rope;
 /// `payload` and `solver` add keys to those sections.
-fn scenario(
+fn scenario(section: (f64, f64), start: f64, stop: f64, payload: &str, solver: &str) -> Scenario {
+    Scenario::from_toml_str(&scenario_text(section, start, stop, payload, solver)).unwrap()
+}
+
+/// The TOML text of [`scenario`].
+fn scenario_text(
     (area, second_moment): (f64, f64),
     start: f64,
     stop: f64,
     payload: &str,
     solver: &str,
-) -> Scenario {
-    let text = format!(
+) -> String {
+    format!(
         r#"
 [beam]
 length = 8.0
@@ -53,8 +58,7 @@ residual_time = 6.0
 [solver]
 {solver}
 "#
-    );
-    Scenario::from_toml_str(&text).unwrap()
+    )
 }
 
 fn run(s: &Scenario) -> Simulation {
@@ -187,38 +191,11 @@ fn small_angle_residual_sway_matches_the_pulse_closed_form() {
 /// rigid support is exact to 1e-9). Without the impulse the payload would not sway at all.
 #[test]
 fn velocity_steps_of_the_unshaped_move_swing_the_payload() {
-    let text = format!(
-        r#"
-[beam]
-length = 8.0
-elements = 8
-youngs_modulus = 210e9
-density = 7850.0
-area = {}
-second_moment = {}
-
-[load]
-mass = 300.0
-start = 3.0
-stop = 3.02
-
-[payload]
-mass = 200.0
-rope_length = 2.0
-
-[profile]
-kind = "trapezoidal"
-move_time = 2.5
-accel_time = 0.0
-decel_time = 0.0
-residual_time = 6.0
-
-[solver]
-time_step = 1e-3
-gamma = 0.0
-"#,
-        RIGID.0, RIGID.1
+    let text = scenario_text(RIGID, 3.0, 3.02, "", "time_step = 1e-3\ngamma = 0.0").replace(
+        "move_time = 3.0\naccel_time = 0.6\ndecel_time = 0.6",
+        "move_time = 2.5\naccel_time = 0.0\ndecel_time = 0.0",
     );
+    assert!(text.contains("accel_time = 0.0"));
     let sim = run(&Scenario::from_toml_str(&text).unwrap());
     let sm = &sim.summary;
     let (l, tm) = (2.0, 2.5);
