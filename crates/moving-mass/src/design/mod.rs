@@ -95,10 +95,13 @@ use search::{DesignSpace, Found};
 pub use setup::{Verified, drive_limits, verify_recommended, with_scheme};
 
 /// The profile kinds tune can search, in table order (the default of [`Options::kinds`]).
-pub const SEARCHABLE: [ProfileKind; 4] = [
+/// `limits` (the time-optimal move with its phases shaped apart) is searched only under drive
+/// limits.
+pub const SEARCHABLE: [ProfileKind; 5] = [
     ProfileKind::Trapezoidal,
     ProfileKind::SCurve,
     ProfileKind::Shaped,
+    ProfileKind::Limits,
     ProfileKind::Cycloidal,
 ];
 
@@ -149,6 +152,26 @@ pub enum Design {
         /// family (undamped, ζ = 0) convolved with the first.
         #[serde(skip_serializing_if = "Option::is_none")]
         sway_frequency: Option<f64>,
+    },
+    /// The time-optimal move under the drive's (backed-off) limits, its velocity limit lowered
+    /// to fill the move time, with its deceleration shaped near the stop and, where given, its
+    /// acceleration shaped by the same family at the start: `kind = "limits"` with `shaper`
+    /// (and `accel_shaper`), [`crate::profile::PhaseShaped`].
+    PhaseShaped {
+        /// The limits it is planned under (V lowered).
+        limits: DriveLimits,
+        /// The shaper family.
+        shaper: ShaperKind,
+        /// The deceleration's design frequency, Hz.
+        shaper_frequency: f64,
+        /// The deceleration's design damping ratio.
+        shaper_damping: f64,
+        /// The acceleration's design frequency, Hz (None: the acceleration is not shaped).
+        #[serde(skip_serializing_if = "Option::is_none")]
+        accel_shaper_frequency: Option<f64>,
+        /// The acceleration's design damping ratio.
+        #[serde(skip_serializing_if = "Option::is_none")]
+        accel_shaper_damping: Option<f64>,
     },
     /// Cycloidal.
     Cycloidal,
@@ -210,6 +233,31 @@ impl Design {
                     shaper_dampings: lists.map(|x| x.1),
                 }
             }
+            Design::PhaseShaped {
+                limits,
+                shaper,
+                shaper_frequency,
+                shaper_damping,
+                accel_shaper_frequency,
+                accel_shaper_damping,
+            } => {
+                let mut spec = ProfileSpec::limits(&limits);
+                if let ProfileSpec::Limits {
+                    shaper: s,
+                    shaper_frequency: f,
+                    shaper_damping: z,
+                    accel_shaper: a,
+                    accel_shaper_frequency: af,
+                    accel_shaper_damping: az,
+                    ..
+                } = &mut spec
+                {
+                    (*s, *f, *z) = (Some(shaper), Some(shaper_frequency), Some(shaper_damping));
+                    *a = accel_shaper_frequency.map(|_| shaper);
+                    (*af, *az) = (accel_shaper_frequency, accel_shaper_damping);
+                }
+                spec
+            }
             Design::Cycloidal => ProfileSpec::Cycloidal { move_time },
             Design::Given { ref spec } => spec.clone(),
         }
@@ -252,6 +300,24 @@ impl Design {
                 ad(accel_time, decel_time),
                 jerk_time.map_or(String::new(), |j| format!(", t_j = {j:.4} s"))
             ),
+            Design::PhaseShaped {
+                limits,
+                shaper,
+                shaper_frequency,
+                shaper_damping,
+                accel_shaper_frequency,
+                accel_shaper_damping,
+            } => {
+                let name = shaper.name().to_uppercase();
+                let accel = match (accel_shaper_frequency, accel_shaper_damping) {
+                    (Some(f), Some(z)) => format!("; accel {name} at {f:.4} Hz, ζ = {z:.4}"),
+                    _ => String::new(),
+                };
+                format!(
+                    "decel {name} at {shaper_frequency:.4} Hz, ζ = {shaper_damping:.4}{accel}; V = {:.6} m/s",
+                    limits.max_velocity
+                )
+            }
             Design::Cycloidal => "-".into(),
             Design::Given { ref spec } => describe_given(spec),
         }
@@ -283,6 +349,11 @@ fn describe_given(spec: &ProfileSpec) -> String {
             max_acceleration,
             max_jerk,
             max_deceleration,
+            shaper,
+            shaper_frequency,
+            accel_shaper,
+            accel_shaper_frequency,
+            ..
         } => {
             let n = |x: Option<f64>| x.map_or("-".into(), |v| format!("{v}"));
             let mut s = format!(
@@ -295,6 +366,15 @@ fn describe_given(spec: &ProfileSpec) -> String {
             }
             if max_jerk.is_some() {
                 s += &format!(", J = {} m/s³", n(max_jerk));
+            }
+            let f = |x: Option<f64>| x.map_or("f_1".into(), |v| format!("{v:.4} Hz"));
+            if let Some(k) = accel_shaper {
+                let name = k.name().to_uppercase();
+                s += &format!("; accel {name} at {}", f(accel_shaper_frequency));
+            }
+            if let Some(k) = shaper {
+                let name = k.name().to_uppercase();
+                s += &format!("; decel {name} at {}", f(shaper_frequency));
             }
             s
         }
@@ -846,6 +926,12 @@ pub fn stop_mode(model: &Model) -> Result<StopMode> {
     })
 }
 
+/// f_1 (Hz) and its modal damping ratio with the mass at rest at the start.
+fn start_mode(model: &Model) -> Result<(f64, f64)> {
+    let mode = modal::first_bending_at(model, model.load().start)?;
+    Ok((mode.frequency_hz, model.damping().ratio_at(mode.angular)))
+}
+
 /// The shared state of a run: the base scenario and the simulation counter.
 struct Runner<'a> {
     base: &'a Scenario,
@@ -859,6 +945,9 @@ struct Runner<'a> {
     drive: Option<DriveLimits>,
     /// f_1m, Hz.
     f1: f64,
+    /// With drive limits: f_1 (Hz) and its damping ratio with the mass at rest at the start,
+    /// the design point of a phase-shaped move's acceleration.
+    start_mode: Option<(f64, f64)>,
     /// The drive's limits backed off by [`bounds::DRIVE_MARGIN`]: what searched designs keep
     /// within.
     backed: Option<DriveLimits>,
@@ -1160,6 +1249,10 @@ fn run(
         observer,
         cancel,
         f1: mode.frequency_hz,
+        start_mode: match opts.drive.or(base_model.drive().copied()) {
+            Some(_) => Some(start_mode(&base_model)?),
+            None => None,
+        },
         drive: opts.drive.or(base_model.drive().copied()),
         backed: opts
             .drive
@@ -1168,7 +1261,7 @@ fn run(
         objective,
         unshaped: Mutex::new(HashMap::new()),
     };
-    let (spaces, mut skipped) = usable_spaces(opts, &mode, tm)?;
+    let (spaces, mut skipped) = usable_spaces(opts, &mode, tm, runner.backed.is_some())?;
     let (objective, mut entries, empty) = search_all(&runner, opts, &mode, &spaces, tm)?;
     skipped.extend(empty);
     if let Some(drive) = runner.drive {
@@ -1292,13 +1385,7 @@ fn baselines(
     out.push((
         TIME_OPTIMAL.into(),
         Design::Given {
-            spec: ProfileSpec::Limits {
-                max_velocity: Some(drive.max_velocity),
-                max_acceleration: Some(drive.max_acceleration),
-                max_jerk: drive.max_jerk,
-                max_deceleration: (drive.max_deceleration != drive.max_acceleration)
-                    .then_some(drive.max_deceleration),
-            },
+            spec: ProfileSpec::limits(drive),
         },
         t_opt,
     ));
@@ -1391,11 +1478,17 @@ fn usable_spaces(
     opts: &Options,
     mode: &StopMode,
     tm: f64,
+    drive: bool,
 ) -> Result<(Vec<DesignSpace>, Vec<String>)> {
     let mut spaces = Vec::new();
     for &k in &opts.kinds {
         match k {
             ProfileKind::Shaped => spaces.extend(ShaperKind::ALL.map(DesignSpace::Shaped)),
+            // Under drive limits only, and not with a payload (its sway is excited by both
+            // phases at the pendulum frequency: the shaped rows cancel it).
+            ProfileKind::Limits if drive && mode.pendulum_frequency_hz.is_none() => {
+                spaces.extend(ShaperKind::ALL.map(DesignSpace::PhaseShaped))
+            }
             k => spaces.extend(DesignSpace::of(k)),
         }
     }

@@ -8,7 +8,7 @@ use crate::parallel::*;
 use super::{Design, Options, Runner, SCURVE_RATIOS, StopMode, bounds};
 use crate::analysis::Summary;
 use crate::error::{Error, InputError, Result};
-use crate::profile::{ProfileKind, ProfileSpec, Shaper, ShaperKind};
+use crate::profile::{Limits, PhaseShaped, ProfileKind, ProfileSpec, Shaper, ShaperKind};
 
 /// A point of a search: the design and its objective.
 #[derive(Clone, Debug)]
@@ -356,6 +356,8 @@ pub(super) enum DesignSpace {
     Trapezoidal,
     SCurve,
     Shaped(ShaperKind),
+    /// The time-optimal move with its phases shaped apart (under drive limits).
+    PhaseShaped(ShaperKind),
     Cycloidal,
 }
 
@@ -375,6 +377,7 @@ impl DesignSpace {
     pub(super) fn label(self, mode: &StopMode) -> String {
         match self {
             DesignSpace::Shaped(s) => format!("shaped-{}", shaper_name(s, mode)),
+            DesignSpace::PhaseShaped(s) => format!("phased-{}", s.name()),
             DesignSpace::Trapezoidal => "trapezoidal".into(),
             DesignSpace::SCurve => "s-curve".into(),
             DesignSpace::Cycloidal => "cycloidal".into(),
@@ -386,6 +389,7 @@ impl DesignSpace {
             DesignSpace::Trapezoidal => ProfileKind::Trapezoidal,
             DesignSpace::SCurve => ProfileKind::SCurve,
             DesignSpace::Shaped(_) => ProfileKind::Shaped,
+            DesignSpace::PhaseShaped(_) => ProfileKind::Limits,
             DesignSpace::Cycloidal => ProfileKind::Cycloidal,
         }
     }
@@ -518,6 +522,7 @@ pub(super) fn optimise(
             })
             .map(Some)
         }
+        DesignSpace::PhaseShaped(s) => phase_shaped(runner, opts, mode, s, tm),
         DesignSpace::Cycloidal => {
             if sym.is_some_and(|s| !bounds::cycloidal(d, tm, &s)) {
                 return Ok(None);
@@ -525,6 +530,118 @@ pub(super) fn optimise(
             Ok(Some(fixed(runner, Design::Cycloidal, tm)?))
         }
     }
+}
+
+/// The factors k of the deceleration's design frequency k·f_1m on the grid of a phase-shaped
+/// row: the deceleration runs before the stop, where the frequency differs from f_1m.
+pub const PHASED_FREQUENCY_FACTORS: [f64; 5] = [0.9, 0.95, 1.0, 1.05, 1.1];
+
+/// The phase-shaped move of `kind` at move time `tm` with the deceleration's shaper at
+/// k·f_1m (ζ at the stop) and, with `accel`, the acceleration's at f_1 and ζ at the start:
+/// the time-optimal move under the backed-off limits with V lowered so that, with the
+/// shapers' delay, it lasts `tm`. None when the limits cannot (`tm` too short, or the cruise
+/// too short to keep the shaped phases apart).
+fn phased_design(
+    runner: &Runner,
+    mode: &StopMode,
+    kind: ShaperKind,
+    accel: Option<(f64, f64)>,
+    k: f64,
+    tm: f64,
+) -> Result<Option<Design>> {
+    let (Some(backed), true) = (runner.backed, k > 0.0) else {
+        return Ok(None);
+    };
+    let design = |f: f64, z: f64| {
+        kind.design(f, z)
+            .map_err(|e| Error::Input(InputError::new("profile.shaper", e.to_string())))
+    };
+    let (f, z) = (k * mode.frequency_hz, mode.damping_ratio);
+    let decel = design(f, z)?;
+    let accel_shaper = match accel {
+        Some((fa, za)) => design(fa, za)?,
+        None => Shaper::identity(),
+    };
+    let (shift, cruise) = PhaseShaped::timing(&accel_shaper, &decel);
+    let base_time = tm - shift - decel.duration();
+    if base_time <= 0.0 {
+        return Ok(None);
+    }
+    let plan = Limits::lasting(runner.distance(), backed, base_time)
+        .map_err(|e| Error::Input(InputError::new("max_velocity", e.to_string())))?;
+    let Some(plan) = plan else { return Ok(None) };
+    let (t1, t2) = plan.cruise();
+    if t2 - t1 < cruise {
+        return Ok(None);
+    }
+    Ok(Some(Design::PhaseShaped {
+        limits: *plan.limits(),
+        shaper: kind,
+        shaper_frequency: f,
+        shaper_damping: z,
+        accel_shaper_frequency: accel.map(|a| a.0),
+        accel_shaper_damping: accel.map(|a| a.1),
+    }))
+}
+
+/// The best phase-shaped move of `kind` at move time `tm`: the deceleration alone shaped, and
+/// both phases shaped (the acceleration at the start's mode); for each, the deceleration's
+/// design frequency on the grid [`PHASED_FREQUENCY_FACTORS`] × f_1m, its best point refined
+/// by [`brent`] between its neighbours to 1e-4 in k.
+fn phase_shaped(
+    runner: &Runner,
+    opts: &Options,
+    mode: &StopMode,
+    kind: ShaperKind,
+    tm: f64,
+) -> Result<Option<Found>> {
+    let _ = opts;
+    let Some(start) = runner.start_mode else {
+        return Ok(None);
+    };
+    let ks = PHASED_FREQUENCY_FACTORS;
+    let mut found = Vec::new();
+    for accel in [None, Some(start)] {
+        let make = |k: f64| phased_design(runner, mode, kind, accel, k, tm);
+        let grid: Vec<Option<(f64, Summary)>> = ks
+            .par_iter()
+            .map(|&k| match make(k)? {
+                Some(d) => runner.eval_searched(&d, tm).map(Some),
+                None => Ok(None),
+            })
+            .collect::<Result<_>>()?;
+        let value = |i: usize| grid[i].as_ref().map_or(f64::INFINITY, |g| g.0);
+        let best = (0..ks.len())
+            .reduce(|a, b| if value(b) < value(a) { b } else { a })
+            .expect("a grid");
+        let Some((v0, s0)) = grid[best].clone() else {
+            continue;
+        };
+        let mut evals = ks.len();
+        let seen = std::cell::RefCell::new(Vec::new());
+        let f = |k: f64| -> Result<f64> {
+            let Some(d) = make(k)? else {
+                return Ok(f64::INFINITY);
+            };
+            let (r, s) = runner.eval_searched(&d, tm)?;
+            seen.borrow_mut().push((k, s));
+            Ok(r * r)
+        };
+        let bracket = (ks[best.saturating_sub(1)], ks[(best + 1).min(ks.len() - 1)]);
+        let (k, v) = brent(&f, bracket.0, bracket.1, 1e-4, &mut evals)?;
+        let refined = seen.into_inner().into_iter().find(|p| p.0 == k);
+        let (k, value, summary) = match refined {
+            Some((_, s)) if v.sqrt() < v0 => (k, v.sqrt(), s),
+            _ => (ks[best], v0, s0),
+        };
+        found.push(Found {
+            design: make(k)?.expect("an evaluated design"),
+            value,
+            summary,
+            evaluations: evals,
+        });
+    }
+    Ok((!found.is_empty()).then(|| best_of(found)))
 }
 
 /// A fixed design (the references).

@@ -33,6 +33,18 @@ pub enum ProfileError {
         /// What is wrong with the base motion.
         source: Box<ProfileError>,
     },
+    /// The shaped acceleration and deceleration of a phase-shaped move would overlap.
+    #[error(
+        "the move's cruise of {cruise} s is shorter than the {needed} s its shaped phases need \
+         apart (the acceleration's shaper must end before the deceleration's starts): lower the \
+         speed limit, or shape the whole move (kind = \"shaped\")"
+    )]
+    PhasesOverlap {
+        /// The base's cruise t₂ − t₁, s.
+        cruise: f64,
+        /// The least cruise the shapers need, t_last,a − δ, s.
+        needed: f64,
+    },
     /// A user-given shaper impulse is invalid.
     #[error("shaper impulse {index}: {reason}")]
     InvalidImpulse {

@@ -153,6 +153,57 @@ impl Limits {
         })
     }
 
+    /// The time-optimal move of travel `distance` (m) under `limits` with the velocity limit
+    /// lowered so that it lasts `move_time` s: None when even the full limits need longer.
+    /// The move time is non-increasing in V (and at least D/V), so the lowered V is found by
+    /// bisection on [D/t_m, V], to a move time within 1e-13 relative of `move_time` (from
+    /// above: the result never lasts less).
+    pub fn lasting(
+        distance: f64,
+        limits: DriveLimits,
+        move_time: f64,
+    ) -> Result<Option<Self>, ProfileError> {
+        let full = Self::new(distance, limits)?;
+        if full.move_time > move_time {
+            return Ok(None);
+        }
+        if full.move_time == move_time {
+            return Ok(Some(full));
+        }
+        let at = |v: f64| {
+            Self::new(
+                distance,
+                DriveLimits {
+                    max_velocity: v,
+                    ..limits
+                },
+            )
+        };
+        // Below the time-optimal move's own peak velocity; `lo` lasts at least t_m.
+        let (mut lo, mut hi) = (distance / move_time, full.peak_velocity);
+        if lo >= hi {
+            return Ok(Some(full));
+        }
+        let mut best = at(lo)?;
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            if mid <= lo || mid >= hi {
+                break;
+            }
+            let m = at(mid)?;
+            if m.move_time >= move_time {
+                lo = mid;
+                best = m;
+            } else {
+                hi = mid;
+            }
+            if best.move_time - move_time <= 1e-13 * move_time {
+                break;
+            }
+        }
+        Ok(Some(best))
+    }
+
     /// The limits it was planned for.
     pub fn limits(&self) -> &DriveLimits {
         &self.limits
@@ -285,6 +336,15 @@ impl Limits {
         }
     }
 
+    /// The cruise (t₁, t₂), s: the end of the acceleration phase and the start of the
+    /// deceleration, t₁ = t₂ when the move only touches its peak velocity.
+    pub fn cruise(&self) -> (f64, f64) {
+        let (v, j) = (self.peak_velocity, self.limits.max_jerk);
+        let t1 = phase_time(v, self.limits.max_acceleration, j);
+        let t2 = self.move_time - phase_time(v, self.limits.max_deceleration, j);
+        (t1, t2.max(t1))
+    }
+
     /// The segment holding time `t` ∈ (0, t_m).
     fn segment_at(&self, t: f64) -> &Segment {
         let k = self.segments.partition_point(|s| s.start_s <= t);
@@ -368,6 +428,32 @@ mod tests {
             let j = l.max_jerk.unwrap_or(0.0) / d;
             check_unit_motion(&p, j, 0.0);
         }
+    }
+
+    #[test]
+    fn lasting_lowers_the_velocity_to_fill_the_move_time() {
+        // D = 5 m, V = 1 m/s, A = 0.5 m/s², J = 5 m/s³: T = D/V + V/A + A/J = 7.1 s. At
+        // t_m = 9 s with A and J reached the velocity v solves D/v + v/A + A/J = t_m:
+        // v²/A − (t_m − A/J) v + D = 0; T(v) is decreasing below √(DA) = 1.58 m/s > V, so
+        // v is the smaller root.
+        let l = lim(1.0, 0.5, 0.5, Some(5.0));
+        let full = Limits::lasting(5.0, l, 7.1).unwrap().unwrap();
+        assert!((full.move_time() - 7.1).abs() < 1e-12);
+        assert!(Limits::lasting(5.0, l, 7.0).unwrap().is_none());
+        let tm = 9.0;
+        let (a, j, d): (f64, f64, f64) = (0.5, 5.0, 5.0);
+        let b = tm - a / j;
+        let v = 0.5 * a * (b - (b * b - 4.0 * d / a).sqrt());
+        let slow = Limits::lasting(5.0, l, tm).unwrap().unwrap();
+        assert!(slow.move_time() >= tm && slow.move_time() - tm <= 1e-12 * tm);
+        assert!((slow.peak_velocity() - v).abs() < 1e-9 * v, "{} vs {v}", slow.peak_velocity());
+        // A move too short to reach V: the full plan fills t_m only if t_m is its own time.
+        let short = Limits::new(0.01, l).unwrap();
+        let t = short.move_time();
+        let same = Limits::lasting(0.01, l, t).unwrap().unwrap();
+        assert_eq!(same.move_time(), t);
+        let longer = Limits::lasting(0.01, l, 2.0 * t).unwrap().unwrap();
+        assert!((longer.move_time() - 2.0 * t).abs() <= 1e-12 * t);
     }
 
     #[test]

@@ -15,7 +15,9 @@
 //!   so that the move leaves no residual vibration at a design frequency;
 //! - [`TableProfile`]: a clamped cubic spline through user samples (time, position);
 //! - [`Limits`]: the time-optimal move under drive limits (velocity, acceleration,
-//!   deceleration, optional jerk), its move time derived.
+//!   deceleration, optional jerk), its move time derived;
+//! - [`PhaseShaped`]: such a move with its acceleration and deceleration each convolved
+//!   with its own shaper (designed where the load is when it runs), for less delay.
 //!
 //! A [`Cycle`] (`[[moves]]`) strings several such moves with dwells into one [`Motion`]
 //! (module [`cycle`]); its velocity may change sign.
@@ -33,6 +35,7 @@ mod cycloidal;
 pub mod drive;
 mod error;
 mod limits;
+mod phased;
 mod scurve;
 mod shaped;
 mod shaper;
@@ -48,10 +51,11 @@ pub use cycloidal::Cycloidal;
 pub use drive::{DRIVE_COLUMNS, DriveExport, DrivePeaks, DriveSample, drive_csv, sample_drive};
 pub use error::ProfileError;
 pub use limits::{DriveLimits, Limits, Segment};
+pub use phased::PhaseShaped;
 pub use scurve::SCurve;
 pub use shaped::{BaseShape, Shaped};
 pub use shaper::Shaper;
-pub use spec::{BaseKind, DesignPoint, ProfileKind, ProfileSpec, ShaperKind};
+pub use spec::{BaseKind, DesignPoint, DesignPoints, ProfileKind, ProfileSpec, ShaperKind};
 pub use table::TableProfile;
 pub use trapezoidal::Trapezoidal;
 

@@ -8,18 +8,19 @@
 //! Writing emits the same keys in the same order as they are read, so a scenario written back
 //! is read again unchanged.
 //!
-//! Building the motion ([`ProfileSpec::motion`]) needs, for a shaped profile without its design
-//! frequency or damping ratio, mode 1 with the mass at rest at the stop ([`DesignPoint`]). That
-//! modal solve is the caller's separate step (validation does it only when
-//! [`ProfileSpec::needs_design_point`] says so).
+//! Building the motion ([`ProfileSpec::motion`]) needs, for a shaper without its design
+//! frequency or damping ratio, mode 1 with the mass at rest at the stop ([`DesignPoint`]), or
+//! at the start for the acceleration's shaper of a `limits` move. That modal solve is the
+//! caller's separate step (validation does it only when [`ProfileSpec::needs_design_point`] or
+//! [`ProfileSpec::needs_start_design_point`] says so).
 
 use std::sync::Arc;
 
 use serde::{Deserialize, Serialize};
 
 use super::{
-    BaseShape, Cycloidal, DriveLimits, Limits, Motion, ProfileError, SCurve, Shaped, Shaper,
-    TableProfile, Trapezoidal, UnitMotion,
+    BaseShape, Cycloidal, DriveLimits, Limits, Motion, PhaseShaped, ProfileError, SCurve, Shaped,
+    Shaper, TableProfile, Trapezoidal, UnitMotion,
 };
 use crate::error::{InputError, quote};
 use crate::scenario::validate::ranges::PROFILE_MOVE_TIME;
@@ -210,7 +211,9 @@ pub enum ProfileSpec {
         /// A CSV file of the samples, resolved by the reader of the scenario file.
         file: Option<String>,
     },
-    /// `kind = "limits"`: the time-optimal move under these limits; t_m is derived.
+    /// `kind = "limits"`: the time-optimal move under these limits; t_m is derived. With a
+    /// `shaper` (and/or an `accel_shaper`) its deceleration (acceleration) phase is convolved
+    /// with that shaper alone ([`PhaseShaped`]); t_m grows by the shapers' delay.
     Limits {
         /// V, m/s (required).
         max_velocity: Option<f64>,
@@ -220,7 +223,39 @@ pub enum ProfileSpec {
         max_jerk: Option<f64>,
         /// B, m/s² (default A).
         max_deceleration: Option<f64>,
+        /// The deceleration's shaper (default: none).
+        shaper: Option<ShaperKind>,
+        /// Its design frequency, Hz (default: f_1 with the mass at the stop).
+        shaper_frequency: Option<f64>,
+        /// Its design damping ratio (default: the modal damping of mode 1 at the stop).
+        shaper_damping: Option<f64>,
+        /// The acceleration's shaper (default: none).
+        accel_shaper: Option<ShaperKind>,
+        /// Its design frequency, Hz (default: f_1 with the mass at the start).
+        accel_shaper_frequency: Option<f64>,
+        /// Its design damping ratio (default: the modal damping of mode 1 at the start).
+        accel_shaper_damping: Option<f64>,
     },
+}
+
+impl ProfileSpec {
+    /// The time-optimal move under `drive`, unshaped (the keys of `kind = "limits"`; B only
+    /// where it differs from A).
+    pub fn limits(drive: &DriveLimits) -> Self {
+        ProfileSpec::Limits {
+            max_velocity: Some(drive.max_velocity),
+            max_acceleration: Some(drive.max_acceleration),
+            max_jerk: drive.max_jerk,
+            max_deceleration: (drive.max_deceleration != drive.max_acceleration)
+                .then_some(drive.max_deceleration),
+            shaper: None,
+            shaper_frequency: None,
+            shaper_damping: None,
+            accel_shaper: None,
+            accel_shaper_frequency: None,
+            accel_shaper_damping: None,
+        }
+    }
 }
 
 impl Default for ProfileSpec {
@@ -244,6 +279,49 @@ pub struct DesignPoint {
     /// Its modal damping ratio.
     pub damping_ratio: f64,
 }
+
+/// The design points a profile's shapers may take their defaults from.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct DesignPoints {
+    /// Mode 1 with the mass at rest at the start (a `limits` move's acceleration shaper).
+    pub start: Option<DesignPoint>,
+    /// Mode 1 with the mass at rest at the stop (every other shaper).
+    pub stop: Option<DesignPoint>,
+}
+
+impl DesignPoints {
+    /// Only the stop's design point.
+    pub fn at_stop(stop: DesignPoint) -> Self {
+        Self {
+            start: None,
+            stop: Some(stop),
+        }
+    }
+}
+
+/// The scenario keys of one shaper and where its default design point is.
+struct ShaperKeys {
+    shaper: &'static str,
+    frequency: &'static str,
+    damping: &'static str,
+    at: &'static str,
+}
+
+/// The keys of the shaper of `kind = "shaped"` and of a `limits` move's deceleration.
+const SHAPER_KEYS: ShaperKeys = ShaperKeys {
+    shaper: "profile.shaper",
+    frequency: "profile.shaper_frequency",
+    damping: "profile.shaper_damping",
+    at: "stop",
+};
+
+/// The keys of a `limits` move's acceleration shaper.
+const ACCEL_SHAPER_KEYS: ShaperKeys = ShaperKeys {
+    shaper: "profile.accel_shaper",
+    frequency: "profile.accel_shaper_frequency",
+    damping: "profile.accel_shaper_damping",
+    at: "start",
+};
 
 impl ProfileSpec {
     /// The kind.
@@ -270,26 +348,51 @@ impl ProfileSpec {
         }
     }
 
-    /// Whether [`ProfileSpec::motion`] needs the [`DesignPoint`] at the stop: a shaped profile
-    /// without its design frequency or damping ratio.
+    /// Whether [`ProfileSpec::motion`] needs the [`DesignPoint`] at the stop: a shaped profile,
+    /// or a `limits` move with a `shaper`, without its design frequency or damping ratio.
     pub fn needs_design_point(&self) -> bool {
+        match self {
+            ProfileSpec::Shaped {
+                shaper_frequency,
+                shaper_damping,
+                shaper_frequencies,
+                shaper_dampings,
+                ..
+            } => {
+                (shaper_frequency.is_none() && shaper_frequencies.is_none())
+                    || (shaper_damping.is_none() && shaper_dampings.is_none())
+            }
+            ProfileSpec::Limits {
+                shaper: Some(_),
+                shaper_frequency,
+                shaper_damping,
+                ..
+            } => shaper_frequency.is_none() || shaper_damping.is_none(),
+            _ => false,
+        }
+    }
+
+    /// Whether [`ProfileSpec::motion`] needs the [`DesignPoint`] at the start: a `limits` move
+    /// with an `accel_shaper` without its design frequency or damping ratio.
+    pub fn needs_start_design_point(&self) -> bool {
         matches!(
             self,
-            ProfileSpec::Shaped { shaper_frequency, shaper_damping, shaper_frequencies, shaper_dampings, .. }
-                if (shaper_frequency.is_none() && shaper_frequencies.is_none())
-                    || (shaper_damping.is_none() && shaper_dampings.is_none())
+            ProfileSpec::Limits { accel_shaper: Some(_), accel_shaper_frequency, accel_shaper_damping, .. }
+                if accel_shaper_frequency.is_none() || accel_shaper_damping.is_none()
         )
     }
 
     /// The motion from `start` to `stop` (m from A, already checked), with every profile key
-    /// range-checked; errors name the scenario key. `design_point` fills a shaper's missing
-    /// frequency or damping ratio (see [`ProfileSpec::needs_design_point`]).
+    /// range-checked; errors name the scenario key. `design` fills a shaper's missing
+    /// frequency or damping ratio (see [`ProfileSpec::needs_design_point`] and
+    /// [`ProfileSpec::needs_start_design_point`]).
     pub fn motion(
         &self,
         start: f64,
         stop: f64,
-        design_point: Option<DesignPoint>,
+        design: DesignPoints,
     ) -> Result<Motion, InputError> {
+        let design_point = design.stop;
         if let ProfileSpec::Table {
             move_time,
             times,
@@ -310,16 +413,18 @@ impl ProfileSpec {
             max_acceleration,
             max_jerk,
             max_deceleration,
+            ..
         } = *self
         {
-            return limits_motion(
+            let plan = limits_plan(
                 max_velocity,
                 max_acceleration,
                 max_jerk,
                 max_deceleration,
                 start,
                 stop,
-            );
+            )?;
+            return self.limits_motion(plan, start, stop, design);
         }
         let tm = positive(
             "profile.move_time",
@@ -360,9 +465,13 @@ impl ProfileSpec {
             } => {
                 let base = base_shape(*base, *accel_time, *decel_time, *jerk_time)?;
                 let shaper = match shaper_frequencies {
-                    None => {
-                        designed_shaper(*shaper, *shaper_frequency, *shaper_damping, design_point)?
-                    }
+                    None => designed_shaper(
+                        &SHAPER_KEYS,
+                        *shaper,
+                        *shaper_frequency,
+                        *shaper_damping,
+                        design_point,
+                    )?,
                     Some(fs) => multi_mode_shaper(
                         *shaper,
                         fs,
@@ -381,9 +490,10 @@ impl ProfileSpec {
     }
 }
 
-/// The shaper of a shaped profile at its design frequency and damping ratio, each taken from
-/// `design_point` when left out.
+/// A shaper (its scenario keys `keys`) at its design frequency and damping ratio, each taken
+/// from `design_point` when left out.
 fn designed_shaper(
+    keys: &ShaperKeys,
     shaper: Option<ShaperKind>,
     shaper_frequency: Option<f64>,
     shaper_damping: Option<f64>,
@@ -394,20 +504,26 @@ fn designed_shaper(
         (f, z, Some(d)) => (f.unwrap_or(d.frequency_hz), z.unwrap_or(d.damping_ratio)),
         (_, _, None) => {
             return Err(InputError::new(
-                "profile.shaper_frequency",
-                "could not be found by modal analysis at the stop; give it (Hz > 0)",
+                keys.frequency,
+                format!(
+                    "could not be found by modal analysis at the {}; give it (Hz > 0)",
+                    keys.at
+                ),
             ));
         }
     };
-    let f = positive("profile.shaper_frequency", f, "Hz")?;
-    let zeta = in_range("profile.shaper_damping", zeta, 0.0, 0.99, "")?;
+    let f = positive(keys.frequency, f, "Hz")?;
+    let zeta = in_range(keys.damping, zeta, 0.0, 0.99, "")?;
     let shaper = shaper.ok_or_else(|| {
         InputError::new(
-            "profile.shaper",
+            keys.shaper,
             "is required by kind = \"shaped\" (\"zv\", \"zvd\" or \"ei\")",
         )
     })?;
-    shaper.design(f, zeta).map_err(profile_error)
+    shaper.design(f, zeta).map_err(|e| match e {
+        ProfileError::EiNotConverged { .. } => InputError::new(keys.damping, e.to_string()),
+        e => profile_error(e),
+    })
 }
 
 /// The shaper designed at each of `frequencies` (`profile.shaper_frequencies`) with its
@@ -441,7 +557,7 @@ fn multi_mode_shaper(
             .map(|z| z[i])
             .or(damping)
             .or(design_point.map(|d| d.damping_ratio));
-        let one = designed_shaper(shaper, Some(f), z, design_point).map_err(|e| {
+        let one = designed_shaper(&SHAPER_KEYS, shaper, Some(f), z, design_point).map_err(|e| {
             let field = match e.field.as_str() {
                 "profile.shaper_frequency" => "profile.shaper_frequencies",
                 "profile.shaper_damping" if dampings.is_some() => "profile.shaper_dampings",
@@ -548,15 +664,15 @@ fn table_motion(
     Ok(table.motion())
 }
 
-/// The limits profile's time-optimal move; `move_time` must land in [`PROFILE_MOVE_TIME`].
-fn limits_motion(
+/// The limits profile's time-optimal move.
+fn limits_plan(
     max_velocity: Option<f64>,
     max_acceleration: Option<f64>,
     max_jerk: Option<f64>,
     max_deceleration: Option<f64>,
     start: f64,
     stop: f64,
-) -> Result<Motion, InputError> {
+) -> Result<Limits, InputError> {
     let required = |key: &str, v: Option<f64>, unit: &str| {
         v.ok_or_else(|| {
             InputError::new(
@@ -589,23 +705,75 @@ fn limits_motion(
         max_deceleration: b,
         max_jerk: j,
     };
-    let shape = Limits::new((stop - start).abs(), limits).map_err(|e| match e {
+    Limits::new((stop - start).abs(), limits).map_err(|e| match e {
         ProfileError::OutOfRange {
             name: "distance", ..
         } => InputError::new("load.stop", "must differ from load.start"),
         e => profile_error(e),
-    })?;
-    let tm = shape.move_time();
-    if !PROFILE_MOVE_TIME.contains(tm) {
-        return Err(InputError::new(
-            "profile.max_velocity",
-            format!(
-                "the limits give a move time of {} s, outside profile.move_time's {PROFILE_MOVE_TIME}: check the units of the limits",
-                crate::scenario::validate::ranges::bound(tm)
-            ),
-        ));
+    })
+}
+
+impl ProfileSpec {
+    /// The `limits` move `plan`, its phases shaped as the keys say; its move time must land in
+    /// [`PROFILE_MOVE_TIME`].
+    fn limits_motion(
+        &self,
+        plan: Limits,
+        start: f64,
+        stop: f64,
+        design: DesignPoints,
+    ) -> Result<Motion, InputError> {
+        let ProfileSpec::Limits {
+            shaper,
+            shaper_frequency,
+            shaper_damping,
+            accel_shaper,
+            accel_shaper_frequency,
+            accel_shaper_damping,
+            ..
+        } = *self
+        else {
+            unreachable!("called on a limits profile")
+        };
+        let designed = |keys, kind: Option<ShaperKind>, f, z, at| match kind {
+            Some(k) => designed_shaper(keys, Some(k), f, z, at),
+            None => Ok(Shaper::identity()),
+        };
+        let shape: Arc<dyn UnitMotion> = if shaper.is_none() && accel_shaper.is_none() {
+            Arc::new(plan)
+        } else {
+            let decel = designed(
+                &SHAPER_KEYS,
+                shaper,
+                shaper_frequency,
+                shaper_damping,
+                design.stop,
+            )?;
+            let accel = designed(
+                &ACCEL_SHAPER_KEYS,
+                accel_shaper,
+                accel_shaper_frequency,
+                accel_shaper_damping,
+                design.start,
+            )?;
+            let cruise = plan.cruise();
+            Arc::new(
+                PhaseShaped::new(Arc::new(plan), cruise, accel, decel)
+                    .map_err(|e| InputError::new(ACCEL_SHAPER_KEYS.shaper, e.to_string()))?,
+            )
+        };
+        let tm = shape.move_time();
+        if !PROFILE_MOVE_TIME.contains(tm) {
+            return Err(InputError::new(
+                "profile.max_velocity",
+                format!(
+                    "the limits give a move time of {} s, outside profile.move_time's {PROFILE_MOVE_TIME}: check the units of the limits",
+                    crate::scenario::validate::ranges::bound(tm)
+                ),
+            ));
+        }
+        Ok(Motion::new(start, stop, shape))
     }
-    Ok(Motion::new(start, stop, Arc::new(shape)))
 }
 
 /// A profile construction error as an input error on the scenario key it is about.
@@ -693,6 +861,12 @@ pub(crate) struct ProfileTable {
     pub(crate) max_jerk: Option<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub(crate) max_deceleration: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub(crate) accel_shaper: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub(crate) accel_shaper_frequency: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub(crate) accel_shaper_damping: Option<f64>,
 }
 
 impl From<crate::scenario::ProfileSection> for ProfileTable {
@@ -761,11 +935,23 @@ impl From<crate::scenario::ProfileSection> for ProfileTable {
                 max_acceleration,
                 max_jerk,
                 max_deceleration,
+                shaper,
+                shaper_frequency,
+                shaper_damping,
+                accel_shaper,
+                accel_shaper_frequency,
+                accel_shaper_damping,
             } => {
                 t.max_velocity = max_velocity;
                 t.max_acceleration = max_acceleration;
                 t.max_jerk = max_jerk;
                 t.max_deceleration = max_deceleration;
+                t.shaper = shaper.map(|s| s.name().into());
+                t.shaper_frequency = shaper_frequency;
+                t.shaper_damping = shaper_damping;
+                t.accel_shaper = accel_shaper.map(|s| s.name().into());
+                t.accel_shaper_frequency = accel_shaper_frequency;
+                t.accel_shaper_damping = accel_shaper_damping;
             }
         }
         t
@@ -813,12 +999,7 @@ impl TryFrom<ProfileTable> for crate::scenario::ProfileSection {
                     BaseKind::parse,
                     "\"trapezoidal\" or \"s-curve\"",
                 )?,
-                shaper: parse_named(
-                    "profile.shaper",
-                    t.shaper.as_deref(),
-                    ShaperKind::parse,
-                    "\"zv\", \"zvd\" or \"ei\"",
-                )?,
+                shaper: parse_shaper("profile.shaper", t.shaper.as_deref())?,
                 shaper_frequency: t.shaper_frequency,
                 shaper_damping: t.shaper_damping,
                 shaper_frequencies: t.shaper_frequencies,
@@ -835,6 +1016,12 @@ impl TryFrom<ProfileTable> for crate::scenario::ProfileSection {
                 max_acceleration: t.max_acceleration,
                 max_jerk: t.max_jerk,
                 max_deceleration: t.max_deceleration,
+                shaper: parse_shaper("profile.shaper", t.shaper.as_deref())?,
+                shaper_frequency: t.shaper_frequency,
+                shaper_damping: t.shaper_damping,
+                accel_shaper: parse_shaper("profile.accel_shaper", t.accel_shaper.as_deref())?,
+                accel_shaper_frequency: t.accel_shaper_frequency,
+                accel_shaper_damping: t.accel_shaper_damping,
             },
         };
         Ok(Self {
@@ -874,6 +1061,11 @@ impl TryFrom<ProfileTable> for ProfileSpec {
         }
         Ok(section.spec)
     }
+}
+
+/// A shaper family from its spelling.
+fn parse_shaper(field: &str, given: Option<&str>) -> Result<Option<ShaperKind>, InputError> {
+    parse_named(field, given, ShaperKind::parse, "\"zv\", \"zvd\" or \"ei\"")
 }
 
 /// A named choice from its spelling; `allowed` lists the spellings for the message.
@@ -938,16 +1130,27 @@ impl ProfileTable {
                 &[K::SCurve, K::Shaped],
             ),
             ("base", self.base.is_some(), &[K::Shaped]),
-            ("shaper", self.shaper.is_some(), &[K::Shaped]),
+            ("shaper", self.shaper.is_some(), &[K::Shaped, K::Limits]),
             (
                 "shaper_frequency",
                 self.shaper_frequency.is_some(),
-                &[K::Shaped],
+                &[K::Shaped, K::Limits],
             ),
             (
                 "shaper_damping",
                 self.shaper_damping.is_some(),
-                &[K::Shaped],
+                &[K::Shaped, K::Limits],
+            ),
+            ("accel_shaper", self.accel_shaper.is_some(), &[K::Limits]),
+            (
+                "accel_shaper_frequency",
+                self.accel_shaper_frequency.is_some(),
+                &[K::Limits],
+            ),
+            (
+                "accel_shaper_damping",
+                self.accel_shaper_damping.is_some(),
+                &[K::Limits],
             ),
             (
                 "shaper_frequencies",
@@ -1208,14 +1411,14 @@ mod tests {
         let spec = read(&body).unwrap().profile.spec;
         assert!(spec.needs_design_point());
         // Without the modal step the motion cannot be built, and says which key is missing.
-        let e = spec.motion(0.0, 5.0, None).unwrap_err();
+        let e = spec.motion(0.0, 5.0, DesignPoints::default()).unwrap_err();
         assert_eq!(e.field, "profile.shaper_frequency");
         // With it: a ZV shaper at f lasts half a period.
         let at = DesignPoint {
             frequency_hz: 1.25,
             damping_ratio: 0.0,
         };
-        let m = spec.motion(0.0, 5.0, Some(at)).unwrap();
+        let m = spec.motion(0.0, 5.0, DesignPoints::at_stop(at)).unwrap();
         let given = ProfileSpec::Shaped {
             move_time: Some(3.0),
             accel_time: Some(0.3),
@@ -1229,7 +1432,7 @@ mod tests {
             shaper_dampings: None,
         };
         assert!(!given.needs_design_point());
-        let g = given.motion(0.0, 5.0, None).unwrap();
+        let g = given.motion(0.0, 5.0, DesignPoints::default()).unwrap();
         for k in 0..=30 {
             let t = 0.1 * k as f64;
             assert_eq!(m.at(t), g.at(t), "t = {t}");
@@ -1283,7 +1486,7 @@ mod tests {
             assert!((got.0 - want.0).abs() < 1e-12 && (got.1 - want.1).abs() < 1e-12);
         }
         // The motion ends at t_m at rest and reads back unchanged from its TOML form.
-        let m = spec.motion(0.0, 5.0, None).unwrap();
+        let m = spec.motion(0.0, 5.0, DesignPoints::default()).unwrap();
         assert_eq!(m.at(6.0).position, 5.0);
         let sc = read(body).unwrap();
         let back: Scenario = toml::from_str(&toml::to_string(&sc).unwrap()).unwrap();
@@ -1304,7 +1507,7 @@ mod tests {
             .unwrap()
             .profile
             .spec
-            .motion(0.0, 5.0, None)
+            .motion(0.0, 5.0, DesignPoints::default())
             .unwrap_err();
         assert_eq!(e.field, "profile.shaper_dampings");
         let bad = "kind = \"shaped\"\nmove_time = 6.0\nshaper = \"zv\"\nshaper_frequencies = []";
@@ -1312,7 +1515,7 @@ mod tests {
             .unwrap()
             .profile
             .spec
-            .motion(0.0, 5.0, None)
+            .motion(0.0, 5.0, DesignPoints::default())
             .unwrap_err();
         assert_eq!(e.field, "profile.shaper_frequencies");
     }

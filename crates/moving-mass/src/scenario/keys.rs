@@ -84,6 +84,7 @@ const JERK: &[&str] = &["s-curve", "shaped"];
 const SHAPED: &[&str] = &["shaped"];
 const TABLE: &[&str] = &["table"];
 const LIMITS: &[&str] = &["limits"];
+const SHAPED_OR_LIMITS: &[&str] = &["shaped", "limits"];
 
 const fn key(
     path: &'static str,
@@ -257,22 +258,43 @@ pub const KEYS: &[Key] = &[
         "profile.shaper",
         Text,
         "",
-        "\"zv\", \"zvd\" or \"ei\"",
-        Some(SHAPED),
+        "\"zv\", \"zvd\" or \"ei\" (limits: shapes the deceleration only; default none)",
+        Some(SHAPED_OR_LIMITS),
     ),
     key(
         "profile.shaper_frequency",
         Number,
         "Hz",
-        "> 0 (default f_1 with the mass at the stop)",
-        Some(SHAPED),
+        "in [1e-6, 1e9] (default f_1 with the mass at the stop)",
+        Some(SHAPED_OR_LIMITS),
     ),
     key(
         "profile.shaper_damping",
         Number,
         "",
         "in [0, 0.99] (default the modal damping of mode 1 at the stop)",
-        Some(SHAPED),
+        Some(SHAPED_OR_LIMITS),
+    ),
+    key(
+        "profile.accel_shaper",
+        Text,
+        "",
+        "\"zv\", \"zvd\" or \"ei\": shapes the acceleration only (default none)",
+        Some(LIMITS),
+    ),
+    key(
+        "profile.accel_shaper_frequency",
+        Number,
+        "Hz",
+        "in [1e-6, 1e9] (default f_1 with the mass at the start)",
+        Some(LIMITS),
+    ),
+    key(
+        "profile.accel_shaper_damping",
+        Number,
+        "",
+        "in [0, 0.99] (default the modal damping of mode 1 at the start)",
+        Some(LIMITS),
     ),
     key(
         "profile.shaper_frequencies",

@@ -11,7 +11,7 @@
 //! by a cycle.
 
 use super::load::{load_between, travel_range};
-use super::profile::{check_ranges, design_point};
+use super::profile::{check_ranges, design_points};
 use super::ranges::{MAX_MOVES, MOVES_DWELL, OUTPUT_SETTLE_BAND};
 use crate::error::InputError;
 use crate::model::{Beam, Damping, Load};
@@ -113,15 +113,12 @@ pub(super) fn motion(
             residual_step: None,
         };
         check_ranges(&section).map_err(named)?;
-        let design = if m.spec.needs_design_point() {
-            let at_stop = Load {
-                stop: m.to,
-                ..load.clone()
-            };
-            Some(design_point(beam, &at_stop, damping, &s.solver).map_err(named)?)
-        } else {
-            None
+        let leg = Load {
+            start: from,
+            stop: m.to,
+            ..load.clone()
         };
+        let design = design_points(&m.spec, beam, &leg, damping, &s.solver).map_err(named)?;
         let motion = m.spec.motion(from, m.to, design).map_err(named)?;
         legs.push((motion, m.dwell.unwrap_or(0.0)));
         from = m.to;

@@ -2,9 +2,9 @@
 //! [`crate::profile::ProfileSpec::motion`], which checks every profile key), and the residual
 //! time t_r.
 //!
-//! A shaped profile that leaves out its design frequency or damping ratio takes mode 1 with the
-//! mass at rest at the stop: [`design_point`], a separate modal step run before the motion is
-//! built and only when the profile needs it.
+//! A shaper that leaves out its design frequency or damping ratio takes mode 1 with the mass at
+//! rest at the stop (at the start for a `limits` move's `accel_shaper`): [`design_points`], a
+//! separate modal step run before the motion is built and only when the profile needs it.
 
 use super::ranges::{
     MAX_ACCELERATION, MAX_JERK, MAX_VELOCITY, MIN_TIME_FRACTION, PROFILE_CORNER_TIME,
@@ -16,7 +16,7 @@ use crate::assembly::{BeamMatrices, Coupling};
 use crate::error::InputError;
 use crate::model::{Beam, Damping, Load, LoadModel};
 use crate::profile::spec::ProfileTable;
-use crate::profile::{DesignPoint, Kinematics, Motion, ProfileSpec, TableProfile};
+use crate::profile::{DesignPoint, DesignPoints, Kinematics, Motion, ProfileSpec, TableProfile};
 use crate::scenario::{ProfileSection, SolverSection};
 
 /// t_r, s (default 0).
@@ -51,6 +51,16 @@ pub(super) fn check_ranges(p: &ProfileSection) -> Result<(), InputError> {
         (
             "profile.shaper_damping",
             p.shaper_damping,
+            PROFILE_SHAPER_DAMPING,
+        ),
+        (
+            "profile.accel_shaper_frequency",
+            p.accel_shaper_frequency,
+            PROFILE_SHAPER_FREQUENCY,
+        ),
+        (
+            "profile.accel_shaper_damping",
+            p.accel_shaper_damping,
             PROFILE_SHAPER_DAMPING,
         ),
     ];
@@ -154,11 +164,7 @@ pub(super) fn motion(
     load: &Load,
     damping: &Damping,
 ) -> Result<Motion, InputError> {
-    let design = if p.spec.needs_design_point() {
-        Some(design_point(beam, load, damping, s)?)
-    } else {
-        None
-    };
+    let design = design_points(&p.spec, beam, load, damping, s)?;
     let motion = p.spec.motion(load.start, load.stop, design)?;
     if let ProfileSpec::Table {
         times: Some(t),
@@ -201,17 +207,50 @@ fn table_path(table: &TableProfile, scheme: Option<&str>, length: f64) -> Result
     Ok(())
 }
 
-/// f_1 and the modal damping ratio of mode 1 with the mass at rest at the stop, placed as the
-/// scheme places it: the default design point of an input shaper.
-pub(super) fn design_point(
+/// The design points `spec` needs (at the stop of `load`, and at its start), computed.
+pub(super) fn design_points(
+    spec: &ProfileSpec,
     beam: &Beam,
     load: &Load,
     damping: &Damping,
     s: &SolverSection,
+) -> Result<DesignPoints, InputError> {
+    let at = |position, needed: bool, field, place| {
+        needed
+            .then(|| design_point(beam, load, position, damping, s, field, place))
+            .transpose()
+    };
+    Ok(DesignPoints {
+        start: at(
+            load.start,
+            spec.needs_start_design_point(),
+            "profile.accel_shaper_frequency",
+            "start",
+        )?,
+        stop: at(
+            load.stop,
+            spec.needs_design_point(),
+            "profile.shaper_frequency",
+            "stop",
+        )?,
+    })
+}
+
+/// f_1 and the modal damping ratio of mode 1 with the mass at rest at `position` (m, the
+/// stop or the start, named `place` in the error on `field`), placed as the scheme places it:
+/// the default design point of an input shaper.
+fn design_point(
+    beam: &Beam,
+    load: &Load,
+    position: f64,
+    damping: &Damping,
+    s: &SolverSection,
+    field: &str,
+    place: &str,
 ) -> Result<DesignPoint, InputError> {
     let matrices = BeamMatrices::assemble(beam, load.gravity);
     let kin = Kinematics {
-        position: load.stop,
+        position,
         velocity: 0.0,
         acceleration: 0.0,
     };
@@ -222,8 +261,8 @@ pub(super) fn design_point(
     };
     let first = crate::modal::first_bending(&matrices, &coupling).map_err(|_| {
         InputError::new(
-            "profile.shaper_frequency",
-            "could not be found by modal analysis at the stop; give it (Hz > 0)",
+            field,
+            format!("could not be found by modal analysis at the {place}; give it (Hz > 0)"),
         )
     })?;
     Ok(DesignPoint {

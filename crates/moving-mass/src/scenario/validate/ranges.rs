@@ -211,6 +211,8 @@ pub const RANGES: &[(&str, Range)] = &[
     ("profile.residual_step", PROFILE_RESIDUAL_STEP),
     ("profile.shaper_frequency", PROFILE_SHAPER_FREQUENCY),
     ("profile.shaper_damping", PROFILE_SHAPER_DAMPING),
+    ("profile.accel_shaper_frequency", PROFILE_SHAPER_FREQUENCY),
+    ("profile.accel_shaper_damping", PROFILE_SHAPER_DAMPING),
     ("profile.times", PROFILE_TIMES),
     ("profile.max_velocity", MAX_VELOCITY),
     ("profile.max_acceleration", MAX_ACCELERATION),
