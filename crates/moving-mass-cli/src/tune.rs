@@ -23,7 +23,8 @@ pub struct TuneArgs {
     /// Move time t_m, s (default: the scenario's).
     #[arg(long, value_name = "T", allow_hyphen_values = true)]
     pub move_time: Option<String>,
-    /// Kinds to search, comma-separated: trapezoidal, s-curve, shaped, cycloidal (default: all).
+    /// Kinds to search, comma-separated: trapezoidal, s-curve, shaped, limits (the time-optimal
+    /// move with its phases shaped apart; under drive limits only), cycloidal (default: all).
     #[arg(long, value_name = "LIST")]
     pub kinds: Option<String>,
     /// Payload factors of the robustness band, LO:HI (default 0.8:1.2).
@@ -128,8 +129,10 @@ pub fn options(args: &TuneArgs) -> Result<Options, CliError> {
             let k = ProfileKind::parse(name)
                 .filter(|k| tune::SEARCHABLE.contains(k))
                 .ok_or_else(|| {
+                    let names: Vec<&str> = tune::SEARCHABLE.iter().map(|k| k.name()).collect();
                     CliError::Input(format!(
-                        "--kinds: unknown kind \"{name}\" (one of: trapezoidal, s-curve, shaped, cycloidal)"
+                        "--kinds: unknown kind \"{name}\" (one of: {})",
+                        names.join(", ")
                     ))
                 })?;
             asked.push(k);

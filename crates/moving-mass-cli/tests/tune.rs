@@ -1,12 +1,10 @@
 //! `moving-mass tune` as a user meets it: the paper's case end to end, the files it writes,
 //! `simulate` on `recommended.toml` reproducing the reported numbers, and bad flags.
 
-use assert_cmd::Command;
-use serde_json::Value;
+mod common;
 
-fn cmd() -> Command {
-    Command::cargo_bin("moving-mass").unwrap()
-}
+use common::{cmd, simulate_json};
+use serde_json::Value;
 
 fn rms2(row: &Value) -> f64 {
     row["rms"]["residual"]["dynamic_deflection_m"]
@@ -60,14 +58,7 @@ fn paper_case_recommended_profile_is_reproduced_by_simulate() {
     assert!(best["reduction"].as_f64().unwrap() >= 0.9);
     assert!(rms2(best) < rms2(rule), "{best} vs {rule}");
     // `simulate recommended.toml --json` gives exactly the reported levels.
-    let sim = cmd()
-        .arg("simulate")
-        .arg(out.join("recommended.toml"))
-        .arg("--json")
-        .output()
-        .unwrap();
-    assert!(sim.status.success());
-    let summary: Value = serde_json::from_slice(&sim.stdout).unwrap();
+    let summary = simulate_json(&out.join("recommended.toml"));
     assert_eq!(summary["rms"], best["rms"]);
     assert_eq!(summary["move_time_s"], best["move_time_s"]);
     assert_eq!(summary["steps"].as_u64(), Some(5000));
@@ -117,13 +108,7 @@ fn json_output_is_tune_json_and_deterministic() {
     assert_eq!(labels, ["unshaped", "rule", "trapezoidal", "cycloidal"]);
     // recommended.toml is a full scenario that simulate reproduces.
     let best = &report["rows"][report["recommended"].as_u64().unwrap() as usize];
-    let sim = cmd()
-        .arg("simulate")
-        .arg(dir.path().join("a/recommended.toml"))
-        .arg("--json")
-        .output()
-        .unwrap();
-    let summary: Value = serde_json::from_slice(&sim.stdout).unwrap();
+    let summary = simulate_json(&dir.path().join("a/recommended.toml"));
     assert_eq!(summary["rms"], best["rms"]);
 }
 
@@ -186,13 +171,7 @@ fn scheme_flag_searches_modal_and_verifies_with_the_scenarios_scheme() {
     assert!(line.contains("searched with modal"), "{line}");
     let rec = std::fs::read_to_string(out.join("recommended.toml")).unwrap();
     assert!(rec.contains("scheme = \"continuous\""), "{rec}");
-    let sim = cmd()
-        .arg("simulate")
-        .arg(out.join("recommended.toml"))
-        .arg("--json")
-        .output()
-        .unwrap();
-    let summary: Value = serde_json::from_slice(&sim.stdout).unwrap();
+    let summary = simulate_json(&out.join("recommended.toml"));
     assert_eq!(summary["scheme"], "continuous");
     let mm = summary["rms"]["residual"]["dynamic_deflection_m"]
         .as_f64()
@@ -204,33 +183,27 @@ fn scheme_flag_searches_modal_and_verifies_with_the_scenarios_scheme() {
     assert!((printed / mm - 1.0).abs() < 1e-3, "{printed} vs {mm}");
 }
 
-/// Issue 13's goal on the gantry example (a 3 m aluminium cantilever, 20 kg carriage over
-/// 2 m, tip sensor, undamped) with stated drive limits V = 2 m/s, A = 5 m/s², J = 100 m/s³:
-/// with the residual bound at 5 % of the time-optimal move's Region-2 rms, the recommended
-/// move is shorter than the shortest of time-optimal+zv/zvd/ei that meets the same bound.
+/// Issue 13's goal on `example` with drive limits (V m/s, A m/s², J m/s³): with the residual
+/// bound at 5 % of the time-optimal move's Region-2 rms, the recommended move (searching
+/// `kinds`) is shorter than the shortest of time-optimal+zv/zvd/ei that meets the same bound.
 /// The search runs with the modal scheme (verified with the continuous one); every searched
 /// row and the recommendation keep within the limits, and the recommended scenario's peaks
-/// (`profile --format json` on recommended.toml) are within them too.
-#[test]
-fn goal_recommendation_beats_the_shaped_time_optimal_moves_on_the_gantry() {
+/// (`profile --format json` on recommended.toml) are within them too. Returns the ratio of
+/// the move times and the recommended row's label.
+fn drive_goal(example: &str, (v, a, j): (f64, f64, f64), kinds: &str) -> (f64, String) {
     let dir = tempfile::tempdir().unwrap();
+    let (vs, as_, js) = (v.to_string(), a.to_string(), j.to_string());
     let limits = [
         "--max-velocity",
-        "2",
+        vs.as_str(),
         "--max-acceleration",
-        "5",
+        as_.as_str(),
         "--max-jerk",
-        "100",
+        js.as_str(),
     ];
     let tune = |extra: &[&str]| -> Value {
         let o = cmd()
-            .args([
-                "tune",
-                "--example",
-                "gantry-cantilever",
-                "--scheme",
-                "modal",
-            ])
+            .args(["tune", "--example", example, "--scheme", "modal"])
             .args(limits)
             .args(extra)
             .arg("--json")
@@ -240,13 +213,13 @@ fn goal_recommendation_beats_the_shaped_time_optimal_moves_on_the_gantry() {
         serde_json::from_slice(&o.stdout).unwrap()
     };
     // The time-optimal move's residual (the baselines do not depend on the searched kinds).
-    let first = tune(&["--kinds", "cycloidal", "--move-time", "3"]);
+    let first = tune(&["--kinds", "cycloidal", "--move-time", "30"]);
     let bound = 0.05 * rms2(row(&first, "time-optimal"));
     let out = dir.path().join("goal");
     let bound_text = format!("{bound:e}");
     let report = tune(&[
         "--kinds",
-        "s-curve,shaped",
+        kinds,
         "--max-residual",
         &bound_text,
         "--out",
@@ -262,19 +235,18 @@ fn goal_recommendation_beats_the_shaped_time_optimal_moves_on_the_gantry() {
         .fold(f64::INFINITY, f64::min);
     let t = best["move_time_s"].as_f64().unwrap();
     println!(
-        "gantry goal: bound {bound:e} m; recommended {} t_m = {t} s, best shaped time-optimal \
-         meeting it t_m = {baseline} s, ratio {}",
+        "{example} goal: bound {bound:e} m; recommended {} t_m = {t} s, best shaped \
+         time-optimal meeting it t_m = {baseline} s, ratio {}",
         best["label"],
         t / baseline
     );
     assert!(rms2(best) <= bound);
-    assert!(t / baseline < 1.0, "{t} vs {baseline}");
     // No searched row outside the limits (backed off by the margin, so within them too).
     for r in rows.iter().filter(|r| r["role"].is_object()) {
         assert_eq!(r["within_drive"], true, "{}", r["label"]);
-        assert!(r["peak_velocity_m_s"].as_f64().unwrap() <= 2.0);
-        assert!(r["peak_acceleration_m_s2"].as_f64().unwrap() <= 5.0);
-        assert!(r["peak_jerk_m_s3"].as_f64().unwrap() <= 100.0);
+        assert!(r["peak_velocity_m_s"].as_f64().unwrap() <= v);
+        assert!(r["peak_acceleration_m_s2"].as_f64().unwrap() <= a);
+        assert!(r["peak_jerk_m_s3"].as_f64().unwrap() <= j);
     }
     assert_eq!(report["recommended_within_drive"], true);
     let p = cmd()
@@ -285,7 +257,47 @@ fn goal_recommendation_beats_the_shaped_time_optimal_moves_on_the_gantry() {
         .unwrap();
     assert!(p.status.success());
     let peaks: Value = serde_json::from_slice(&p.stdout).unwrap();
-    assert!(peaks["peak_velocity_m_s"].as_f64().unwrap() <= 2.0);
-    assert!(peaks["peak_acceleration_m_s2"].as_f64().unwrap() <= 5.0);
-    assert!(peaks["peak_jerk_m_s3"].as_f64().unwrap() <= 100.0);
+    assert!(peaks["peak_velocity_m_s"].as_f64().unwrap() <= v);
+    assert!(peaks["peak_acceleration_m_s2"].as_f64().unwrap() <= a);
+    assert!(peaks["peak_jerk_m_s3"].as_f64().unwrap() <= j);
+    // recommended.toml replays the recommendation: the same Region-2 rms from `simulate`
+    // with the search's scheme (the table's rms is that simulation's, so to rounding).
+    let text = std::fs::read_to_string(out.join("recommended.toml")).unwrap();
+    assert!(text.contains("[solver]\n"), "{text}");
+    let modal = out.join("recommended-modal.toml");
+    std::fs::write(
+        &modal,
+        text.replace("[solver]\n", "[solver]\nscheme = \"modal\"\n"),
+    )
+    .unwrap();
+    let replay = simulate_json(&modal);
+    let r = replay["rms"]["residual"]["dynamic_deflection_m"]
+        .as_f64()
+        .unwrap();
+    assert!((r / rms2(best) - 1.0).abs() < 1e-9, "{r} vs {}", rms2(best));
+    (t / baseline, best["label"].as_str().unwrap().to_string())
+}
+
+/// The gantry example (a 3 m aluminium cantilever, 20 kg carriage over 2 m, tip sensor,
+/// undamped), V = 2 m/s, A = 5 m/s², J = 100 m/s³.
+#[test]
+fn goal_recommendation_beats_the_shaped_time_optimal_moves_on_the_gantry() {
+    let (ratio, _) = drive_goal(
+        "gantry-cantilever",
+        (2.0, 5.0, 100.0),
+        "s-curve,shaped,limits",
+    );
+    assert!(ratio < 1.0, "ratio {ratio}");
+}
+
+/// The crane example (a 16 m clamped girder, 5 t trolley from 2 m to 12 m, ζ = 1.3 % at
+/// 13.3 Hz), V = 1 m/s, A = 0.5 m/s², J = 5 m/s³: the vibration the acceleration excites has
+/// decayed by the stop, so the time-optimal move with its deceleration alone shaped (a
+/// `limits` profile with `shaper`, T_1m/4 longer) beats the whole move shaped (T_1m/2
+/// longer).
+#[test]
+fn goal_recommendation_beats_the_shaped_time_optimal_moves_on_the_crane() {
+    let (ratio, label) = drive_goal("crane-clamped", (1.0, 0.5, 5.0), "limits");
+    assert!(label.starts_with("phased-"), "{label}");
+    assert!(ratio < 1.0, "ratio {ratio}");
 }

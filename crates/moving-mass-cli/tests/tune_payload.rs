@@ -3,12 +3,10 @@
 //! its shaper cancels f_1m and the pendulum's f_p, and `simulate recommended.toml` replays it
 //! exactly; the payload-only options are refused without a payload.
 
-use assert_cmd::Command;
-use serde_json::Value;
+mod common;
 
-fn cmd() -> Command {
-    Command::cargo_bin("moving-mass").unwrap()
-}
+use common::{cmd, simulate_json};
+use serde_json::Value;
 
 fn f(v: &Value) -> f64 {
     v.as_f64().unwrap_or_else(|| panic!("not a number: {v}"))
@@ -74,14 +72,7 @@ fn crane_payload_recommendation_cuts_both_residuals_and_replays() {
     // `simulate recommended.toml --json` gives exactly the row's levels, sway included.
     let toml = std::fs::read_to_string(out.join("recommended.toml")).unwrap();
     assert!(toml.contains("shaper_frequencies = ["), "{toml}");
-    let sim = cmd()
-        .arg("simulate")
-        .arg(out.join("recommended.toml"))
-        .arg("--json")
-        .output()
-        .unwrap();
-    assert!(sim.status.success());
-    let summary: Value = serde_json::from_slice(&sim.stdout).unwrap();
+    let summary = simulate_json(&out.join("recommended.toml"));
     assert_eq!(summary["rms"], best["rms"]);
     assert_eq!(
         summary["rms"]["residual"]["sway_angle_rad"],

@@ -727,7 +727,7 @@ async function main() {
   const kinds = document.createElement("div");
   kinds.id = "tune-kinds";
   kinds.className = "buttons";
-  for (const k of ["trapezoidal", "s-curve", "shaped", "cycloidal"]) {
+  for (const k of ["trapezoidal", "s-curve", "shaped", "limits", "cycloidal"]) {
     const l = document.createElement("label");
     const c = document.createElement("input");
     c.type = "checkbox";

@@ -40,6 +40,18 @@ pub fn simulate_into(file: &Path, out_dir: &Path) -> Output {
         .unwrap()
 }
 
+/// `simulate FILE --json`: the summary, after checking the run succeeded.
+pub fn simulate_json(file: &Path) -> serde_json::Value {
+    let out = cmd()
+        .arg("simulate")
+        .arg(file)
+        .arg("--json")
+        .output()
+        .unwrap();
+    assert_success(&out);
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
 /// Panics with the run's stderr unless it succeeded.
 pub fn assert_success(out: &Output) {
     assert!(

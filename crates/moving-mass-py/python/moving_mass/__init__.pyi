@@ -124,7 +124,8 @@ def tune(
     """Designs a profile: a dict with the structure of ``tune.json`` plus ``recommended_toml``.
 
     The keyword options are the fields of ``tune.json``'s ``options`` (unset ones keep their
-    defaults): ``kinds`` from ``trapezoidal``, ``s-curve``, ``shaped``, ``cycloidal`` (default:
+    defaults): ``kinds`` from ``trapezoidal``, ``s-curve``, ``shaped``, ``limits`` (under drive
+    limits only), ``cycloidal`` (default:
     all); ``move_time`` in s (default: the scenario's); ``payload_range`` (LO, HI) factors of
     the robustness band; ``max_residual`` a bound on the Region-2 deflection rms, m (the
     objective becomes the shortest move). With a ``[payload]``: ``objective`` ``"girder"``,

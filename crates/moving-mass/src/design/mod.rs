@@ -20,6 +20,14 @@
 //! - shaped: for each shaper (ZV, ZVD, EI with 5 % tolerance) designed at f_1m with the modal
 //!   damping ratio of mode 1 at the stop, a trapezoidal base with x = t_a = t_d ∈
 //!   [0, (t_m − t_last)/2] (the base runs for t_m − t_last);
+//! - limits (under drive limits only; not with a payload): the time-optimal move with its
+//!   phases shaped apart ([`crate::profile::PhaseShaped`]), one space per shaper family: the
+//!   deceleration alone shaped, and both phases shaped (the acceleration at f_1 and ζ with the
+//!   mass at the start); its velocity limit lowered so that, with the shapers' delay, the move
+//!   lasts t_m ([`crate::profile::Limits::lasting`]). The free parameter is the deceleration's
+//!   design frequency k·f_1m (the deceleration runs before the stop, where the frequency
+//!   differs): a grid of k ([`search::PHASED_FREQUENCY_FACTORS`]), its best point refined by
+//!   Brent between its neighbours;
 //! - cycloidal: no free parameter at a fixed move time.
 //!
 //! A 1-D search evaluates a uniform grid of x (spacing at most [`Options::grid_periods`] · T_1m,

@@ -446,7 +446,11 @@ mod tests {
         let v = 0.5 * a * (b - (b * b - 4.0 * d / a).sqrt());
         let slow = Limits::lasting(5.0, l, tm).unwrap().unwrap();
         assert!(slow.move_time() >= tm && slow.move_time() - tm <= 1e-12 * tm);
-        assert!((slow.peak_velocity() - v).abs() < 1e-9 * v, "{} vs {v}", slow.peak_velocity());
+        assert!(
+            (slow.peak_velocity() - v).abs() < 1e-9 * v,
+            "{} vs {v}",
+            slow.peak_velocity()
+        );
         // A move too short to reach V: the full plan fills t_m only if t_m is its own time.
         let short = Limits::new(0.01, l).unwrap();
         let t = short.move_time();

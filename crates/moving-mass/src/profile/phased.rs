@@ -209,9 +209,17 @@ impl UnitMotion for PhaseShaped {
             .copies()
             .flat_map(|(ti, _, acc)| {
                 let phase: Vec<f64> = if acc {
-                    base.iter().copied().filter(|&b| b <= t1).chain([t1]).collect()
+                    base.iter()
+                        .copied()
+                        .filter(|&b| b <= t1)
+                        .chain([t1])
+                        .collect()
                 } else {
-                    base.iter().copied().filter(|&b| b >= t2).chain([t2]).collect()
+                    base.iter()
+                        .copied()
+                        .filter(|&b| b >= t2)
+                        .chain([t2])
+                        .collect()
                 };
                 phase.into_iter().map(move |b| ti + b)
             })
@@ -259,7 +267,10 @@ mod tests {
         let j = 5.0 / 5.0; // J/D, 1/s³
         for (a, d) in [
             (Shaper::identity(), Shaper::zv(2.0, 0.0).unwrap()),
-            (Shaper::zv(3.0, 0.02).unwrap(), Shaper::zvd(2.0, 0.01).unwrap()),
+            (
+                Shaper::zv(3.0, 0.02).unwrap(),
+                Shaper::zvd(2.0, 0.01).unwrap(),
+            ),
             (
                 Shaper::ei(1.5, 0.0, 0.05).unwrap(),
                 Shaper::ei(2.5, 0.03, 0.05).unwrap(),
@@ -281,7 +292,11 @@ mod tests {
         // on the acceleration too: T_a/4 + T_d/4.
         let t = base().move_time();
         let p = phased(Shaper::identity(), Shaper::zv(2.0, 0.0).unwrap());
-        assert!((p.move_time() - (t + 0.125)).abs() < 1e-14, "{}", p.move_time());
+        assert!(
+            (p.move_time() - (t + 0.125)).abs() < 1e-14,
+            "{}",
+            p.move_time()
+        );
         let p = phased(Shaper::zv(4.0, 0.0).unwrap(), Shaper::zv(2.0, 0.0).unwrap());
         assert!((p.move_time() - (t + 0.0625 + 0.125)).abs() < 1e-14);
         // Identity shapers give the base back exactly.

@@ -23,7 +23,7 @@ use super::{
     Shaper, TableProfile, Trapezoidal, UnitMotion,
 };
 use crate::error::{InputError, quote};
-use crate::scenario::validate::ranges::PROFILE_MOVE_TIME;
+use crate::scenario::validate::ranges::{PROFILE_MOVE_TIME, bound, number};
 use crate::validate::{in_range, non_negative, not_allowed, positive};
 
 /// The profile kinds, as spelt by `profile.kind`.
@@ -768,7 +768,7 @@ impl ProfileSpec {
                 "profile.max_velocity",
                 format!(
                     "the limits give a move time of {} s, outside profile.move_time's {PROFILE_MOVE_TIME}: check the units of the limits",
-                    crate::scenario::validate::ranges::bound(tm)
+                    bound(tm)
                 ),
             ));
         }
@@ -797,6 +797,12 @@ fn profile_error(e: ProfileError) -> InputError {
     InputError::new(field, e.to_string())
 }
 
+/// A sum of given times to 10 significant digits, as [`number`] writes it: the rounding of
+/// the sum (`0.10000000000000009`) dropped, a real excess (`3.0000001`) kept.
+fn digits10(v: f64) -> String {
+    number(format!("{v:.9e}").parse().unwrap_or(v))
+}
+
 /// Validates (t_a, t_d) against t_m and builds the trapezoid.
 fn trapezoid(ta: Option<f64>, td: Option<f64>, tm: f64) -> Result<Trapezoidal, InputError> {
     let ta = non_negative("profile.accel_time", ta.unwrap_or(0.0), "s")?;
@@ -805,9 +811,11 @@ fn trapezoid(ta: Option<f64>, td: Option<f64>, tm: f64) -> Result<Trapezoidal, I
         return Err(InputError::new(
             "profile.decel_time",
             format!(
-                "t_a + t_d = {} s must not exceed t_m = {tm} s (t_d in [0, {}] s with t_a = {ta} s)",
-                ta + td,
-                (tm - ta).max(0.0)
+                "t_a + t_d = {} s must not exceed t_m = {} s (t_d in [0, {}] s with t_a = {} s)",
+                digits10(ta + td),
+                number(tm),
+                digits10((tm - ta).max(0.0)),
+                number(ta)
             ),
         ));
     }
@@ -1518,5 +1526,119 @@ mod tests {
             .motion(0.0, 5.0, DesignPoints::default())
             .unwrap_err();
         assert_eq!(e.field, "profile.shaper_frequencies");
+    }
+
+    /// A limits move with `shaper` / `accel_shaper`: the design points it needs, the move time
+    /// it gains (ZV on the deceleration alone: T_d/4; on both: T_a/4 + T_d/4), the TOML round
+    /// trip, and the keys refused elsewhere or when the cruise is too short, by name.
+    #[test]
+    fn a_limits_move_shapes_its_phases_apart() {
+        let limits =
+            "kind = \"limits\"\nmax_velocity = 1.0\nmax_acceleration = 0.5\nmax_jerk = 5.0";
+        // D = 5 m: 2.1 s phases, a 2.9 s cruise, 7.1 s in all.
+        let plain = read(limits).unwrap().profile.spec;
+        assert!(!plain.needs_design_point() && !plain.needs_start_design_point());
+        let t0 = plain
+            .motion(0.0, 5.0, DesignPoints::default())
+            .unwrap()
+            .move_time();
+        assert!((t0 - 7.1).abs() < 1e-12);
+        let dec = read(&format!("{limits}\nshaper = \"zv\""))
+            .unwrap()
+            .profile
+            .spec;
+        assert!(dec.needs_design_point() && !dec.needs_start_design_point());
+        let e = dec.motion(0.0, 5.0, DesignPoints::default()).unwrap_err();
+        assert_eq!(e.field, "profile.shaper_frequency");
+        let stop = DesignPoint {
+            frequency_hz: 2.0,
+            damping_ratio: 0.0,
+        };
+        let m = dec.motion(0.0, 5.0, DesignPoints::at_stop(stop)).unwrap();
+        assert!(
+            (m.move_time() - (t0 + 0.125)).abs() < 1e-12,
+            "{}",
+            m.move_time()
+        );
+        let body = format!(
+            "{limits}\nshaper = \"zv\"\nshaper_frequency = 2.0\nshaper_damping = 0.0\naccel_shaper = \"zv\""
+        );
+        let both = read(&body).unwrap().profile.spec;
+        assert!(!both.needs_design_point() && both.needs_start_design_point());
+        let e = both
+            .motion(0.0, 5.0, DesignPoints::at_stop(stop))
+            .unwrap_err();
+        assert_eq!(e.field, "profile.accel_shaper_frequency");
+        assert!(e.message.contains("at the start"), "{e}");
+        let at = DesignPoints {
+            start: Some(DesignPoint {
+                frequency_hz: 4.0,
+                damping_ratio: 0.0,
+            }),
+            stop: None,
+        };
+        let m = both.motion(0.0, 5.0, at).unwrap();
+        assert!((m.move_time() - (t0 + 0.0625 + 0.125)).abs() < 1e-12);
+        let sc = read(&body).unwrap();
+        let back: Scenario = toml::from_str(&toml::to_string(&sc).unwrap()).unwrap();
+        assert_eq!(back.profile.spec, both);
+        // Validation runs the modal steps itself.
+        assert!(sc.validate().is_ok());
+        // The acceleration's shaper needs the cruise to outlast t_last − δ (ZVD at 0.1 Hz:
+        // 10 s − 5 s, against a 2.9 s cruise).
+        let long = format!(
+            "{limits}\naccel_shaper = \"zvd\"\naccel_shaper_frequency = 0.1\naccel_shaper_damping = 0.0"
+        );
+        let e = read(&long)
+            .unwrap()
+            .profile
+            .spec
+            .motion(0.0, 5.0, DesignPoints::default())
+            .unwrap_err();
+        assert_eq!(e.field, "profile.accel_shaper");
+        // Keys of another kind are refused by name.
+        let e = read(&format!(
+            "kind = \"trapezoidal\"\n{TRAP}\naccel_shaper = \"zv\""
+        ))
+        .unwrap_err();
+        assert!(e.contains("profile.accel_shaper"), "{e}");
+        let e = read(&format!("{limits}\nshaper_frequencies = [1.0]")).unwrap_err();
+        assert!(e.contains("profile.shaper_frequencies"), "{e}");
+        let e = read(&format!("{limits}\naccel_shaper = \"zz\"")).unwrap_err();
+        assert!(e.contains("profile.accel_shaper"), "{e}");
+    }
+
+    /// t_a + t_d over t_m is reported with the sum's rounding dropped (0.1 + 0.2 is printed
+    /// 0.3, not 0.30000000000000004) and a real excess kept.
+    #[test]
+    fn the_corner_sum_is_printed_without_rounding_noise() {
+        let body = |ta: &str, td: &str| {
+            format!(
+                "kind = \"trapezoidal\"\nmove_time = 0.25\naccel_time = {ta}\ndecel_time = {td}"
+            )
+        };
+        let e = read(&body("0.1", "0.2"))
+            .unwrap()
+            .profile
+            .spec
+            .motion(0.0, 5.0, DesignPoints::default())
+            .unwrap_err();
+        assert_eq!(e.field, "profile.decel_time");
+        assert!(
+            e.message
+                .starts_with("t_a + t_d = 0.3 s must not exceed t_m = 0.25 s"),
+            "{e}"
+        );
+        assert!(
+            e.message.contains("t_d in [0, 0.15] s with t_a = 0.1 s"),
+            "{e}"
+        );
+        let e = read(&body("0.125", "0.1250001"))
+            .unwrap()
+            .profile
+            .spec
+            .motion(0.0, 5.0, DesignPoints::default())
+            .unwrap_err();
+        assert!(e.message.starts_with("t_a + t_d = 0.2500001 s"), "{e}");
     }
 }
