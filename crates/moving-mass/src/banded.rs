@@ -664,6 +664,7 @@ impl TwistedFactor {
                     self.backward_top_row::<BW>(i, b);
                 }
             }
+            Sweep::ForwardBoth if BW == 3 && bw == 3 => self.forward_both_bw3(q, b),
             Sweep::ForwardBoth => {
                 let (p, r) = (q, q + bw + 1);
                 in_turn(
@@ -680,6 +681,7 @@ impl TwistedFactor {
                     self.forward_bottom_row::<BW>(r, i, b);
                 }
             }
+            Sweep::BackwardBoth if BW == 3 && bw == 3 => self.backward_both_bw3(q, b),
             Sweep::BackwardBoth => in_turn(
                 b,
                 ((0..q).rev(), |i, b: &mut [f64]| {
@@ -689,6 +691,126 @@ impl TwistedFactor {
                     self.backward_bottom_row::<BW>(i, b)
                 }),
             ),
+        }
+    }
+
+    /// [`Sweep::ForwardBoth`] at `p` for the bending system's half-bandwidth 3: the rows
+    /// whose band lies inside `T` (`3 ≤ i < p`) and inside `R` (`r ≤ i < n − 3`) as one loop
+    /// that takes a row of each recurrence in turn, the last three unknowns of each kept in
+    /// locals (no reload of `b`, which a store forwarded into a wider load would stall; no
+    /// index arithmetic or bounds checks per row); the other rows by the per-row functions.
+    /// Every row sees the same operations in the same order as in the per-row path, so the
+    /// result is bit-identical.
+    fn forward_both_bw3(&self, p: usize, b: &mut [f64]) {
+        const BW: usize = 3;
+        const W: usize = 2 * BW + 1;
+        let n = self.n;
+        let r = p + BW + 1;
+        debug_assert!(self.bw == BW && r <= n);
+        // The first rows of T and the last of R (bands cut by the matrix's edge).
+        let top_lo = BW.min(p);
+        for i in 0..top_lo {
+            self.forward_top_row::<BW>(p, i, b);
+        }
+        let bot_hi = (n - BW).max(r);
+        for i in (bot_hi..n).rev() {
+            self.forward_bottom_row::<BW>(r, i, b);
+        }
+        {
+            // x_{i−3}, x_{i−2}, x_{i−1} of the top recurrence; x_{i+1}, x_{i+2}, x_{i+3} of
+            // the bottom one (read only where a fast row follows).
+            let (mut t0, mut t1, mut t2) = if p > BW {
+                (b[0], b[1], b[2])
+            } else {
+                (0.0, 0.0, 0.0)
+            };
+            let (mut u0, mut u1, mut u2) = if bot_hi + BW <= n && bot_hi > r {
+                (b[bot_hi], b[bot_hi + 1], b[bot_hi + 2])
+            } else {
+                (0.0, 0.0, 0.0)
+            };
+            let (bt, rest) = b.split_at_mut(p);
+            let br = &mut rest[r - p..bot_hi - p];
+            let mut top = bt[top_lo..]
+                .iter_mut()
+                .zip(self.lu[top_lo * W..p * W].chunks_exact(W));
+            let mut bot = br
+                .iter_mut()
+                .rev()
+                .zip(self.ul[r * W..bot_hi * W].chunks_exact(W).rev());
+            // sub_dot(b_i, l, [t0, t1, t2]) and sub_dot_rev(b_i, u, [u0, u1, u2]), spelled out
+            let k = (p - top_lo).min(bot_hi - r);
+            for ((bi, l), (bj, u)) in top.by_ref().take(k).zip(bot.by_ref().take(k)) {
+                let v = *bi - l[0] * t0 - l[1] * t1 - l[2] * t2;
+                *bi = v;
+                (t0, t1, t2) = (t1, t2, v);
+                let v = *bj - u[6] * u2 - u[5] * u1 - u[4] * u0;
+                *bj = v;
+                (u0, u1, u2) = (v, u0, u1);
+            }
+            for (bi, l) in top {
+                let v = *bi - l[0] * t0 - l[1] * t1 - l[2] * t2;
+                *bi = v;
+                (t0, t1, t2) = (t1, t2, v);
+            }
+            for (bj, u) in bot {
+                let v = *bj - u[6] * u2 - u[5] * u1 - u[4] * u0;
+                *bj = v;
+                (u0, u1, u2) = (v, u0, u1);
+            }
+        }
+        // The rows of B: the top sweep's updates first.
+        for i in p..p + BW {
+            self.forward_top_row::<BW>(p, i, b);
+        }
+        for i in (p + 1..r).rev() {
+            self.forward_bottom_row::<BW>(r, i, b);
+        }
+    }
+
+    /// [`Sweep::BackwardBoth`] at `p` for half-bandwidth 3, with `x_B` in `b[p..p + 4]`: the
+    /// back substitutions with `U` (rows `p − 1` down to `0`) and `L̃` (rows `r..n`) as one loop
+    /// as in [`forward_both_bw3`](Self::forward_both_bw3); every row's band lies inside the
+    /// matrix (`i + 3 < p + 4 ≤ n` above, `i ≥ r > 3` below). Same bits as the per-row path.
+    fn backward_both_bw3(&self, p: usize, b: &mut [f64]) {
+        const BW: usize = 3;
+        const W: usize = 2 * BW + 1;
+        let n = self.n;
+        let r = p + BW + 1;
+        debug_assert!(self.bw == BW && r <= n);
+        // x_{i+1}, x_{i+2}, x_{i+3} above; x_{i−3}, x_{i−2}, x_{i−1} below
+        let (mut u0, mut u1, mut u2) = (b[p], b[p + 1], b[p + 2]);
+        let (mut t0, mut t1, mut t2) = (b[r - 3], b[r - 2], b[r - 1]);
+        let (bt, rest) = b.split_at_mut(p);
+        let br = &mut rest[r - p..];
+        let mut top = bt
+            .iter_mut()
+            .zip(self.lu[..p * W].chunks_exact(W))
+            .zip(&self.inv_u[..p])
+            .rev();
+        let mut bot = br
+            .iter_mut()
+            .zip(self.ul[r * W..n * W].chunks_exact(W))
+            .zip(&self.inv_l[r..n]);
+        // sub_dot_rev(b_i, u, [u0, u1, u2]) / u_ii and sub_dot(b_i, l, [t0, t1, t2]) / l̃_ii
+        let k = p.min(n - r);
+        for (((bi, u), &iu), ((bj, l), &il)) in top.by_ref().take(k).zip(bot.by_ref().take(k)) {
+            let v = (*bi - u[6] * u2 - u[5] * u1 - u[4] * u0) * iu;
+            *bi = v;
+            (u0, u1, u2) = (v, u0, u1);
+            let v = (*bj - l[0] * t0 - l[1] * t1 - l[2] * t2) * il;
+            *bj = v;
+            (t0, t1, t2) = (t1, t2, v);
+        }
+        for ((bi, u), &iu) in top {
+            let v = (*bi - u[6] * u2 - u[5] * u1 - u[4] * u0) * iu;
+            *bi = v;
+            (u0, u1, u2) = (v, u0, u1);
+        }
+        for ((bj, l), &il) in bot {
+            let v = (*bj - l[0] * t0 - l[1] * t1 - l[2] * t2) * il;
+            *bj = v;
+            (t0, t1, t2) = (t1, t2, v);
         }
     }
 

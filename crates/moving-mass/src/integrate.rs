@@ -334,6 +334,17 @@ fn gather_blocks(
     f: impl Fn(&BlockTerms, usize) -> f64,
 ) -> Vec<(usize, [f64; 16])> {
     let mut out: Vec<(usize, [f64; 16])> = Vec::with_capacity(terms.len());
+    gather_blocks_into(&mut out, terms, f);
+    out
+}
+
+/// [`gather_blocks`] into `out` (cleared first), so that a step reuses its buffer.
+fn gather_blocks_into(
+    out: &mut Vec<(usize, [f64; 16])>,
+    terms: &[BlockTerms],
+    f: impl Fn(&BlockTerms, usize) -> f64,
+) {
+    out.clear();
     for t in terms {
         let m = t.size;
         let mut e = [0.0; 16];
@@ -345,7 +356,6 @@ fn gather_blocks(
             None => out.push((t.start, e)),
         }
     }
-    out
 }
 
 /// Solves (A₀ + Σ blocks) x = r in place with the factorization of A₀ (one block: the twisted
@@ -357,6 +367,11 @@ fn solve_blocks(
     r: &mut [f64],
     work: &mut BlocksWork,
 ) -> Result<()> {
+    if let [(p, e)] = blocks {
+        // what solve_with_blocks_in_place does with one block, without the list
+        f.solve_with_block_in_place(*p, &e[..size * size], r)?;
+        return Ok(());
+    }
     let list: Vec<(usize, &[f64])> = blocks
         .iter()
         .map(|(p, e)| (*p, &e[..size * size]))
@@ -547,6 +562,8 @@ struct Stepper<'a> {
     y2: Vec<f64>,
     rhs: Vec<f64>,
     work: BlocksWork,
+    /// The step's effective blocks (a buffer kept between steps).
+    blocks: Vec<(usize, [f64; 16])>,
     /// The payload on the contact, if any.
     payload: Option<Hanging>,
 }
@@ -567,6 +584,7 @@ impl<'a> Stepper<'a> {
             y2: vec![0.0; n],
             rhs: vec![0.0; n],
             work: BlocksWork::default(),
+            blocks: Vec::new(),
             payload: None,
         }
     }
@@ -623,7 +641,8 @@ impl<'a> Stepper<'a> {
             self.rhs[i] = 0.0;
         }
         // effective blocks (a₀ + a₁η) ΔM + a₁ ΔC + ΔK (+ the bodies' ρ N gᵀ)
-        let mut blocks = gather_blocks(terms, |t, k| {
+        let mut blocks = std::mem::take(&mut self.blocks);
+        gather_blocks_into(&mut blocks, terms, |t, k| {
             (a[0] + a[1] * eta) * t.mass[k] + a[1] * t.damping[k] + t.stiffness[k]
         });
         self.bodies.add_blocks(&mut blocks);
@@ -635,6 +654,7 @@ impl<'a> Stepper<'a> {
             }
             Some(h) => h.step_solve(f, &blocks, &mut self.rhs, s, c, self.camber.as_deref())?,
         }
+        self.blocks = blocks;
         let dva = s.d.iter_mut().zip(s.v.iter_mut()).zip(s.a.iter_mut());
         for (((d, v), acc), &dn) in dva.zip(&self.rhs) {
             let an = a[0] * (dn - *d) - a[2] * *v - a[3] * *acc;
