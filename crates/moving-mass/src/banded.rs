@@ -36,8 +36,10 @@
 //!   `A_BR A_RR⁻¹ b_R = Ũ_BR (Ũ_RR⁻¹ b_R)`.
 //!
 //! The "Schur contributions" `−L_BT U_TB` (non-zero only on rows/columns `p..p+bw`) and
-//! `−Ũ_BR L̃_RB` (non-zero only on rows/columns `p+1..p+bw+1`) are precomputed for every
-//! admissible `p`, `O(n·bw²)` storage.
+//! `−Ũ_BR L̃_RB` (non-zero only on rows/columns `p+1..p+bw+1`) are computed once for every
+//! admissible `p` (on the first solve with a block), `O(n·bw²)` storage.
+
+use std::sync::OnceLock;
 
 use thiserror::Error;
 
@@ -306,8 +308,8 @@ pub enum BandError {
 /// Holds the top-down factorization `A0 = L U`, the bottom-up factorization `A0 = Ũ L̃`
 /// (both without pivoting, stored in band layout), and for every block position
 /// `p ∈ [0, n − bw − 1]` the `bw×bw` Schur contributions `−L_BT U_TB` (on rows/columns
-/// `p..p+bw`) and `−Ũ_BR L̃_RB` (on rows/columns `p+1..p+bw+1`); see the [module
-/// documentation](self). Memory is `O(n·bw²)`.
+/// `p..p+bw`) and `−Ũ_BR L̃_RB` (on rows/columns `p+1..p+bw+1`), computed on the first
+/// solve with a block; see the [module documentation](self). Memory is `O(n·bw²)`.
 ///
 /// Because no pivoting is done, `A0` must admit both factorizations (true for symmetric
 /// positive definite or diagonally dominant matrices, including identity rows of
@@ -327,6 +329,15 @@ pub struct TwistedFactor {
     ul: Vec<f64>,
     /// `1 / l̃_ii`.
     inv_l: Vec<f64>,
+    /// The Schur contributions, computed on the first block solve: a factorization that only
+    /// ever solves `A0 x = b` (the static deflection, the modal analysis's shift-and-invert)
+    /// never pays for them.
+    schur: OnceLock<Schur>,
+}
+
+/// The Schur contributions of [`TwistedFactor`] for every block position `p`.
+#[derive(Clone, Debug)]
+struct Schur {
     /// `top[p·bw² + r·bw + c] = −(L_BT U_TB)_{p+r, p+c}`.
     top: Vec<f64>,
     /// `bot[p·bw² + r·bw + c] = −(Ũ_BR L̃_RB)_{p+1+r, p+1+c}`.
@@ -334,8 +345,9 @@ pub struct TwistedFactor {
 }
 
 impl TwistedFactor {
-    /// Factors `A0` from the top and from the bottom and precomputes the Schur contributions
-    /// for all block positions. Cost `O(n·bw³)`.
+    /// Factors `A0` from the top and from the bottom, cost `O(n·bw²)`; the Schur
+    /// contributions for all block positions (`O(n·bw³)`) follow on the first solve with a
+    /// block.
     ///
     /// # Errors
     /// [`BandError::BandTooWide`] if `bw + 1 > MAX_BLOCK`, [`BandError::TooSmall`] if
@@ -371,29 +383,6 @@ impl TwistedFactor {
         ul.reverse();
         inv_l.reverse();
 
-        // Schur contributions for p = 0..=n−m.
-        let np = n - m + 1;
-        let bw2 = bw * bw;
-        let mut top = vec![0.0; np * bw2];
-        let mut bot = vec![0.0; np * bw2];
-        let at = |f: &[f64], i: usize, j: usize| f[i * w + j + bw - i];
-        for p in 0..np {
-            for r in 0..bw {
-                for c in 0..bw {
-                    // −Σ_{k<p} L(i,k) U(k,j), i = p+r, j = p+c; non-zero for k ≥ max(i,j) − bw.
-                    let (i, j) = (p + r, p + c);
-                    let k0 = (i.max(j)).saturating_sub(bw);
-                    let s: f64 = (k0..p).map(|k| at(&lu, i, k) * at(&lu, k, j)).sum();
-                    top[p * bw2 + r * bw + c] = -s;
-                    // −Σ_{k≥p+m} Ũ(i,k) L̃(k,j), i = p+1+r, j = p+1+c; non-zero for k ≤ min(i,j) + bw.
-                    let (i, j) = (p + 1 + r, p + 1 + c);
-                    let k1 = (i.min(j) + bw + 1).min(n);
-                    let s: f64 = (p + m..k1).map(|k| at(&ul, i, k) * at(&ul, k, j)).sum();
-                    bot[p * bw2 + r * bw + c] = -s;
-                }
-            }
-        }
-
         Ok(Self {
             n,
             bw,
@@ -402,8 +391,38 @@ impl TwistedFactor {
             inv_u,
             ul,
             inv_l,
-            top,
-            bot,
+            schur: OnceLock::new(),
+        })
+    }
+
+    /// The Schur contributions for all block positions (computed once, on first use).
+    fn schur(&self) -> &Schur {
+        self.schur.get_or_init(|| {
+            let (n, bw, lu, ul) = (self.n, self.bw, &self.lu, &self.ul);
+            let (m, w) = (bw + 1, 2 * bw + 1);
+            // Schur contributions for p = 0..=n−m.
+            let np = n - m + 1;
+            let bw2 = bw * bw;
+            let mut top = vec![0.0; np * bw2];
+            let mut bot = vec![0.0; np * bw2];
+            let at = |f: &[f64], i: usize, j: usize| f[i * w + j + bw - i];
+            for p in 0..np {
+                for r in 0..bw {
+                    for c in 0..bw {
+                        // −Σ_{k<p} L(i,k) U(k,j), i = p+r, j = p+c; non-zero for k ≥ max(i,j) − bw.
+                        let (i, j) = (p + r, p + c);
+                        let k0 = (i.max(j)).saturating_sub(bw);
+                        let s: f64 = (k0..p).map(|k| at(lu, i, k) * at(lu, k, j)).sum();
+                        top[p * bw2 + r * bw + c] = -s;
+                        // −Σ_{k≥p+m} Ũ(i,k) L̃(k,j), i = p+1+r, j = p+1+c; non-zero for k ≤ min(i,j) + bw.
+                        let (i, j) = (p + 1 + r, p + 1 + c);
+                        let k1 = (i.min(j) + bw + 1).min(n);
+                        let s: f64 = (p + m..k1).map(|k| at(ul, i, k) * at(ul, k, j)).sum();
+                        bot[p * bw2 + r * bw + c] = -s;
+                    }
+                }
+            }
+            Schur { top, bot }
         })
     }
 
@@ -512,8 +531,9 @@ impl TwistedFactor {
             rhs[r] = b[i];
         }
         let bw2 = bw * bw;
-        let top = &self.top[p * bw2..(p + 1) * bw2];
-        let bot = &self.bot[p * bw2..(p + 1) * bw2];
+        let schur = self.schur();
+        let top = &schur.top[p * bw2..(p + 1) * bw2];
+        let bot = &schur.bot[p * bw2..(p + 1) * bw2];
         for r in 0..bw {
             let t = &top[r * bw..(r + 1) * bw];
             let u = &bot[r * bw..(r + 1) * bw];
