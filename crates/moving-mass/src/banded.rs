@@ -507,11 +507,17 @@ impl TwistedFactor {
         if p + m > n {
             return Err(BandError::BlockOutOfRange { p, block: m, n });
         }
-        let w = 2 * bw + 1;
-
         // 1. Eliminate T (top-down) and R (bottom-up) from the right-hand side.
         self.sweep(Sweep::ForwardBoth, p, b);
+        Ok(self.schur_block(p, e, b))
+    }
 
+    /// Step 2 of [`reduce_onto_block`](Self::reduce_onto_block), after its sweep: the dense
+    /// Schur complement `S` and the reduced right-hand side `b[p..p+m]`.
+    fn schur_block(&self, p: usize, e: &[f64], b: &[f64]) -> ReducedBlock {
+        let bw = self.bw;
+        let m = bw + 1;
+        let w = 2 * bw + 1;
         // 2. Assemble the dense Schur complement S.
         let mut s = [0.0_f64; MAX_BLOCK * MAX_BLOCK];
         let mut rhs = [0.0_f64; MAX_BLOCK];
@@ -544,13 +550,13 @@ impl TwistedFactor {
                 scale[r + 1] = scale[r + 1].max(u[c].abs());
             }
         }
-        Ok(ReducedBlock {
+        ReducedBlock {
             p,
             m,
             s,
             rhs,
             scale,
-        })
+        }
     }
 
     /// Step 3 of [`solve_with_block_in_place`](Self::solve_with_block_in_place): with `x_B`
@@ -1417,6 +1423,33 @@ mod tests {
             let xr = dense_solve_faer(n, &dense, &b);
             let err = rel_err(&x, &xr);
             assert!(err < 1e-10, "n={n} blocks at {positions:?}: err {err:e}");
+        }
+    }
+
+    /// The fused loops of half-bandwidth 3 give the bits of the per-row substitutions
+    /// (`sweep_fixed::<0>` takes every row by the general per-row functions), at every block
+    /// position, including those next to the matrix's ends.
+    #[test]
+    fn fused_bw3_substitutions_match_the_per_row_ones_bit_for_bit() {
+        let mut rng = Rng::new(7);
+        for n in [4, 5, 6, 7, 8, 9, 17, 60] {
+            let a = random_dd_spd(n, 3, &mut rng);
+            let f = TwistedFactor::new(&a).expect("factorization");
+            for p in 0..=n - 4 {
+                let e = random_block(4, 1.0, &mut rng);
+                let b = rng.vec(n);
+                let mut fused = b.clone();
+                f.solve_with_block_in_place(p, &e, &mut fused)
+                    .expect("block solve");
+                let mut rows = b.clone();
+                f.sweep_fixed::<0>(Sweep::ForwardBoth, p, &mut rows);
+                let mut red = f.schur_block(p, &e, &rows);
+                dense_solve(4, &mut red.s, &mut red.rhs, &mut red.scale).expect("S");
+                rows[p..p + 4].copy_from_slice(&red.rhs[..4]);
+                f.sweep_fixed::<0>(Sweep::BackwardBoth, p, &mut rows);
+                let bits = |x: &[f64]| x.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+                assert_eq!(bits(&fused), bits(&rows), "n = {n}, p = {p}");
+            }
         }
     }
 
