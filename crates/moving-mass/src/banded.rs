@@ -36,8 +36,10 @@
 //!   `A_BR A_RR⁻¹ b_R = Ũ_BR (Ũ_RR⁻¹ b_R)`.
 //!
 //! The "Schur contributions" `−L_BT U_TB` (non-zero only on rows/columns `p..p+bw`) and
-//! `−Ũ_BR L̃_RB` (non-zero only on rows/columns `p+1..p+bw+1`) are precomputed for every
-//! admissible `p`, `O(n·bw²)` storage.
+//! `−Ũ_BR L̃_RB` (non-zero only on rows/columns `p+1..p+bw+1`) are computed once for every
+//! admissible `p` (on the first solve with a block), `O(n·bw²)` storage.
+
+use std::sync::OnceLock;
 
 use thiserror::Error;
 
@@ -306,8 +308,8 @@ pub enum BandError {
 /// Holds the top-down factorization `A0 = L U`, the bottom-up factorization `A0 = Ũ L̃`
 /// (both without pivoting, stored in band layout), and for every block position
 /// `p ∈ [0, n − bw − 1]` the `bw×bw` Schur contributions `−L_BT U_TB` (on rows/columns
-/// `p..p+bw`) and `−Ũ_BR L̃_RB` (on rows/columns `p+1..p+bw+1`); see the [module
-/// documentation](self). Memory is `O(n·bw²)`.
+/// `p..p+bw`) and `−Ũ_BR L̃_RB` (on rows/columns `p+1..p+bw+1`), computed on the first
+/// solve with a block; see the [module documentation](self). Memory is `O(n·bw²)`.
 ///
 /// Because no pivoting is done, `A0` must admit both factorizations (true for symmetric
 /// positive definite or diagonally dominant matrices, including identity rows of
@@ -327,6 +329,15 @@ pub struct TwistedFactor {
     ul: Vec<f64>,
     /// `1 / l̃_ii`.
     inv_l: Vec<f64>,
+    /// The Schur contributions, computed on the first block solve: a factorization that only
+    /// ever solves `A0 x = b` (the static deflection, the modal analysis's shift-and-invert)
+    /// never pays for them.
+    schur: OnceLock<Schur>,
+}
+
+/// The Schur contributions of [`TwistedFactor`] for every block position `p`.
+#[derive(Clone, Debug)]
+struct Schur {
     /// `top[p·bw² + r·bw + c] = −(L_BT U_TB)_{p+r, p+c}`.
     top: Vec<f64>,
     /// `bot[p·bw² + r·bw + c] = −(Ũ_BR L̃_RB)_{p+1+r, p+1+c}`.
@@ -334,8 +345,9 @@ pub struct TwistedFactor {
 }
 
 impl TwistedFactor {
-    /// Factors `A0` from the top and from the bottom and precomputes the Schur contributions
-    /// for all block positions. Cost `O(n·bw³)`.
+    /// Factors `A0` from the top and from the bottom, cost `O(n·bw²)`; the Schur
+    /// contributions for all block positions (`O(n·bw³)`) follow on the first solve with a
+    /// block.
     ///
     /// # Errors
     /// [`BandError::BandTooWide`] if `bw + 1 > MAX_BLOCK`, [`BandError::TooSmall`] if
@@ -371,29 +383,6 @@ impl TwistedFactor {
         ul.reverse();
         inv_l.reverse();
 
-        // Schur contributions for p = 0..=n−m.
-        let np = n - m + 1;
-        let bw2 = bw * bw;
-        let mut top = vec![0.0; np * bw2];
-        let mut bot = vec![0.0; np * bw2];
-        let at = |f: &[f64], i: usize, j: usize| f[i * w + j + bw - i];
-        for p in 0..np {
-            for r in 0..bw {
-                for c in 0..bw {
-                    // −Σ_{k<p} L(i,k) U(k,j), i = p+r, j = p+c; non-zero for k ≥ max(i,j) − bw.
-                    let (i, j) = (p + r, p + c);
-                    let k0 = (i.max(j)).saturating_sub(bw);
-                    let s: f64 = (k0..p).map(|k| at(&lu, i, k) * at(&lu, k, j)).sum();
-                    top[p * bw2 + r * bw + c] = -s;
-                    // −Σ_{k≥p+m} Ũ(i,k) L̃(k,j), i = p+1+r, j = p+1+c; non-zero for k ≤ min(i,j) + bw.
-                    let (i, j) = (p + 1 + r, p + 1 + c);
-                    let k1 = (i.min(j) + bw + 1).min(n);
-                    let s: f64 = (p + m..k1).map(|k| at(&ul, i, k) * at(&ul, k, j)).sum();
-                    bot[p * bw2 + r * bw + c] = -s;
-                }
-            }
-        }
-
         Ok(Self {
             n,
             bw,
@@ -402,8 +391,38 @@ impl TwistedFactor {
             inv_u,
             ul,
             inv_l,
-            top,
-            bot,
+            schur: OnceLock::new(),
+        })
+    }
+
+    /// The Schur contributions for all block positions (computed once, on first use).
+    fn schur(&self) -> &Schur {
+        self.schur.get_or_init(|| {
+            let (n, bw, lu, ul) = (self.n, self.bw, &self.lu, &self.ul);
+            let (m, w) = (bw + 1, 2 * bw + 1);
+            // Schur contributions for p = 0..=n−m.
+            let np = n - m + 1;
+            let bw2 = bw * bw;
+            let mut top = vec![0.0; np * bw2];
+            let mut bot = vec![0.0; np * bw2];
+            let at = |f: &[f64], i: usize, j: usize| f[i * w + j + bw - i];
+            for p in 0..np {
+                for r in 0..bw {
+                    for c in 0..bw {
+                        // −Σ_{k<p} L(i,k) U(k,j), i = p+r, j = p+c; non-zero for k ≥ max(i,j) − bw.
+                        let (i, j) = (p + r, p + c);
+                        let k0 = (i.max(j)).saturating_sub(bw);
+                        let s: f64 = (k0..p).map(|k| at(lu, i, k) * at(lu, k, j)).sum();
+                        top[p * bw2 + r * bw + c] = -s;
+                        // −Σ_{k≥p+m} Ũ(i,k) L̃(k,j), i = p+1+r, j = p+1+c; non-zero for k ≤ min(i,j) + bw.
+                        let (i, j) = (p + 1 + r, p + 1 + c);
+                        let k1 = (i.min(j) + bw + 1).min(n);
+                        let s: f64 = (p + m..k1).map(|k| at(ul, i, k) * at(ul, k, j)).sum();
+                        bot[p * bw2 + r * bw + c] = -s;
+                    }
+                }
+            }
+            Schur { top, bot }
         })
     }
 
@@ -488,11 +507,17 @@ impl TwistedFactor {
         if p + m > n {
             return Err(BandError::BlockOutOfRange { p, block: m, n });
         }
-        let w = 2 * bw + 1;
-
         // 1. Eliminate T (top-down) and R (bottom-up) from the right-hand side.
         self.sweep(Sweep::ForwardBoth, p, b);
+        Ok(self.schur_block(p, e, b))
+    }
 
+    /// Step 2 of [`reduce_onto_block`](Self::reduce_onto_block), after its sweep: the dense
+    /// Schur complement `S` and the reduced right-hand side `b[p..p+m]`.
+    fn schur_block(&self, p: usize, e: &[f64], b: &[f64]) -> ReducedBlock {
+        let bw = self.bw;
+        let m = bw + 1;
+        let w = 2 * bw + 1;
         // 2. Assemble the dense Schur complement S.
         let mut s = [0.0_f64; MAX_BLOCK * MAX_BLOCK];
         let mut rhs = [0.0_f64; MAX_BLOCK];
@@ -512,8 +537,9 @@ impl TwistedFactor {
             rhs[r] = b[i];
         }
         let bw2 = bw * bw;
-        let top = &self.top[p * bw2..(p + 1) * bw2];
-        let bot = &self.bot[p * bw2..(p + 1) * bw2];
+        let schur = self.schur();
+        let top = &schur.top[p * bw2..(p + 1) * bw2];
+        let bot = &schur.bot[p * bw2..(p + 1) * bw2];
         for r in 0..bw {
             let t = &top[r * bw..(r + 1) * bw];
             let u = &bot[r * bw..(r + 1) * bw];
@@ -524,13 +550,13 @@ impl TwistedFactor {
                 scale[r + 1] = scale[r + 1].max(u[c].abs());
             }
         }
-        Ok(ReducedBlock {
+        ReducedBlock {
             p,
             m,
             s,
             rhs,
             scale,
-        })
+        }
     }
 
     /// Step 3 of [`solve_with_block_in_place`](Self::solve_with_block_in_place): with `x_B`
@@ -664,6 +690,7 @@ impl TwistedFactor {
                     self.backward_top_row::<BW>(i, b);
                 }
             }
+            Sweep::ForwardBoth if BW == 3 && bw == 3 => self.forward_both_bw3(q, b),
             Sweep::ForwardBoth => {
                 let (p, r) = (q, q + bw + 1);
                 in_turn(
@@ -680,6 +707,7 @@ impl TwistedFactor {
                     self.forward_bottom_row::<BW>(r, i, b);
                 }
             }
+            Sweep::BackwardBoth if BW == 3 && bw == 3 => self.backward_both_bw3(q, b),
             Sweep::BackwardBoth => in_turn(
                 b,
                 ((0..q).rev(), |i, b: &mut [f64]| {
@@ -689,6 +717,126 @@ impl TwistedFactor {
                     self.backward_bottom_row::<BW>(i, b)
                 }),
             ),
+        }
+    }
+
+    /// [`Sweep::ForwardBoth`] at `p` for the bending system's half-bandwidth 3: the rows
+    /// whose band lies inside `T` (`3 ≤ i < p`) and inside `R` (`r ≤ i < n − 3`) as one loop
+    /// that takes a row of each recurrence in turn, the last three unknowns of each kept in
+    /// locals (no reload of `b`, which a store forwarded into a wider load would stall; no
+    /// index arithmetic or bounds checks per row); the other rows by the per-row functions.
+    /// Every row sees the same operations in the same order as in the per-row path, so the
+    /// result is bit-identical.
+    fn forward_both_bw3(&self, p: usize, b: &mut [f64]) {
+        const BW: usize = 3;
+        const W: usize = 2 * BW + 1;
+        let n = self.n;
+        let r = p + BW + 1;
+        debug_assert!(self.bw == BW && r <= n);
+        // The first rows of T and the last of R (bands cut by the matrix's edge).
+        let top_lo = BW.min(p);
+        for i in 0..top_lo {
+            self.forward_top_row::<BW>(p, i, b);
+        }
+        let bot_hi = (n - BW).max(r);
+        for i in (bot_hi..n).rev() {
+            self.forward_bottom_row::<BW>(r, i, b);
+        }
+        {
+            // x_{i−3}, x_{i−2}, x_{i−1} of the top recurrence; x_{i+1}, x_{i+2}, x_{i+3} of
+            // the bottom one (read only where a fast row follows).
+            let (mut t0, mut t1, mut t2) = if p > BW {
+                (b[0], b[1], b[2])
+            } else {
+                (0.0, 0.0, 0.0)
+            };
+            let (mut u0, mut u1, mut u2) = if bot_hi + BW <= n && bot_hi > r {
+                (b[bot_hi], b[bot_hi + 1], b[bot_hi + 2])
+            } else {
+                (0.0, 0.0, 0.0)
+            };
+            let (bt, rest) = b.split_at_mut(p);
+            let br = &mut rest[r - p..bot_hi - p];
+            let mut top = bt[top_lo..]
+                .iter_mut()
+                .zip(self.lu[top_lo * W..p * W].chunks_exact(W));
+            let mut bot = br
+                .iter_mut()
+                .rev()
+                .zip(self.ul[r * W..bot_hi * W].chunks_exact(W).rev());
+            // sub_dot(b_i, l, [t0, t1, t2]) and sub_dot_rev(b_i, u, [u0, u1, u2]), spelled out
+            let k = (p - top_lo).min(bot_hi - r);
+            for ((bi, l), (bj, u)) in top.by_ref().take(k).zip(bot.by_ref().take(k)) {
+                let v = *bi - l[0] * t0 - l[1] * t1 - l[2] * t2;
+                *bi = v;
+                (t0, t1, t2) = (t1, t2, v);
+                let v = *bj - u[6] * u2 - u[5] * u1 - u[4] * u0;
+                *bj = v;
+                (u0, u1, u2) = (v, u0, u1);
+            }
+            for (bi, l) in top {
+                let v = *bi - l[0] * t0 - l[1] * t1 - l[2] * t2;
+                *bi = v;
+                (t0, t1, t2) = (t1, t2, v);
+            }
+            for (bj, u) in bot {
+                let v = *bj - u[6] * u2 - u[5] * u1 - u[4] * u0;
+                *bj = v;
+                (u0, u1, u2) = (v, u0, u1);
+            }
+        }
+        // The rows of B: the top sweep's updates first.
+        for i in p..p + BW {
+            self.forward_top_row::<BW>(p, i, b);
+        }
+        for i in (p + 1..r).rev() {
+            self.forward_bottom_row::<BW>(r, i, b);
+        }
+    }
+
+    /// [`Sweep::BackwardBoth`] at `p` for half-bandwidth 3, with `x_B` in `b[p..p + 4]`: the
+    /// back substitutions with `U` (rows `p − 1` down to `0`) and `L̃` (rows `r..n`) as one loop
+    /// as in [`forward_both_bw3`](Self::forward_both_bw3); every row's band lies inside the
+    /// matrix (`i + 3 < p + 4 ≤ n` above, `i ≥ r > 3` below). Same bits as the per-row path.
+    fn backward_both_bw3(&self, p: usize, b: &mut [f64]) {
+        const BW: usize = 3;
+        const W: usize = 2 * BW + 1;
+        let n = self.n;
+        let r = p + BW + 1;
+        debug_assert!(self.bw == BW && r <= n);
+        // x_{i+1}, x_{i+2}, x_{i+3} above; x_{i−3}, x_{i−2}, x_{i−1} below
+        let (mut u0, mut u1, mut u2) = (b[p], b[p + 1], b[p + 2]);
+        let (mut t0, mut t1, mut t2) = (b[r - 3], b[r - 2], b[r - 1]);
+        let (bt, rest) = b.split_at_mut(p);
+        let br = &mut rest[r - p..];
+        let mut top = bt
+            .iter_mut()
+            .zip(self.lu[..p * W].chunks_exact(W))
+            .zip(&self.inv_u[..p])
+            .rev();
+        let mut bot = br
+            .iter_mut()
+            .zip(self.ul[r * W..n * W].chunks_exact(W))
+            .zip(&self.inv_l[r..n]);
+        // sub_dot_rev(b_i, u, [u0, u1, u2]) / u_ii and sub_dot(b_i, l, [t0, t1, t2]) / l̃_ii
+        let k = p.min(n - r);
+        for (((bi, u), &iu), ((bj, l), &il)) in top.by_ref().take(k).zip(bot.by_ref().take(k)) {
+            let v = (*bi - u[6] * u2 - u[5] * u1 - u[4] * u0) * iu;
+            *bi = v;
+            (u0, u1, u2) = (v, u0, u1);
+            let v = (*bj - l[0] * t0 - l[1] * t1 - l[2] * t2) * il;
+            *bj = v;
+            (t0, t1, t2) = (t1, t2, v);
+        }
+        for ((bi, u), &iu) in top {
+            let v = (*bi - u[6] * u2 - u[5] * u1 - u[4] * u0) * iu;
+            *bi = v;
+            (u0, u1, u2) = (v, u0, u1);
+        }
+        for ((bj, l), &il) in bot {
+            let v = (*bj - l[0] * t0 - l[1] * t1 - l[2] * t2) * il;
+            *bj = v;
+            (t0, t1, t2) = (t1, t2, v);
         }
     }
 
@@ -1275,6 +1423,33 @@ mod tests {
             let xr = dense_solve_faer(n, &dense, &b);
             let err = rel_err(&x, &xr);
             assert!(err < 1e-10, "n={n} blocks at {positions:?}: err {err:e}");
+        }
+    }
+
+    /// The fused loops of half-bandwidth 3 give the bits of the per-row substitutions
+    /// (`sweep_fixed::<0>` takes every row by the general per-row functions), at every block
+    /// position, including those next to the matrix's ends.
+    #[test]
+    fn fused_bw3_substitutions_match_the_per_row_ones_bit_for_bit() {
+        let mut rng = Rng::new(7);
+        for n in [4, 5, 6, 7, 8, 9, 17, 60] {
+            let a = random_dd_spd(n, 3, &mut rng);
+            let f = TwistedFactor::new(&a).expect("factorization");
+            for p in 0..=n - 4 {
+                let e = random_block(4, 1.0, &mut rng);
+                let b = rng.vec(n);
+                let mut fused = b.clone();
+                f.solve_with_block_in_place(p, &e, &mut fused)
+                    .expect("block solve");
+                let mut rows = b.clone();
+                f.sweep_fixed::<0>(Sweep::ForwardBoth, p, &mut rows);
+                let mut red = f.schur_block(p, &e, &rows);
+                dense_solve(4, &mut red.s, &mut red.rhs, &mut red.scale).expect("S");
+                rows[p..p + 4].copy_from_slice(&red.rhs[..4]);
+                f.sweep_fixed::<0>(Sweep::BackwardBoth, p, &mut rows);
+                let bits = |x: &[f64]| x.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+                assert_eq!(bits(&fused), bits(&rows), "n = {n}, p = {p}");
+            }
         }
     }
 
