@@ -522,7 +522,7 @@ fn evaluate(scenario: &Scenario) -> Result<(Summary, MotionPeaks), Error> {
         ));
     }
     let motion = model.motion();
-    let (v, a) = crate::profile::peak_velocity_and_acceleration(motion.shape(), PEAK_SAMPLES);
+    let (v, a) = unit_peaks(motion.shape());
     let d = motion.travel().abs();
     Ok((
         summary,
@@ -531,6 +531,35 @@ fn evaluate(scenario: &Scenario) -> Result<(Summary, MotionPeaks), Error> {
             acceleration_m_s2: a * d,
         },
     ))
+}
+
+/// How many unit shapes' peaks a thread remembers ([`unit_peaks`]).
+const PEAK_CACHE_SIZE: usize = 256;
+
+std::thread_local! {
+    /// The peaks of the unit shapes this thread evaluated last, keyed by the shape's `Debug`
+    /// text (every field of every shape, floats to their shortest round-trip digits).
+    static PEAK_CACHE: std::cell::RefCell<Vec<(String, (f64, f64))>> =
+        const { std::cell::RefCell::new(Vec::new()) };
+}
+
+/// [`crate::profile::peak_velocity_and_acceleration`] of a unit shape with [`PEAK_SAMPLES`],
+/// remembered per thread: a grid repeats each profile across the other axes (a t_d × mass grid
+/// has as many shapes as t_d values), and the 4 000-sample scan costs more than a short modal
+/// run's steps. The same function on the same shape, so the same bits.
+fn unit_peaks(shape: &dyn crate::profile::UnitMotion) -> (f64, f64) {
+    let key = format!("{shape:?}");
+    if let Some(p) = PEAK_CACHE.with_borrow(|c| c.iter().find(|(k, _)| *k == key).map(|e| e.1)) {
+        return p;
+    }
+    let peaks = crate::profile::peak_velocity_and_acceleration(shape, PEAK_SAMPLES);
+    PEAK_CACHE.with_borrow_mut(|c| {
+        if c.len() == PEAK_CACHE_SIZE {
+            c.remove(0);
+        }
+        c.push((key, peaks));
+    });
+    peaks
 }
 
 /// The name of the first value of a summary that is not finite, if any.
