@@ -59,7 +59,8 @@ impl Mesh {
     /// last element at ξ = 1.
     pub fn locate(&self, x: f64) -> (usize, f64) {
         let k = (x / self.h).clamp(0.0, self.elements as f64);
-        let e = (k.floor() as usize).min(self.elements - 1);
+        // k ≥ 0 (or NaN, which casts to 0 as its floor does): the cast truncates, as floor
+        let e = (k as usize).min(self.elements - 1);
         (e, (k - e as f64).clamp(0.0, 1.0))
     }
 
