@@ -216,26 +216,36 @@ pub fn write_figure(fig: &Figure, stem: &Path) -> Result<Vec<PathBuf>> {
     let png_path = with_suffix(stem, ".png");
     let size = (fig.width, fig.height);
 
-    // SVG: render into memory first.
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
-        draw_figure(&root, fig)?;
-        root.present().map_err(plot_err)?;
-    }
-
-    // PNG: plotters encodes it straight into a (temporary) file; the extension selects PNG.
-    let png_tmp = TempFile::create(&dir, &file_name, "png")
-        .with_context(|| format!("cannot write {}", png_path.display()))?;
-    {
-        let root = BitMapBackend::new(&png_tmp.path, size).into_drawing_area();
-        draw_figure(&root, fig)?;
-        root.present().map_err(plot_err)?;
-        // `root` (and the backend) are dropped here, before `png_tmp` could be removed.
-    }
-    File::open(&png_tmp.path)
-        .and_then(|f| f.sync_all())
-        .with_context(|| format!("cannot write {}", png_path.display()))?;
+    // The two renderings are independent (each the same bytes whichever thread draws it):
+    // SVG into memory, PNG (plotters encodes it straight into a temporary file; the extension
+    // selects PNG), side by side.
+    let (svg, png_tmp) = rayon::join(
+        || -> Result<String> {
+            let mut svg = String::new();
+            {
+                let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
+                draw_figure(&root, fig)?;
+                root.present().map_err(plot_err)?;
+            }
+            Ok(svg)
+        },
+        || -> Result<TempFile> {
+            let png_tmp = TempFile::create(&dir, &file_name, "png")
+                .with_context(|| format!("cannot write {}", png_path.display()))?;
+            {
+                let root = BitMapBackend::new(&png_tmp.path, size).into_drawing_area();
+                draw_figure(&root, fig)?;
+                root.present().map_err(plot_err)?;
+                // `root` (and the backend) are dropped here, before `png_tmp` could be removed.
+            }
+            File::open(&png_tmp.path)
+                .and_then(|f| f.sync_all())
+                .with_context(|| format!("cannot write {}", png_path.display()))?;
+            Ok(png_tmp)
+        },
+    );
+    let svg = svg?;
+    let png_tmp = png_tmp?;
 
     let svg_tmp = TempFile::create(&dir, &file_name, "svg")
         .with_context(|| format!("cannot write {}", svg_path.display()))?;

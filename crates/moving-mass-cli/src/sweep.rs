@@ -624,9 +624,14 @@ pub fn execute(
 /// whole sweep and a merge of its shards both write through this, so their bytes are equal.
 pub fn write_outputs(plan: &Plan, rows: &[Row], dir: &Path) -> anyhow::Result<Vec<PathBuf>> {
     let results = dir.join(RESULTS);
-    write_atomic(&results, &results_csv(&plan.columns(), rows)?)?;
+    // the table and the plots are independent: written side by side
+    let (table, plots) = rayon::join(
+        || write_atomic(&results, &results_csv(&plan.columns(), rows)?),
+        || rms_plot(plan, rows, &dir.join(PLOT)),
+    );
+    table?;
     let mut files = vec![results];
-    files.extend(rms_plot(plan, rows, &dir.join(PLOT))?);
+    files.extend(plots?);
     Ok(files)
 }
 
