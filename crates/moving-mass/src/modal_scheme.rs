@@ -22,7 +22,9 @@
 //! ```
 //!
 //! with φ = Φᵀ N(s), φ′ = Φᵀ N′(s), φ″ = Φᵀ N″(s) the mode shapes' values, slopes and
-//! curvatures at the mass (Hermite interpolation of the mode vectors). `mass-no-convective`
+//! curvatures at the mass (Hermite interpolation of the mode vectors; inside an element
+//! evaluated as the cubic in ξ whose coefficients the basis keeps per element, on a node as
+//! the node's values exactly). `mass-no-convective`
 //! drops the terms in v and a; `force` drops every term in m but the weight.
 //!
 //! Several axles (`load.axles`): every axle c on the beam at x_c = s + offset_c (0 ≤ x_c ≤ L,
@@ -77,7 +79,8 @@
 //! as the model keeps those terms, less v² N″ᵀd_sw + a N′ᵀd_sw on a cambered beam), summed
 //! over the axles. At the sensor, with g the sensor's shape vector and
 //! K₀ z = g, this is zᵀ f_w − Σ_j g_j (Φᵀ f_w)_j / ω_j² + P (zᵀN(s) − Σ_j g_j φ_j / ω_j²),
-//! g_j = (Φᵀ g)_j: O(K) per step. At rest the corrected deflection is the exact FE static one,
+//! g_j = (Φᵀ g)_j (the last sum as N(s)ᵀ of the per-DOF vector Φ Ω⁻² Φᵀ g, formed once):
+//! O(K) per step. At rest the corrected deflection is the exact FE static one,
 //! and the static deflection column is the continuous scheme's, bit for bit. Velocity and
 //! acceleration at the sensor are those of the kept modes.
 //!
@@ -124,6 +127,10 @@ pub fn default_cutoff_hz(time_step: f64) -> f64 {
 pub struct ModalBasis {
     omega: Vec<f64>,
     phi: Vec<f64>,
+    /// Per element e, the mode shapes over it as cubics in ξ: K coefficients each of
+    /// 1, ξ, ξ², ξ³ (`poly[(4 e + p) K ..]`), from the Hermite interpolation of its four DOFs
+    /// ([`ModalBasis::cubics`]).
+    poly: Vec<f64>,
     mesh: Mesh,
     /// The factorization of K₀ (the static correction's solves), kept with the basis so that
     /// a run on a cached basis factorizes nothing.
@@ -158,6 +165,7 @@ impl ModalBasis {
         }
         Ok(Self {
             omega: modes.iter().map(|m| m.angular).collect(),
+            poly: Self::cubics(&phi, count, matrices.mesh),
             phi,
             mesh: matrices.mesh,
             k0: TwistedFactor::new(&matrices.bending.stiffness)?,
@@ -201,10 +209,30 @@ impl ModalBasis {
         }
         Self {
             omega: self.omega[..k].to_vec(),
+            poly: Self::cubics(&phi, k, self.mesh),
             phi,
             mesh: self.mesh,
             k0: self.k0,
         }
+    }
+
+    /// The per-element cubics of [`ModalBasis::poly`]: with the element's DOF rows v_j, r_j,
+    /// v_k, r_k of Φ and N(ξ) of [`Hermite`], φ(ξ) = c₀ + c₁ξ + c₂ξ² + c₃ξ³ with c₀ = v_j,
+    /// c₁ = h r_j, c₂ = 3(v_k − v_j) − h(2 r_j + r_k), c₃ = 2(v_j − v_k) + h(r_j + r_k).
+    fn cubics(phi: &[f64], k: usize, mesh: Mesh) -> Vec<f64> {
+        let h = mesh.h;
+        let mut poly = vec![0.0; mesh.elements * 4 * k];
+        for (e, out) in poly.chunks_exact_mut(4 * k).enumerate() {
+            let rows = &phi[2 * e * k..(2 * e + 4) * k];
+            for j in 0..k {
+                let (vj, rj, vk, rk) = (rows[j], rows[k + j], rows[2 * k + j], rows[3 * k + j]);
+                out[j] = vj;
+                out[k + j] = h * rj;
+                out[2 * k + j] = 3.0 * (vk - vj) - h * (2.0 * rj + rk);
+                out[3 * k + j] = 2.0 * (vj - vk) + h * (rj + rk);
+            }
+        }
+        poly
     }
 
     /// Number of modes K.
@@ -327,22 +355,44 @@ impl Contact {
         self.start = 2 * e;
         (self.n, self.dn, self.ddn) = (h.n, h.dn, h.ddn);
         let k = basis.len();
-        let p = 2 * e * k;
-        let rows = &basis.phi[p..p + 4 * k];
-        let (r0, rest) = rows.split_at(k);
-        let (r1, rest) = rest.split_at(k);
-        let (r2, r3) = rest.split_at(k);
-        let (n, dn, ddn) = (h.n, h.dn, h.ddn);
-        // one zipped pass (no index, no bounds check: the compiler vectorizes it)
-        let rows = r0.iter().zip(r1).zip(r2.iter().zip(&r3[..k]));
         let out = self.phi[..k]
             .iter_mut()
             .zip(&mut self.d1[..k])
             .zip(&mut self.d2[..k]);
-        for (((phi, d1), d2), ((&a, &b), (&c, &d))) in out.zip(rows) {
-            *phi = n[0] * a + n[1] * b + n[2] * c + n[3] * d;
-            *d1 = dn[0] * a + dn[1] * b + dn[2] * c + dn[3] * d;
-            *d2 = ddn[0] * a + ddn[1] * b + ddn[2] * c + ddn[3] * d;
+        if xi == 0.0 || xi == 1.0 {
+            // on a node: N(ξ) picks the node's rows exactly (a mode's zero there, at a support
+            // or a node of the mode, stays an exact zero: the Region-2 coupled modes and f_1m
+            // rely on it)
+            let p = 2 * e * k;
+            let rows = &basis.phi[p..p + 4 * k];
+            let (r0, rest) = rows.split_at(k);
+            let (r1, rest) = rest.split_at(k);
+            let (r2, r3) = rest.split_at(k);
+            let (n, dn, ddn) = (h.n, h.dn, h.ddn);
+            let rows = r0.iter().zip(r1).zip(r2.iter().zip(&r3[..k]));
+            for (((phi, d1), d2), ((&a, &b), (&c, &d))) in out.zip(rows) {
+                *phi = n[0] * a + n[1] * b + n[2] * c + n[3] * d;
+                *d1 = dn[0] * a + dn[1] * b + dn[2] * c + dn[3] * d;
+                *d2 = ddn[0] * a + ddn[1] * b + ddn[2] * c + ddn[3] * d;
+            }
+        } else {
+            // inside the element: the cubic c₀ + c₁ξ + c₂ξ² + c₃ξ³ by Horner, its
+            // x-derivatives from the same c (half the operations of N(ξ)ᵀ rows)
+            let p = 4 * e * k;
+            let rows = &basis.poly[p..p + 4 * k];
+            let (r0, rest) = rows.split_at(k);
+            let (r1, rest) = rest.split_at(k);
+            let (r2, r3) = rest.split_at(k);
+            let hl = basis.mesh.h;
+            let (s1, s2, s3) = (1.0 / hl, 2.0 * xi / hl, 3.0 * xi * xi / hl);
+            let (t2, t3) = (2.0 / (hl * hl), 6.0 * xi / (hl * hl));
+            // one zipped pass (no index, no bounds check: the compiler vectorizes it)
+            let rows = r0.iter().zip(r1).zip(r2.iter().zip(&r3[..k]));
+            for (((phi, d1), d2), ((&c0, &c1), (&c2, &c3))) in out.zip(rows) {
+                *phi = ((c3 * xi + c2) * xi + c1) * xi + c0;
+                *d1 = c1 * s1 + c2 * s2 + c3 * s3;
+                *d2 = c2 * t2 + c3 * t3;
+            }
         }
         if let Some(d) = camber {
             let w = &d[self.start..self.start + 4];
@@ -433,8 +483,9 @@ struct ModalRun<'a> {
     weight_q: Vec<f64>,
     /// Φᵀ g of the sensor.
     sensor_q: Vec<f64>,
-    /// (Φᵀ g)_j / ω_j².
-    sensor_flex: Vec<f64>,
+    /// Φ Ω⁻² Φᵀ g, per bending DOF: Σ_j g_j φ_j / ω_j² at a contact is N(x)ᵀ of its four
+    /// entries, the same Hermite interpolation as φ.
+    sensor_flex_dof: Vec<f64>,
     /// K₀⁻¹ g.
     z: Vec<f64>,
     /// d_sw of a beam cambered to its self-weight shape, or none.
@@ -476,6 +527,11 @@ impl<'a> ModalRun<'a> {
             .map(|j| if j < k { sensor_q[j] / w2[j] } else { 0.0 })
             .collect();
         let self_weight_correction = static_self_weight - dot(&sensor_flex, &weight_q);
+        let sensor_flex_dof = basis
+            .phi
+            .chunks_exact(k)
+            .map(|row| row.iter().zip(&sensor_flex).map(|(a, b)| a * b).sum())
+            .collect();
         let camber = model.camber_self_weight().then(|| {
             let mut d = sys.load.clone();
             basis.k0.solve_in_place(&mut d);
@@ -494,7 +550,7 @@ impl<'a> ModalRun<'a> {
             w2,
             weight_q,
             sensor_q,
-            sensor_flex,
+            sensor_flex_dof,
             z,
             camber,
             static_self_weight,
@@ -512,6 +568,14 @@ impl<'a> ModalRun<'a> {
     /// m_c if the contact adds inertia, else 0.
     fn inertia(&self, c: &Contact) -> f64 {
         if self.inertial { c.mass } else { 0.0 }
+    }
+
+    /// Σ_j g_j φ_j / ω_j² at a contact, from [`ModalRun::sensor_flex_dof`].
+    fn contact_flex(&self, c: &Contact) -> f64 {
+        let f: &[f64; 4] = self.sensor_flex_dof[c.start..c.start + 4]
+            .try_into()
+            .expect("4 DOFs");
+        (c.n[0] * f[0] + c.n[1] * f[1]) + (c.n[2] * f[2] + c.n[3] * f[3])
     }
 
     /// (v, a) of the convective terms, zero unless the model keeps them.
@@ -610,7 +674,7 @@ impl<'a> ModalRun<'a> {
                 }
             }
             s.under[ci] = lane_sum(acc4);
-            s.flex[ci] = dot(&self.sensor_flex, &c.phi);
+            s.flex[ci] = self.contact_flex(c);
         }
         s
     }
@@ -766,15 +830,13 @@ impl<'a> ModalRun<'a> {
         // pass B
         let mut s_g = [[0.0; LANES]; 3];
         let mut s_under = [[0.0; LANES]; R];
-        let mut s_flex = [[0.0; LANES]; R];
         let (c_all, dinv_all) = (&self.c[..kp], &self.dinv[..kp]);
-        let (g_all, flex_all) = (&self.sensor_q[..kp], &self.sensor_flex[..kp]);
+        let g_all = &self.sensor_q[..kp];
         let (q_all, qd_all, qdd_all) = (&mut self.q[..kp], &mut self.qd[..kp], &mut self.qdd[..kp]);
         for ch in 0..kp / LANES {
             let cv = lanes(c_all, ch);
             let dinv = lanes(dinv_all, ch);
             let g = lanes(g_all, ch);
-            let flex = lanes(flex_all, ch);
             let p: [&[f64; LANES]; R] = std::array::from_fn(|c| lanes(phi[c], ch));
             let p1: [&[f64; LANES]; R] = std::array::from_fn(|c| lanes(d1[c], ch));
             let p2: [&[f64; LANES]; R] = std::array::from_fn(|c| lanes(d2[c], ch));
@@ -800,7 +862,6 @@ impl<'a> ModalRun<'a> {
                     } else {
                         p[c][l] * an
                     };
-                    s_flex[c][l] += flex[l] * p[c][l];
                 }
             }
             *lanes_mut(qd_all, ch) = qdv;
@@ -812,7 +873,7 @@ impl<'a> ModalRun<'a> {
         };
         for c in 0..R {
             sums.under[c] = lane_sum(s_under[c]);
-            sums.flex[c] = lane_sum(s_flex[c]);
+            sums.flex[c] = self.contact_flex(&on[c]);
         }
         self.sums = sums;
         if !sums.sensor.iter().all(|x| x.is_finite()) {
@@ -824,21 +885,23 @@ impl<'a> ModalRun<'a> {
     /// zᵀ N(x) of a contact and its weight's share of the static deflection, summed as the
     /// continuous scheme sums them (so the static column is bit-identical).
     fn static_weight(&self, c: &Contact) -> (f64, f64) {
+        let z: &[f64; 4] = self.z[c.start..c.start + 4].try_into().expect("4 DOFs");
+        let fixed: &[bool; 4] = self.fixed[c.start..c.start + 4].try_into().expect("4 DOFs");
         let mut zn = 0.0;
         let mut weight = 0.0;
         for i in 0..4 {
-            if self.fixed[c.start + i] {
+            if fixed[i] {
                 continue;
             }
-            zn += self.z[c.start + i] * c.n[i];
+            zn += z[i] * c.n[i];
         }
         for i in 0..4 {
-            let w = if self.fixed[c.start + i] {
+            let w = if fixed[i] {
                 0.0
             } else {
                 -c.mass * self.gravity * c.n[i]
             };
-            weight += self.z[c.start + i] * w;
+            weight += z[i] * w;
         }
         (zn, weight)
     }
@@ -1045,12 +1108,63 @@ pub fn stop_frequency(model: &Model, matrices: &BeamMatrices, modes: Option<usiz
         .fixed_step()
         .expect("the modal scheme has a fixed step");
     let basis = basis_for(matrices, modes, time_step)?;
+    let load = model.load();
+    let key = StopKey {
+        model: load.model,
+        stop: load.stop.to_bits(),
+        axles: load
+            .axles
+            .iter()
+            .map(|a| (a.offset.to_bits(), a.mass.to_bits()))
+            .collect(),
+    };
+    let known = STOP_CACHE.with_borrow(|c| {
+        c.iter()
+            .find(|(b, k, _)| std::ptr::eq(b.as_ptr(), Arc::as_ptr(&basis)) && *k == key)
+            .map(|e| e.2)
+    });
+    if let Some(f) = known {
+        return Ok(f);
+    }
+    let f = stop_frequency_on(model, matrices, &basis)?;
+    STOP_CACHE.with_borrow_mut(|c| {
+        if c.len() == STOP_CACHE_SIZE {
+            c.remove(0);
+        }
+        c.push((Arc::downgrade(&basis), key, f));
+    });
+    Ok(f)
+}
+
+/// What [`stop_frequency`] depends on besides the basis: the load's model and stop, and each
+/// axle's offset and mass (bits).
+#[derive(Clone, Debug, PartialEq, Eq)]
+struct StopKey {
+    model: LoadModel,
+    stop: u64,
+    axles: Vec<(u64, u64)>,
+}
+
+/// How many f_1m a thread remembers.
+const STOP_CACHE_SIZE: usize = 64;
+
+std::thread_local! {
+    /// The last f_1m this thread computed, with the basis (weakly: its allocation, and so its
+    /// address, is not reused while the entry lives, and its contents are not kept alive) and
+    /// the key they were computed for: a sweep over the profile repeats the same load at the
+    /// same stop on the same basis, and the bisection costs as much as a few hundred steps.
+    static STOP_CACHE: std::cell::RefCell<Vec<(std::sync::Weak<ModalBasis>, StopKey, f64)>> =
+        const { std::cell::RefCell::new(Vec::new()) };
+}
+
+/// [`stop_frequency`] on its basis, computed.
+fn stop_frequency_on(model: &Model, matrices: &BeamMatrices, basis: &ModalBasis) -> Result<f64> {
     let w1 = basis.omega[0];
     let load = model.load();
     let kp = padded(basis.len());
     let mut cs = Contacts::new(kp, model);
     cs.set(
-        &basis,
+        basis,
         model,
         Kinematics {
             position: load.stop,
@@ -1354,7 +1468,7 @@ impl Rest {
         let (mut load, mut lever) = (0.0, 0.0);
         if let Some(c) = contact {
             let (zn, weight) = run.static_weight(c);
-            lever = zn - dot(&run.sensor_flex, &c.phi);
+            lever = zn - run.contact_flex(c);
             base += -c.mass * run.gravity * lever;
             static_deflection += weight;
             load = run.contact_load(c, 0.0, 0.0);
