@@ -119,3 +119,42 @@ def test_table_profile_file_is_read_beside_the_scenario(cli, tmp_path, monkeypat
     out = tmp_path / "out"
     cli("simulate", path, "--out", out)
     assert mm.simulate(s).summary == json.loads((out / "summary.json").read_text())
+
+
+def test_tune_under_drive_limits_equals_the_cli(cli, tmp_path):
+    # The crane girder with the modal scheme, t_m = 14 s (the time-optimal move under
+    # V = 1 m/s, A = 0.5 m/s², J = 5 m/s³ takes 12.1 s): the `limits` kind searches the
+    # time-optimal move with its phases shaped apart, one row per shaper family, all within
+    # the limits, and Python's report is the CLI's.
+    s = mm.Scenario.example("crane-clamped")
+    s["solver.scheme"] = "modal"
+    out = tmp_path / "tune"
+    p = cli(
+        "tune", scenario_file(tmp_path, s), "--kinds", "limits", "--move-time", "14",
+        "--max-velocity", "1", "--max-acceleration", "0.5", "--max-jerk", "5",
+        "--json", "--out", out,
+    )
+    drive = {"max_velocity": 1.0, "max_acceleration": 0.5, "max_deceleration": 0.5, "max_jerk": 5.0}
+    rec = mm.tune(s, kinds=["limits"], move_time=14.0, drive=drive)
+    rec.pop("recommended_toml")
+    assert rec == json.loads(p.stdout)
+    searched = [r for r in rec["rows"] if isinstance(r["role"], dict)]
+    assert [r["label"] for r in searched] == ["phased-zv", "phased-zvd", "phased-ei"]
+    for r in searched:
+        assert r["within_drive"] is True
+        assert r["design"]["kind"] == "phase-shaped"
+        assert r["move_time_s"] == 14.0
+    assert rec["rows"][rec["recommended"]]["label"].startswith("phased-")
+
+
+def test_payload_options_need_a_payload():
+    # The sway objective and bound name their option when the scenario has no [payload];
+    # a rope range outside (0, 10] names its option too.
+    for options, field in [
+        ({"objective": "sway"}, "objective"),
+        ({"max_residual": 1e-3, "max_sway": 0.01}, "max_sway"),
+        ({"rope_range": (0.0, 1.0)}, "rope_range"),
+    ]:
+        with pytest.raises(mm.InputError) as e:
+            mm.tune(coarse(), kinds=["trapezoidal"], **options)
+        assert e.value.field == field, options

@@ -522,7 +522,7 @@ pub(super) fn optimise(
             })
             .map(Some)
         }
-        DesignSpace::PhaseShaped(s) => phase_shaped(runner, opts, mode, s, tm),
+        DesignSpace::PhaseShaped(s) => phase_shaped(runner, mode, s, tm),
         DesignSpace::Cycloidal => {
             if sym.is_some_and(|s| !bounds::cycloidal(d, tm, &s)) {
                 return Ok(None);
@@ -590,12 +590,10 @@ fn phased_design(
 /// by [`brent`] between its neighbours to 1e-4 in k.
 fn phase_shaped(
     runner: &Runner,
-    opts: &Options,
     mode: &StopMode,
     kind: ShaperKind,
     tm: f64,
 ) -> Result<Option<Found>> {
-    let _ = opts;
     let Some(start) = runner.start_mode else {
         return Ok(None);
     };
