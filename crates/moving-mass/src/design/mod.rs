@@ -1257,9 +1257,10 @@ fn run(
         observer,
         cancel,
         f1: mode.frequency_hz,
+        // Only the phase-shaped rows (kind `limits`, under drive limits) use it.
         start_mode: match opts.drive.or(base_model.drive().copied()) {
-            Some(_) => Some(start_mode(&base_model)?),
-            None => None,
+            Some(_) if opts.kinds.contains(&ProfileKind::Limits) => Some(start_mode(&base_model)?),
+            _ => None,
         },
         drive: opts.drive.or(base_model.drive().copied()),
         backed: opts
