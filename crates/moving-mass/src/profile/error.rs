@@ -35,9 +35,11 @@ pub enum ProfileError {
     },
     /// The shaped acceleration and deceleration of a phase-shaped move would overlap.
     #[error(
-        "the move's cruise of {cruise} s is shorter than the {needed} s its shaped phases need \
+        "the move's cruise of {} s is shorter than the {} s its shaped phases need \
          apart (the acceleration's shaper must end before the deceleration's starts): lower the \
-         speed limit, or shape the whole move (kind = \"shaped\")"
+         speed limit, or shape the whole move (kind = \"shaped\")",
+        crate::scenario::validate::ranges::bound(*.cruise),
+        crate::scenario::validate::ranges::bound(*.needed)
     )]
     PhasesOverlap {
         /// The base's cruise t₂ − t₁, s.
