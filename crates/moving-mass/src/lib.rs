@@ -36,6 +36,7 @@ pub mod element;
 pub mod error;
 pub mod identify;
 pub mod integrate;
+mod lanes;
 pub mod modal;
 pub mod modal_scheme;
 pub mod model;

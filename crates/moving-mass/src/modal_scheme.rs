@@ -54,7 +54,9 @@
 //! Woodbury formula (Golub & Van Loan, *Matrix Computations*, §2.1.4): with W = D⁻¹ (φ_1 … φ_k),
 //! G_cd = u_cᵀ W_d and x = D⁻¹ r, (I + M G) f = M Uᵀx, A⁻¹ r = x − W f, M = diag(m_c):
 //! O(K k² + k³) per step. The mode loops run over padded chunks of four modes with four
-//! partial sums combined in a fixed order, so the results do not depend on vectorization.
+//! partial sums combined in a fixed order, so the results do not depend on vectorization: with
+//! one contact, and for the mode shapes and the Region-2 recurrence, each chunk is computed
+//! with AVX where the processor has it ([`crate::lanes`]), with the same bits as lane by lane.
 //!
 //! # Region 2 at rest
 //!
@@ -99,6 +101,7 @@ use crate::integrate::{
     NewmarkCoefficients, Observer, RunInfo, Sample, StepClock, TimeGrid, left_limit,
     non_finite_sample,
 };
+use crate::lanes::{LANES, LaneKernel, Lanes, dispatch, lane_sum};
 use crate::modal::{Family, ModalSolver, family_dofs};
 use crate::model::{Initial, LoadModel, Model};
 use crate::profile::Kinematics;
@@ -267,16 +270,9 @@ impl ModalBasis {
 /// (ω = 0, φ = 0, q = 0 throughout), and every sum over the modes is accumulated in this many
 /// independent partial sums, combined as (s₀ + s₁) + (s₂ + s₃). The association is fixed, so
 /// the results do not depend on how the compiler vectorizes the loops.
-const LANES: usize = 4;
-
 /// K rounded up to a multiple of [`LANES`].
 fn padded(k: usize) -> usize {
     k.div_ceil(LANES) * LANES
-}
-
-/// The fixed combination of a lane accumulator.
-fn lane_sum(a: [f64; LANES]) -> f64 {
-    (a[0] + a[1]) + (a[2] + a[3])
 }
 
 /// aᵀb over padded vectors, lane by lane.
@@ -345,7 +341,7 @@ impl Contact {
     }
 
     /// Places the contact at x (nothing to do if it is already there).
-    fn set(&mut self, basis: &ModalBasis, x: f64, camber: Option<&[f64]>) {
+    fn set(&mut self, basis: &ModalBasis, x: f64, camber: Option<&[f64]>, plain: bool) {
         if x.to_bits() == self.position.to_bits() {
             return;
         }
@@ -355,11 +351,11 @@ impl Contact {
         self.start = 2 * e;
         (self.n, self.dn, self.ddn) = (h.n, h.dn, h.ddn);
         let k = basis.len();
-        let out = self.phi[..k]
-            .iter_mut()
-            .zip(&mut self.d1[..k])
-            .zip(&mut self.d2[..k]);
         if xi == 0.0 || xi == 1.0 {
+            let out = self.phi[..k]
+                .iter_mut()
+                .zip(&mut self.d1[..k])
+                .zip(&mut self.d2[..k]);
             // on a node: N(ξ) picks the node's rows exactly (a mode's zero there, at a support
             // or a node of the mode, stays an exact zero: the Region-2 coupled modes and f_1m
             // rely on it)
@@ -379,25 +375,63 @@ impl Contact {
             // inside the element: the cubic c₀ + c₁ξ + c₂ξ² + c₃ξ³ by Horner, its
             // x-derivatives from the same c (half the operations of N(ξ)ᵀ rows)
             let p = 4 * e * k;
-            let rows = &basis.poly[p..p + 4 * k];
-            let (r0, rest) = rows.split_at(k);
-            let (r1, rest) = rest.split_at(k);
-            let (r2, r3) = rest.split_at(k);
             let hl = basis.mesh.h;
-            let (s1, s2, s3) = (1.0 / hl, 2.0 * xi / hl, 3.0 * xi * xi / hl);
-            let (t2, t3) = (2.0 / (hl * hl), 6.0 * xi / (hl * hl));
-            // one zipped pass (no index, no bounds check: the compiler vectorizes it)
-            let rows = r0.iter().zip(r1).zip(r2.iter().zip(&r3[..k]));
-            for (((phi, d1), d2), ((&c0, &c1), (&c2, &c3))) in out.zip(rows) {
-                *phi = ((c3 * xi + c2) * xi + c1) * xi + c0;
-                *d1 = c1 * s1 + c2 * s2 + c3 * s3;
-                *d2 = c2 * t2 + c3 * t3;
-            }
+            let cubic = Cubic {
+                rows: &basis.poly[p..p + 4 * k],
+                k,
+                xi,
+                s: [1.0 / hl, 2.0 * xi / hl, 3.0 * xi * xi / hl],
+                t: [2.0 / (hl * hl), 6.0 * xi / (hl * hl)],
+                out: [&mut self.phi[..k], &mut self.d1[..k], &mut self.d2[..k]],
+            };
+            dispatch(cubic, plain);
         }
         if let Some(d) = camber {
             let w = &d[self.start..self.start + 4];
             self.camber_slope = (0..4).map(|i| h.dn[i] * w[i]).sum();
             self.camber_curvature = (0..4).map(|i| h.ddn[i] * w[i]).sum();
+        }
+    }
+}
+
+/// The mode shapes' values, slopes and curvatures at ξ inside an element from their cubics
+/// (`rows`: the K coefficients of 1, ξ, ξ², ξ³ in turn), as a [`LaneKernel`]: chunks of
+/// [`LANES`] modes, then the last K mod 4 one by one with the same operations.
+struct Cubic<'a> {
+    rows: &'a [f64],
+    k: usize,
+    xi: f64,
+    /// The slope's factors 1/h, 2ξ/h, 3ξ²/h and the curvature's 2/h², 6ξ/h².
+    s: [f64; 3],
+    t: [f64; 2],
+    out: [&'a mut [f64]; 3],
+}
+
+impl LaneKernel for Cubic<'_> {
+    type Output = ();
+    #[inline(always)]
+    fn run<L: Lanes>(self, l: L) {
+        let k = self.k;
+        let (r0, rest) = self.rows.split_at(k);
+        let (r1, rest) = rest.split_at(k);
+        let (r2, r3) = rest.split_at(k);
+        let [phi, d1, d2] = self.out;
+        let (xi, [s1, s2, s3], [t2, t3]) = (self.xi, self.s, self.t);
+        let full = k / LANES;
+        let (x4, s14, s24, s34, t24, t34) =
+            (l.sp(xi), l.sp(s1), l.sp(s2), l.sp(s3), l.sp(t2), l.sp(t3));
+        for ch in 0..full {
+            let (c0, c1) = (l.ld(lanes(r0, ch)), l.ld(lanes(r1, ch)));
+            let (c2, c3) = (l.ld(lanes(r2, ch)), l.ld(lanes(r3, ch)));
+            *lanes_mut(phi, ch) = (((c3 * x4 + c2) * x4 + c1) * x4 + c0).get();
+            *lanes_mut(d1, ch) = (c1 * s14 + c2 * s24 + c3 * s34).get();
+            *lanes_mut(d2, ch) = (c2 * t24 + c3 * t34).get();
+        }
+        for j in full * LANES..k {
+            let (c0, c1, c2, c3) = (r0[j], r1[j], r2[j], r3[j]);
+            phi[j] = ((c3 * xi + c2) * xi + c1) * xi + c0;
+            d1[j] = c1 * s1 + c2 * s2 + c3 * s3;
+            d2[j] = c2 * t2 + c3 * t3;
         }
     }
 }
@@ -411,6 +445,8 @@ struct Contacts {
     /// The axle of each active contact.
     axle: Vec<usize>,
     active: usize,
+    /// The mode loops lane by lane ([`ModalRun::plain`]).
+    plain: bool,
 }
 
 impl Contacts {
@@ -425,6 +461,7 @@ impl Contacts {
             list: axles.iter().map(|a| Contact::new(kp, a.mass)).collect(),
             axle: vec![usize::MAX; axles.len()],
             active: 0,
+            plain: false,
         }
     }
 
@@ -443,7 +480,7 @@ impl Contacts {
                 self.list[active].mass = axle.mass;
                 self.list[active].position = f64::NAN;
             }
-            self.list[active].set(basis, x, camber);
+            self.list[active].set(basis, x, camber, self.plain);
             active += 1;
         }
         self.active = active;
@@ -503,6 +540,9 @@ struct ModalRun<'a> {
     /// Work vector: D⁻¹ of the base right side of a step.
     c: Vec<f64>,
     sums: Sums,
+    /// The mode loops lane by lane even where AVX is available ([`crate::lanes`]; for the
+    /// tests that compare the two).
+    plain: bool,
 }
 
 impl<'a> ModalRun<'a> {
@@ -562,6 +602,7 @@ impl<'a> ModalRun<'a> {
             qdd: vec![0.0; kp],
             c: vec![0.0; kp],
             sums: Sums::default(),
+            plain: false,
         })
     }
 
@@ -699,11 +740,20 @@ impl<'a> ModalRun<'a> {
     /// number of contacts so that the mode loops are unrolled over them.
     fn step(&mut self, nc: &NewmarkCoefficients, cs: &Contacts, kin: Kinematics) -> Result<()> {
         let on = cs.on_beam();
+        let plain = self.plain;
         let (v, acc) = self.convection(kin);
         if v != 0.0 || acc != 0.0 {
             match on.len() {
                 0 => self.step_r::<0, true>(nc, on, kin),
-                1 => self.step_r::<1, true>(nc, on, kin),
+                1 => dispatch(
+                    StepOne::<true> {
+                        run: self,
+                        nc,
+                        on: &on[0],
+                        kin,
+                    },
+                    plain,
+                ),
                 2 => self.step_r::<2, true>(nc, on, kin),
                 3 => self.step_r::<3, true>(nc, on, kin),
                 4 => self.step_r::<4, true>(nc, on, kin),
@@ -717,7 +767,15 @@ impl<'a> ModalRun<'a> {
             // at rest (or no convective terms): the terms in φ′ and φ″ vanish
             match on.len() {
                 0 => self.step_r::<0, false>(nc, on, kin),
-                1 => self.step_r::<1, false>(nc, on, kin),
+                1 => dispatch(
+                    StepOne::<false> {
+                        run: self,
+                        nc,
+                        on: &on[0],
+                        kin,
+                    },
+                    plain,
+                ),
                 2 => self.step_r::<2, false>(nc, on, kin),
                 3 => self.step_r::<3, false>(nc, on, kin),
                 4 => self.step_r::<4, false>(nc, on, kin),
@@ -882,6 +940,112 @@ impl<'a> ModalRun<'a> {
         Ok(())
     }
 
+    /// [`ModalRun::step_r`] for one contact, the common case (one mass or one axle on the
+    /// beam): the same operations in the same order lane by lane (so the same bits), on whole
+    /// chunks of [`LANES`] modes in the arithmetic of `l` ([`crate::lanes`]), so that the
+    /// accumulators stay in registers and each operation is one vector instruction.
+    #[inline(always)]
+    fn step_one<L: Lanes, const MOVING: bool>(
+        &mut self,
+        l: L,
+        nc: &NewmarkCoefficients,
+        on: &Contact,
+        kin: Kinematics,
+    ) -> Result<()> {
+        let a = &nc.a;
+        let kp = self.q.len();
+        let (v, acc) = self.convection(kin);
+        let m = self.inertia(on);
+        let load = self.contact_load(on, v, acc);
+        let (cu0, cu1, cu2) = (a[0] + a[1] * self.eta, 2.0 * a[1] * v + acc, v * v);
+        let k: [_; 8] = std::array::from_fn(|i| l.sp(a[i]));
+        let (eta, cu0, cu1, cu2) = (l.sp(self.eta), l.sp(cu0), l.sp(cu1), l.sp(cu2));
+        let (phi, d1, d2) = (&on.phi[..kp], &on.d1[..kp], &on.d2[..kp]);
+        let dinv = &self.dinv[..kp];
+        // pass A: c = D⁻¹(Φᵀf_w + y1 + βΩ² y2) and φ·y1, φ′·y2, u·c, u·w (w = D⁻¹φ)
+        let zero = l.sp(0.0);
+        let (mut s_phi, mut s_d1, mut s_uc, mut s_uw) = (zero, zero, zero, zero);
+        {
+            let (q, qd, qdd) = (&self.q[..kp], &self.qd[..kp], &self.qdd[..kp]);
+            let (wq, bw2) = (&self.weight_q[..kp], &self.bw2[..kp]);
+            let c_out = &mut self.c[..kp];
+            for ch in 0..kp / LANES {
+                let (q, qd, qdd) = (
+                    l.ld(lanes(q, ch)),
+                    l.ld(lanes(qd, ch)),
+                    l.ld(lanes(qdd, ch)),
+                );
+                let (dinv, p) = (l.ld(lanes(dinv, ch)), l.ld(lanes(phi, ch)));
+                let v2 = k[1] * q + k[4] * qd + k[5] * qdd;
+                let v1 = k[0] * q + k[2] * qd + k[3] * qdd + eta * v2;
+                let cj = dinv * (l.ld(lanes(wq, ch)) + v1 + l.ld(lanes(bw2, ch)) * v2);
+                *lanes_mut(c_out, ch) = cj.get();
+                let wj = dinv * p;
+                let mut uj = cu0 * p;
+                s_phi = s_phi + p * v1;
+                if MOVING {
+                    let p1 = l.ld(lanes(d1, ch));
+                    uj = uj + (cu1 * p1 + cu2 * l.ld(lanes(d2, ch)));
+                    s_d1 = s_d1 + p1 * v2;
+                }
+                s_uc = s_uc + uj * cj;
+                s_uw = s_uw + uj * wj;
+            }
+        }
+        // σ = m (φ·y1 + 2 v φ′·y2) + load; the Sherman–Morrison coefficient of w
+        let sigma = m * (s_phi.sum() + 2.0 * v * s_d1.sum()) + load;
+        let g = s_uw.sum();
+        let ux = s_uc.sum() + g * sigma;
+        let denom = 1.0 + m * g;
+        if !denom.is_finite() || denom.abs() <= 1e-12 || !ux.is_finite() {
+            return Err(singular_step());
+        }
+        let coef = l.sp(sigma - m * ux / denom);
+        // pass B: the new state and the sample's sums
+        let (mut s_q, mut s_v, mut s_a, mut s_under) = (zero, zero, zero, zero);
+        let (two_v, acc4, vv) = (l.sp(2.0 * v), l.sp(acc), l.sp(v * v));
+        {
+            let (cvs, gs) = (&self.c[..kp], &self.sensor_q[..kp]);
+            let (q, qd, qdd) = (&mut self.q[..kp], &mut self.qd[..kp], &mut self.qdd[..kp]);
+            for ch in 0..kp / LANES {
+                let (g, p) = (l.ld(lanes(gs, ch)), l.ld(lanes(phi, ch)));
+                let (qv, qdv, qddv) = (
+                    l.ld(lanes(q, ch)),
+                    l.ld(lanes(qd, ch)),
+                    l.ld(lanes(qdd, ch)),
+                );
+                let qn = l.ld(lanes(cvs, ch)) + l.ld(lanes(dinv, ch)) * p * coef;
+                let an = k[0] * (qn - qv) - k[2] * qdv - k[3] * qddv;
+                let vn = qdv + k[6] * qddv + k[7] * an;
+                *lanes_mut(q, ch) = qn.get();
+                *lanes_mut(qd, ch) = vn.get();
+                *lanes_mut(qdd, ch) = an.get();
+                s_q = s_q + g * qn;
+                s_v = s_v + g * vn;
+                s_a = s_a + g * an;
+                s_under = s_under
+                    + if MOVING {
+                        p * an
+                            + l.ld(lanes(d1, ch)) * (two_v * vn + acc4 * qn)
+                            + vv * l.ld(lanes(d2, ch)) * qn
+                    } else {
+                        p * an
+                    };
+            }
+        }
+        let mut sums = Sums {
+            sensor: [s_q.sum(), s_v.sum(), s_a.sum()],
+            ..Sums::default()
+        };
+        sums.under[0] = s_under.sum();
+        sums.flex[0] = self.contact_flex(on);
+        self.sums = sums;
+        if !sums.sensor.iter().all(|x| x.is_finite()) {
+            return Err(singular_step());
+        }
+        Ok(())
+    }
+
     /// zᵀ N(x) of a contact and its weight's share of the static deflection, summed as the
     /// continuous scheme sums them (so the static column is bit-identical).
     fn static_weight(&self, c: &Contact) -> (f64, f64) {
@@ -936,6 +1100,23 @@ impl<'a> ModalRun<'a> {
             payload: None,
             body: None,
         }
+    }
+}
+
+/// [`ModalRun::step_one`] as a [`LaneKernel`].
+struct StepOne<'r, 'a, const MOVING: bool> {
+    run: &'r mut ModalRun<'a>,
+    nc: &'r NewmarkCoefficients,
+    on: &'r Contact,
+    kin: Kinematics,
+}
+
+impl<const MOVING: bool> LaneKernel for StepOne<'_, '_, MOVING> {
+    type Output = Result<()>;
+    #[inline(always)]
+    fn run<L: Lanes>(self, lanes: L) -> Result<()> {
+        self.run
+            .step_one::<L, MOVING>(lanes, self.nc, self.on, self.kin)
     }
 }
 
@@ -1442,6 +1623,8 @@ struct Rest {
     psi: Vec<f64>,
     lambda: Vec<f64>,
     p_star: Vec<f64>,
+    /// The mode loop lane by lane ([`ModalRun::plain`]).
+    plain: bool,
 }
 
 impl Rest {
@@ -1488,6 +1671,7 @@ impl Rest {
             p_star: vec![0.0; k],
             psi: Vec::new(),
             lambda: Vec::new(),
+            plain: run.plain,
         };
         let a = &nc.a;
         for i in 0..k {
@@ -1526,30 +1710,8 @@ impl Rest {
 
     /// One step; the sample's deflection, velocity and acceleration at its end.
     fn step(&mut self) -> [f64; 3] {
-        let mut acc = [[0.0; LANES]; 3];
-        for ch in 0..self.u.len() / LANES {
-            let (t0, t1) = (lanes(&self.t[0], ch), lanes(&self.t[1], ch));
-            let (t2, t3) = (lanes(&self.t[2], ch), lanes(&self.t[3], ch));
-            let (du, dv, s) = (lanes(&self.du, ch), lanes(&self.dv, ch), lanes(&self.s, ch));
-            let (au, av) = (lanes(&self.au, ch), lanes(&self.av, ch));
-            let mut u = *lanes(&self.u, ch);
-            let mut v = *lanes(&self.v, ch);
-            for l in 0..LANES {
-                let (un, vn) = (t0[l] * u[l] + t1[l] * v[l], t2[l] * u[l] + t3[l] * v[l]);
-                u[l] = un;
-                v[l] = vn;
-                acc[0][l] += du[l] * un + dv[l] * vn;
-                acc[1][l] += s[l] * vn;
-                acc[2][l] += au[l] * un + av[l] * vn;
-            }
-            *lanes_mut(&mut self.u, ch) = u;
-            *lanes_mut(&mut self.v, ch) = v;
-        }
-        [
-            self.base + lane_sum(acc[0]),
-            lane_sum(acc[1]),
-            lane_sum(acc[2]),
-        ]
+        let plain = self.plain;
+        dispatch(RestStep(self), plain)
     }
 
     /// The sample of the last step.
@@ -1590,6 +1752,31 @@ impl Rest {
     }
 }
 
+/// [`Rest::step`] as a [`LaneKernel`]: x ← T_i x per coupled mode, and the outputs' sums.
+struct RestStep<'r>(&'r mut Rest);
+
+impl LaneKernel for RestStep<'_> {
+    type Output = [f64; 3];
+    #[inline(always)]
+    fn run<L: Lanes>(self, l: L) -> [f64; 3] {
+        let r = self.0;
+        let zero = l.sp(0.0);
+        let mut acc = [zero; 3];
+        for ch in 0..r.u.len() / LANES {
+            let (t0, t1) = (l.ld(lanes(&r.t[0], ch)), l.ld(lanes(&r.t[1], ch)));
+            let (t2, t3) = (l.ld(lanes(&r.t[2], ch)), l.ld(lanes(&r.t[3], ch)));
+            let (u, v) = (l.ld(lanes(&r.u, ch)), l.ld(lanes(&r.v, ch)));
+            let (un, vn) = (t0 * u + t1 * v, t2 * u + t3 * v);
+            *lanes_mut(&mut r.u, ch) = un.get();
+            *lanes_mut(&mut r.v, ch) = vn.get();
+            acc[0] = acc[0] + (l.ld(lanes(&r.du, ch)) * un + l.ld(lanes(&r.dv, ch)) * vn);
+            acc[1] = acc[1] + l.ld(lanes(&r.s, ch)) * vn;
+            acc[2] = acc[2] + (l.ld(lanes(&r.au, ch)) * un + l.ld(lanes(&r.av, ch)) * vn);
+        }
+        [r.base + acc[0].sum(), acc[1].sum(), acc[2].sum()]
+    }
+}
+
 /// Runs a model in the modal scheme on its matrices and grid (called by
 /// [`crate::integrate::run_on`] for [`crate::model::Scheme::Modal`]).
 pub(crate) fn run_on(
@@ -1620,33 +1807,51 @@ pub fn run_with_basis(
     basis: &ModalBasis,
     observer: &mut dyn Observer,
 ) -> Result<RunInfo> {
-    Ok(run_stepping(model, matrices, grid, basis, observer, true)?.0)
+    Ok(run_stepping(model, matrices, grid, basis, observer, Stepping::DEFAULT)?.0)
 }
 
-/// [`run_with_basis`], with Region 2 by the coupled modes' recurrence ([`Rest`]) where it
-/// applies if `region_two_recurrence`, else stepped throughout (the tests compare the two);
-/// also the number of steps the recurrence took.
+/// How [`run_stepping`] steps (the tests compare the alternatives).
+#[derive(Clone, Copy, Debug)]
+struct Stepping {
+    /// Region 2 by the coupled modes' recurrence ([`Rest`]) where it applies, else stepped
+    /// throughout.
+    region_two_recurrence: bool,
+    /// The mode loops lane by lane even where AVX is available ([`crate::lanes`]).
+    plain: bool,
+}
+
+impl Stepping {
+    const DEFAULT: Stepping = Stepping {
+        region_two_recurrence: true,
+        plain: false,
+    };
+}
+
+/// [`run_with_basis`], stepped as `how` says; also the number of steps the Region-2
+/// recurrence took.
 fn run_stepping(
     model: &Model,
     matrices: &BeamMatrices,
     grid: &TimeGrid,
     basis: &ModalBasis,
     observer: &mut dyn Observer,
-    region_two_recurrence: bool,
+    how: Stepping,
 ) -> Result<(RunInfo, usize)> {
     let mut recurrence_steps = 0;
     let mut run = ModalRun::new(model, matrices, basis)?;
+    run.plain = how.plain;
     let camber = run.camber.clone();
     let camber = camber.as_deref();
     let motion = model.motion();
     let mut cs = Contacts::new(padded(basis.len()), model);
+    cs.plain = how.plain;
     cs.set(basis, model, motion.at(0.0), camber);
     run.start(model.initial(), &cs)?;
     emit(run.sample(0, 0.0, &cs), observer)?;
     let mut clock = StepClock::for_motion(motion, model.gamma());
     // Region 2 by the coupled modes' recurrence (`Rest`) while the load stays at rest
     let mut rest: Option<Rest> = None;
-    let mut rest_tried = !region_two_recurrence || motion.as_cycle().is_some();
+    let mut rest_tried = !how.region_two_recurrence || motion.as_cycle().is_some();
     for i in 1..grid.times.len() {
         let t = grid.times[i];
         let tick = clock.tick(grid.times[i - 1], t);
@@ -1939,7 +2144,10 @@ mod tests {
                     &grid,
                     &basis,
                     &mut |s: &Sample| out.push(*s),
-                    fast,
+                    Stepping {
+                        region_two_recurrence: fast,
+                        plain: false,
+                    },
                 )
                 .unwrap();
                 (out, n)
@@ -1987,6 +2195,67 @@ mod tests {
             assert!(stepped.iter().zip(&fast).all(|(a, b)| a.time == b.time
                 && a.kinematics == b.kinematics
                 && a.static_deflection == b.static_deflection));
+        }
+    }
+
+    /// The mode loops give the same bits lane by lane and on AVX ([`crate::lanes`]): every
+    /// column of every sample, for one mass with and without the convective terms, a force,
+    /// K a multiple of 4 and not (the cubics' scalar tail), Region 2 stepped and by the
+    /// recurrence. (On a processor without AVX both runs take the plain path.)
+    #[test]
+    fn lanes_give_the_same_bits_with_and_without_avx() {
+        let cases = [
+            ("mass", 7.0, Some(12)),
+            ("mass", 9.7, Some(13)),
+            ("mass", 5.0, None),
+            ("mass-no-convective", 4.0, Some(11)),
+            ("force", 7.0, Some(12)),
+        ];
+        for (load_model, stop, modes) in cases {
+            let m = model_stopping_at("modal", load_model, modes, stop);
+            let matrices = BeamMatrices::assemble(m.beam(), m.load().gravity);
+            let grid = TimeGrid::of(&m).unwrap();
+            let (time_step, _) = m.scheme().fixed_step().unwrap();
+            let basis = basis_for(&matrices, modes, time_step).unwrap();
+            for region_two_recurrence in [false, true] {
+                let run = |plain: bool| {
+                    let mut out = Vec::new();
+                    let how = Stepping {
+                        region_two_recurrence,
+                        plain,
+                    };
+                    run_stepping(
+                        &m,
+                        &matrices,
+                        &grid,
+                        &basis,
+                        &mut |s: &Sample| out.push(*s),
+                        how,
+                    )
+                    .unwrap();
+                    out
+                };
+                let (plain, wide) = (run(true), run(false));
+                assert_eq!(plain.len(), wide.len());
+                let bits = |s: &Sample| {
+                    [
+                        s.deflection,
+                        s.static_deflection,
+                        s.velocity,
+                        s.acceleration,
+                        s.kinematics.position,
+                    ]
+                    .map(f64::to_bits)
+                };
+                for (a, b) in plain.iter().zip(&wide) {
+                    assert_eq!(
+                        bits(a),
+                        bits(b),
+                        "{load_model} stop {stop} at t = {}",
+                        a.time
+                    );
+                }
+            }
         }
     }
 }
