@@ -1606,17 +1606,12 @@ fn verified(w2: &[f64], phi: &[f64], m: f64, lambda: &[f64], psi: &[f64]) -> boo
 /// c ṗ − λ p), and every output of a sample is a fixed linear function of the x_i: O(K) per
 /// step with a small constant, no mode shapes and no solve.
 struct Rest {
-    /// T_i by rows (t₀₀, t₀₁, t₁₀, t₁₁), padded with zero.
-    t: [Vec<f64>; 4],
-    /// p − p* and ṗ.
-    u: Vec<f64>,
-    v: Vec<f64>,
+    /// Per chunk of [`LANES`] coupled modes, the constants of [`Rest::step`] side by side:
+    /// T_i by rows (t₀₀, t₀₁, t₁₀, t₁₁), then du, dv, s, au, av (below); padded with zero.
+    coef: Vec<[[f64; LANES]; 9]>,
+    /// Per chunk, p − p* and ṗ.
+    state: Vec<[[f64; LANES]; 2]>,
     /// deflection = base + Σ (du u + dv v); velocity = Σ s v; acceleration = Σ (au u + av v).
-    du: Vec<f64>,
-    dv: Vec<f64>,
-    s: Vec<f64>,
-    au: Vec<f64>,
-    av: Vec<f64>,
     base: f64,
     static_deflection: f64,
     /// Ψ, λ and p* (for going back to q, [`Rest::restore`]).
@@ -1658,14 +1653,8 @@ impl Rest {
         }
         let (phi_q, phi_qd) = (dotk(phi, &run.q), dotk(phi, &run.qd));
         let mut r = Rest {
-            t: std::array::from_fn(|_| vec![0.0; kp]),
-            u: vec![0.0; kp],
-            v: vec![0.0; kp],
-            du: vec![0.0; kp],
-            dv: vec![0.0; kp],
-            s: vec![0.0; kp],
-            au: vec![0.0; kp],
-            av: vec![0.0; kp],
+            coef: vec![[[0.0; LANES]; 9]; kp / LANES],
+            state: vec![[[0.0; LANES]; 2]; kp / LANES],
             base,
             static_deflection,
             p_star: vec![0.0; k],
@@ -1682,8 +1671,9 @@ impl Rest {
             r.p_star[i] = (dotk(p, &run.weight_q) + load * h) / l;
             base += s * r.p_star[i];
             // p = ψᵀ M_q q
-            r.u[i] = dotk(p, &run.q) + m * h * phi_q - r.p_star[i];
-            r.v[i] = dotk(p, &run.qd) + m * h * phi_qd;
+            let (ch, lane) = (i / LANES, i % LANES);
+            r.state[ch][0][lane] = dotk(p, &run.q) + m * h * phi_q - r.p_star[i];
+            r.state[ch][1][lane] = dotk(p, &run.qd) + m * h * phi_qd;
             // one homogeneous Newmark step from (1, 0) and from (0, 1)
             let dinv = 1.0 / (a[0] + a[1] * c + l);
             let step = |x: f64, xd: f64| -> (f64, f64) {
@@ -1694,13 +1684,14 @@ impl Rest {
                 (xn, xd + a[6] * xdd + a[7] * an)
             };
             let (e0, e1) = (step(1.0, 0.0), step(0.0, 1.0));
-            (r.t[0][i], r.t[1][i], r.t[2][i], r.t[3][i]) = (e0.0, e1.0, e0.1, e1.1);
+            let c9 = &mut r.coef[ch];
+            (c9[0][lane], c9[1][lane], c9[2][lane], c9[3][lane]) = (e0.0, e1.0, e0.1, e1.1);
             // deflection: s·p − m lever h·p̈, with p̈ = −c ṗ − λ (p − p*)
-            r.du[i] = s + m * lever * h * l;
-            r.dv[i] = m * lever * h * c;
-            r.s[i] = s;
-            r.au[i] = -s * l;
-            r.av[i] = -s * c;
+            c9[4][lane] = s + m * lever * h * l;
+            c9[5][lane] = m * lever * h * c;
+            c9[6][lane] = s;
+            c9[7][lane] = -s * l;
+            c9[8][lane] = -s * c;
         }
         r.base = base;
         r.psi = psi;
@@ -1738,7 +1729,7 @@ impl Rest {
         }
         for i in 0..k {
             let p = &self.psi[i * k..(i + 1) * k];
-            let (u, v) = (self.u[i], self.v[i]);
+            let [u, v] = self.state[i / LANES].map(|x| x[i % LANES]);
             let c = run.eta + run.beta * self.lambda[i];
             let a = -c * v - self.lambda[i] * u;
             let x = self.p_star[i] + u;
@@ -1762,16 +1753,14 @@ impl LaneKernel for RestStep<'_> {
         let r = self.0;
         let zero = l.sp(0.0);
         let mut acc = [zero; 3];
-        for ch in 0..r.u.len() / LANES {
-            let (t0, t1) = (l.ld(lanes(&r.t[0], ch)), l.ld(lanes(&r.t[1], ch)));
-            let (t2, t3) = (l.ld(lanes(&r.t[2], ch)), l.ld(lanes(&r.t[3], ch)));
-            let (u, v) = (l.ld(lanes(&r.u, ch)), l.ld(lanes(&r.v, ch)));
+        for (c, x) in r.coef.iter().zip(r.state.iter_mut()) {
+            let [t0, t1, t2, t3, du, dv, s, au, av] = c.each_ref().map(|v| l.ld(v));
+            let (u, v) = (l.ld(&x[0]), l.ld(&x[1]));
             let (un, vn) = (t0 * u + t1 * v, t2 * u + t3 * v);
-            *lanes_mut(&mut r.u, ch) = un.get();
-            *lanes_mut(&mut r.v, ch) = vn.get();
-            acc[0] = acc[0] + (l.ld(lanes(&r.du, ch)) * un + l.ld(lanes(&r.dv, ch)) * vn);
-            acc[1] = acc[1] + l.ld(lanes(&r.s, ch)) * vn;
-            acc[2] = acc[2] + (l.ld(lanes(&r.au, ch)) * un + l.ld(lanes(&r.av, ch)) * vn);
+            *x = [un.get(), vn.get()];
+            acc[0] = acc[0] + (du * un + dv * vn);
+            acc[1] = acc[1] + s * vn;
+            acc[2] = acc[2] + (au * un + av * vn);
         }
         [r.base + acc[0].sum(), acc[1].sum(), acc[2].sum()]
     }
