@@ -56,11 +56,26 @@ const PIVOT_RTOL: f64 = 1e-13;
 ///
 /// Storage is row-major band layout: `a_ij` lives at `data[i·(2bw+1) + (j + bw − i)]`.
 /// Slots that would fall outside the matrix (`j < 0` or `j ≥ n`) are kept at zero.
-#[derive(Clone, Debug, PartialEq)]
+///
+/// Products with half-bandwidth 1 or 3 (the axial and bending systems) read the interior rows
+/// from a second copy of the band, rows interleaved in pairs (`pairs`, built on the first
+/// product and dropped by every mutation), so that two rows' dot products run side by side
+/// in the lanes of one vector register; see [`BandMatrix::mul_vec_add`].
+#[derive(Clone, Debug)]
 pub struct BandMatrix {
     n: usize,
     bw: usize,
     data: Vec<f64>,
+    /// The interior rows `bw..n − bw` two by two, entry `k` of rows `i` and `i + 1` side by
+    /// side: `pairs[q·2W + 2k + l] = data[(bw + 2q + l)·W + k]` (`W = 2bw + 1`, `l = 0, 1`).
+    pairs: OnceLock<Vec<f64>>,
+}
+
+/// Two matrices are equal when their sizes and bands are (the product cache is not compared).
+impl PartialEq for BandMatrix {
+    fn eq(&self, other: &Self) -> bool {
+        self.n == other.n && self.bw == other.bw && self.data == other.data
+    }
 }
 
 impl BandMatrix {
@@ -70,6 +85,7 @@ impl BandMatrix {
             n,
             bw,
             data: vec![0.0; n * (2 * bw + 1)],
+            pairs: OnceLock::new(),
         }
     }
 
@@ -122,12 +138,14 @@ impl BandMatrix {
 
     /// `a_ij += v`. Panics if `(i, j)` is outside the matrix or the band (a programming error).
     pub fn add(&mut self, i: usize, j: usize, v: f64) {
+        self.pairs.take();
         let k = self.index_or_panic(i, j);
         self.data[k] += v;
     }
 
     /// `a_ij = v`. Panics if `(i, j)` is outside the matrix or the band.
     pub fn set(&mut self, i: usize, j: usize, v: f64) {
+        self.pairs.take();
         let k = self.index_or_panic(i, j);
         self.data[k] = v;
     }
@@ -138,6 +156,7 @@ impl BandMatrix {
     /// Panics unless `block.len() == m²`, `p + m ≤ n` and `m ≤ bw + 1` (so the block lies
     /// inside the band).
     pub fn add_block(&mut self, p: usize, m: usize, block: &[f64]) {
+        self.pairs.take();
         assert_eq!(block.len(), m * m, "block must hold m² = {} entries", m * m);
         assert!(
             p + m <= self.n,
@@ -164,6 +183,7 @@ impl BandMatrix {
 
     /// `self += alpha · other`. Panics unless both have the same `n` and `bw`.
     pub fn scaled_add(&mut self, alpha: f64, other: &BandMatrix) {
+        self.pairs.take();
         assert!(
             self.n == other.n && self.bw == other.bw,
             "shape mismatch: ({}, bw {}) vs ({}, bw {})",
@@ -216,21 +236,43 @@ impl BandMatrix {
     }
 
     /// [`BandMatrix::mul_vec_add`] for a band of width `W = 2 bw + 1`: the rows whose band
-    /// lies inside the matrix (`bw ≤ i < n − bw`) take a dot product of fixed length `W`, as
-    /// whole band rows against windows of `x` (no index arithmetic or checks per row), summed
-    /// in the same order as the general path, so the result is bit-identical and the loop
-    /// unrolls; the first and last `bw` rows take the general path.
+    /// lies inside the matrix (`bw ≤ i < n − bw`) two at a time from the pair-interleaved copy
+    /// (`pairs`): lane `l` of the pair sums `a_{i+l, k}·x_{i+l−bw+k}` over `k` in the same
+    /// order as the general path (from the same neutral element as [`dot`]), so every row's
+    /// result is bit-identical, and the two lanes form one vector operation each; the first and
+    /// last `bw` rows (and an odd last interior row) take the general path.
     fn mul_vec_add_fixed<const W: usize>(&self, alpha: f64, x: &[f64], y: &mut [f64]) {
         let (n, bw) = (self.n, self.bw);
         debug_assert_eq!(W, 2 * bw + 1);
         let inner = if n >= W { bw..n - bw } else { n..n };
-        let rows = self.data[inner.start * W..inner.end * W].chunks_exact(W);
-        for ((yi, a), b) in y[inner.clone()].iter_mut().zip(rows).zip(x.windows(W)) {
-            let a: &[f64; W] = a.try_into().expect("a band row");
-            let b: &[f64; W] = b.try_into().expect("W entries");
-            *yi += alpha * dot(a, b);
+        let npairs = inner.len() / 2;
+        let pairs = self.pairs.get_or_init(|| {
+            let mut out = vec![0.0; npairs * 2 * W];
+            for (q, chunk) in out.chunks_exact_mut(2 * W).enumerate() {
+                let i = inner.start + 2 * q;
+                for k in 0..W {
+                    chunk[2 * k] = self.data[i * W + k];
+                    chunk[2 * k + 1] = self.data[(i + 1) * W + k];
+                }
+            }
+            out
+        });
+        let zero: f64 = std::iter::empty::<f64>().sum();
+        let ys = y[inner.start..inner.start + 2 * npairs].chunks_exact_mut(2);
+        let xs = x.windows(W + 1).step_by(2);
+        for ((yp, a), xw) in ys.zip(pairs.chunks_exact(2 * W)).zip(xs) {
+            // (an empty barrier: keeps the loop vectorizer from widening this loop across
+            // pairs, which would gather every lane from two chunks; each pair is one vector)
+            std::hint::black_box(());
+            let (mut s0, mut s1) = (zero, zero);
+            for k in 0..W {
+                s0 += a[2 * k] * xw[k];
+                s1 += a[2 * k + 1] * xw[k + 1];
+            }
+            yp[0] += alpha * s0;
+            yp[1] += alpha * s1;
         }
-        for i in (0..inner.start).chain(inner.end..n) {
+        for i in (0..inner.start).chain(inner.start + 2 * npairs..n) {
             y[i] += alpha * self.row_dot(i, x);
         }
     }
@@ -238,6 +280,7 @@ impl BandMatrix {
     /// Imposes a homogeneous Dirichlet condition on DOF `k`: zeroes row `k` and column `k`
     /// and puts `1.0` on the diagonal. Panics if `k ≥ n`.
     pub fn constrain(&mut self, k: usize) {
+        self.pairs.take();
         assert!(k < self.n, "DOF {k} out of bounds for n = {}", self.n);
         let lo = k.saturating_sub(self.bw);
         let hi = (k + self.bw + 1).min(self.n);
@@ -481,6 +524,39 @@ impl TwistedFactor {
         Ok(())
     }
 
+    /// [`solve_with_block_in_place`](Self::solve_with_block_in_place), handing every unknown
+    /// once, in no particular order, either to `solved(i, x_i)` as soon as the back
+    /// substitution has computed it, where the substitution runs one dependency chain (so that
+    /// work on the solution, a time step's update of its state, overlaps the chain's latency
+    /// instead of following in a pass of its own), or to `many(i, &x[i..i + len])` for a run
+    /// of rows after the substitution, where it runs two chains at once and keeps the processor
+    /// busy (so that the caller can treat them in a vectorized pass). `b` holds `x` afterwards
+    /// as well. On an error, neither is called.
+    ///
+    /// # Errors
+    /// As [`solve_with_block_in_place`](Self::solve_with_block_in_place).
+    pub fn solve_with_block_in_place_each(
+        &self,
+        p: usize,
+        e: &[f64],
+        b: &mut [f64],
+        solved: impl FnMut(usize, f64),
+        mut many: impl FnMut(usize, &[f64]),
+    ) -> Result<(), BandError> {
+        let mut red = self.reduce_onto_block(p, e, b)?;
+        let m = red.m;
+        dense_solve(m, &mut red.s, &mut red.rhs, &mut red.scale)
+            .map_err(|k| BandError::Singular { row: p + k })?;
+        b[p..p + m].copy_from_slice(&red.rhs[..m]);
+        if self.bw == 3 {
+            self.backward_both_bw3(p, b, solved, many);
+        } else {
+            self.back_substitute_from_block(p, b);
+            many(0, b);
+        }
+        Ok(())
+    }
+
     /// Steps 1 and 2 of [`solve_with_block_in_place`](Self::solve_with_block_in_place)
     /// without the solve: eliminates `T` and `R` from `b` (rows outside `B` become the
     /// intermediate `y_T`, `y_R`) and returns the `m×m` Schur complement `S` with the reduced
@@ -707,7 +783,9 @@ impl TwistedFactor {
                     self.forward_bottom_row::<BW>(r, i, b);
                 }
             }
-            Sweep::BackwardBoth if BW == 3 && bw == 3 => self.backward_both_bw3(q, b),
+            Sweep::BackwardBoth if BW == 3 && bw == 3 => {
+                self.backward_both_bw3(q, b, |_, _| {}, |_, _| {})
+            }
             Sweep::BackwardBoth => in_turn(
                 b,
                 ((0..q).rev(), |i, b: &mut [f64]| {
@@ -721,12 +799,13 @@ impl TwistedFactor {
     }
 
     /// [`Sweep::ForwardBoth`] at `p` for the bending system's half-bandwidth 3: the rows
-    /// whose band lies inside `T` (`3 ≤ i < p`) and inside `R` (`r ≤ i < n − 3`) as one loop
-    /// that takes a row of each recurrence in turn, the last three unknowns of each kept in
-    /// locals (no reload of `b`, which a store forwarded into a wider load would stall; no
-    /// index arithmetic or bounds checks per row); the other rows by the per-row functions.
-    /// Every row sees the same operations in the same order as in the per-row path, so the
-    /// result is bit-identical.
+    /// whose band lies inside `T` (`3 ≤ i < p`) and inside `R` (`r ≤ i < n − 3`) three at a
+    /// time ([`rows3`]: the last three unknowns of each recurrence kept in locals, no reload of
+    /// `b`, which a store forwarded into a wider load would stall, and no index arithmetic,
+    /// bounds checks or register moves per row), a group of each recurrence in turn while both
+    /// have one, so that the processor overlaps the two dependency chains; the other rows by
+    /// the per-row functions. Every row sees the same operations in the same order as in the
+    /// per-row path, so the result is bit-identical.
     fn forward_both_bw3(&self, p: usize, b: &mut [f64]) {
         const BW: usize = 3;
         const W: usize = 2 * BW + 1;
@@ -743,46 +822,43 @@ impl TwistedFactor {
             self.forward_bottom_row::<BW>(r, i, b);
         }
         {
-            // x_{i−3}, x_{i−2}, x_{i−1} of the top recurrence; x_{i+1}, x_{i+2}, x_{i+3} of
-            // the bottom one (read only where a fast row follows).
-            let (mut t0, mut t1, mut t2) = if p > BW {
-                (b[0], b[1], b[2])
+            // [x_{i−3}, x_{i−2}, x_{i−1}] of the top recurrence, [x_{i+3}, x_{i+2}, x_{i+1}]
+            // of the bottom one: oldest first (read only where a fast row follows).
+            let mut ts = if p > BW { [b[0], b[1], b[2]] } else { [0.0; 3] };
+            let mut us = if bot_hi + BW <= n && bot_hi > r {
+                [b[bot_hi + 2], b[bot_hi + 1], b[bot_hi]]
             } else {
-                (0.0, 0.0, 0.0)
-            };
-            let (mut u0, mut u1, mut u2) = if bot_hi + BW <= n && bot_hi > r {
-                (b[bot_hi], b[bot_hi + 1], b[bot_hi + 2])
-            } else {
-                (0.0, 0.0, 0.0)
+                [0.0; 3]
             };
             let (bt, rest) = b.split_at_mut(p);
+            let bt = &mut bt[top_lo..];
             let br = &mut rest[r - p..bot_hi - p];
-            let mut top = bt[top_lo..]
-                .iter_mut()
-                .zip(self.lu[top_lo * W..p * W].chunks_exact(W));
-            let mut bot = br
-                .iter_mut()
-                .rev()
-                .zip(self.ul[r * W..bot_hi * W].chunks_exact(W).rev());
-            // sub_dot(b_i, l, [t0, t1, t2]) and sub_dot_rev(b_i, u, [u0, u1, u2]), spelled out
-            let k = (p - top_lo).min(bot_hi - r);
+            let lt = &self.lu[top_lo * W..p * W];
+            let lb = &self.ul[r * W..bot_hi * W];
+            // T upwards in groups from its first row, R downwards from its last: the rows
+            // left over (fewer than three) come last in each direction.
+            let (bt, bt_rest) = bt.split_at_mut(bt.len() / 3 * 3);
+            let (lt, lt_rest) = lt.split_at(bt.len() * W);
+            let (br_rest, br) = br.split_at_mut(br.len() % 3);
+            let (lb_rest, lb) = lb.split_at(br_rest.len() * W);
+            let k = (bt.len() / 3).min(br.len() / 3);
+            let mut top = bt.chunks_exact_mut(3).zip(lt.chunks_exact(3 * W));
+            let mut bot = br.rchunks_exact_mut(3).zip(lb.rchunks_exact(3 * W));
             for ((bi, l), (bj, u)) in top.by_ref().take(k).zip(bot.by_ref().take(k)) {
-                let v = *bi - l[0] * t0 - l[1] * t1 - l[2] * t2;
-                *bi = v;
-                (t0, t1, t2) = (t1, t2, v);
-                let v = *bj - u[6] * u2 - u[5] * u1 - u[4] * u0;
-                *bj = v;
-                (u0, u1, u2) = (v, u0, u1);
+                rows3::<true, false>(bi, l, &[], &mut ts, 0, &mut |_, _| {});
+                rows3::<false, false>(bj, u, &[], &mut us, 0, &mut |_, _| {});
             }
             for (bi, l) in top {
-                let v = *bi - l[0] * t0 - l[1] * t1 - l[2] * t2;
-                *bi = v;
-                (t0, t1, t2) = (t1, t2, v);
+                rows3::<true, false>(bi, l, &[], &mut ts, 0, &mut |_, _| {});
             }
             for (bj, u) in bot {
-                let v = *bj - u[6] * u2 - u[5] * u1 - u[4] * u0;
-                *bj = v;
-                (u0, u1, u2) = (v, u0, u1);
+                rows3::<false, false>(bj, u, &[], &mut us, 0, &mut |_, _| {});
+            }
+            for (bi, l) in bt_rest.iter_mut().zip(lt_rest.chunks_exact(W)) {
+                *bi = row3::<true>(*bi, l, &mut ts);
+            }
+            for (bj, u) in br_rest.iter_mut().rev().zip(lb_rest.chunks_exact(W).rev()) {
+                *bj = row3::<false>(*bj, u, &mut us);
             }
         }
         // The rows of B: the top sweep's updates first.
@@ -795,49 +871,87 @@ impl TwistedFactor {
     }
 
     /// [`Sweep::BackwardBoth`] at `p` for half-bandwidth 3, with `x_B` in `b[p..p + 4]`: the
-    /// back substitutions with `U` (rows `p − 1` down to `0`) and `L̃` (rows `r..n`) as one loop
-    /// as in [`forward_both_bw3`](Self::forward_both_bw3); every row's band lies inside the
-    /// matrix (`i + 3 < p + 4 ≤ n` above, `i ≥ r > 3` below). Same bits as the per-row path.
-    fn backward_both_bw3(&self, p: usize, b: &mut [f64]) {
+    /// back substitutions with `U` (rows `p − 1` down to `0`) and `L̃` (rows `r..n`) in groups
+    /// of three as in [`forward_both_bw3`](Self::forward_both_bw3); every row's band lies
+    /// inside the matrix (`i + 3 < p + 4 ≤ n` above, `i ≥ r > 3` below). Same bits as the
+    /// per-row path.
+    fn backward_both_bw3(
+        &self,
+        p: usize,
+        b: &mut [f64],
+        mut solved: impl FnMut(usize, f64),
+        mut many: impl FnMut(usize, &[f64]),
+    ) {
         const BW: usize = 3;
         const W: usize = 2 * BW + 1;
         let n = self.n;
         let r = p + BW + 1;
         debug_assert!(self.bw == BW && r <= n);
-        // x_{i+1}, x_{i+2}, x_{i+3} above; x_{i−3}, x_{i−2}, x_{i−1} below
-        let (mut u0, mut u1, mut u2) = (b[p], b[p + 1], b[p + 2]);
-        let (mut t0, mut t1, mut t2) = (b[r - 3], b[r - 2], b[r - 1]);
+        for (i, &x) in b.iter().enumerate().take(r).skip(p) {
+            solved(i, x);
+        }
+        // [x_{i+3}, x_{i+2}, x_{i+1}] above, [x_{i−3}, x_{i−2}, x_{i−1}] below: oldest first
+        let mut us = [b[p + 2], b[p + 1], b[p]];
+        let mut ts = [b[r - 3], b[r - 2], b[r - 1]];
         let (bt, rest) = b.split_at_mut(p);
         let br = &mut rest[r - p..];
+        let (ut, iut) = (&self.lu[..p * W], &self.inv_u[..p]);
+        let (lb, ilb) = (&self.ul[r * W..n * W], &self.inv_l[r..n]);
+        // T downwards from its last row, R upwards from its first, in groups of three; the
+        // rows left over come last in each direction.
+        let (bt_rest, bt) = bt.split_at_mut(bt.len() % 3);
+        let (ut_rest, ut) = ut.split_at(bt_rest.len() * W);
+        let (iut_rest, iut) = iut.split_at(bt_rest.len());
+        let (br, br_rest) = br.split_at_mut(br.len() / 3 * 3);
+        let (lb, lb_rest) = lb.split_at(br.len() * W);
+        let (ilb, ilb_rest) = ilb.split_at(br.len());
+        let k = (bt.len() / 3).min(br.len() / 3);
+        // the first row of each group (in storage order) and its step
+        let (mut it, mut ib) = (p, r);
         let mut top = bt
-            .iter_mut()
-            .zip(self.lu[..p * W].chunks_exact(W))
-            .zip(&self.inv_u[..p])
-            .rev();
+            .rchunks_exact_mut(3)
+            .zip(ut.rchunks_exact(3 * W))
+            .zip(iut.rchunks_exact(3));
         let mut bot = br
+            .chunks_exact_mut(3)
+            .zip(lb.chunks_exact(3 * W))
+            .zip(ilb.chunks_exact(3));
+        // (the rows of this loop go to `many` afterwards: the two chains keep the processor
+        // busy, so a scalar update per row would only add to them)
+        for (((bi, u), iu), ((bj, l), il)) in top.by_ref().take(k).zip(bot.by_ref().take(k)) {
+            rows3::<false, true>(bi, u, iu, &mut us, 0, &mut |_, _| {});
+            rows3::<true, true>(bj, l, il, &mut ts, 0, &mut |_, _| {});
+        }
+        it -= 3 * k;
+        ib += 3 * k;
+        for ((bi, u), iu) in top {
+            it -= 3;
+            rows3::<false, true>(bi, u, iu, &mut us, it, &mut solved);
+        }
+        for ((bj, l), il) in bot {
+            rows3::<true, true>(bj, l, il, &mut ts, ib, &mut solved);
+            ib += 3;
+        }
+        let top_rest = bt_rest
             .iter_mut()
-            .zip(self.ul[r * W..n * W].chunks_exact(W))
-            .zip(&self.inv_l[r..n]);
-        // sub_dot_rev(b_i, u, [u0, u1, u2]) / u_ii and sub_dot(b_i, l, [t0, t1, t2]) / l̃_ii
-        let k = p.min(n - r);
-        for (((bi, u), &iu), ((bj, l), &il)) in top.by_ref().take(k).zip(bot.by_ref().take(k)) {
-            let v = (*bi - u[6] * u2 - u[5] * u1 - u[4] * u0) * iu;
-            *bi = v;
-            (u0, u1, u2) = (v, u0, u1);
-            let v = (*bj - l[0] * t0 - l[1] * t1 - l[2] * t2) * il;
-            *bj = v;
-            (t0, t1, t2) = (t1, t2, v);
+            .zip(ut_rest.chunks_exact(W))
+            .zip(iut_rest);
+        for (i, ((bi, u), &iu)) in top_rest.enumerate().rev() {
+            *bi = row3::<false>(*bi, u, &mut us) * iu;
+            us[2] = *bi;
+            solved(i, *bi);
         }
-        for ((bi, u), &iu) in top {
-            let v = (*bi - u[6] * u2 - u[5] * u1 - u[4] * u0) * iu;
-            *bi = v;
-            (u0, u1, u2) = (v, u0, u1);
+        let bot_rest = br_rest
+            .iter_mut()
+            .zip(lb_rest.chunks_exact(W))
+            .zip(ilb_rest);
+        for (i, ((bj, l), &il)) in bot_rest.enumerate() {
+            *bj = row3::<true>(*bj, l, &mut ts) * il;
+            ts[2] = *bj;
+            solved(ib + i, *bj);
         }
-        for ((bj, l), &il) in bot {
-            let v = (*bj - l[0] * t0 - l[1] * t1 - l[2] * t2) * il;
-            *bj = v;
-            (t0, t1, t2) = (t1, t2, v);
-        }
+        many(p - 3 * k, &b[p - 3 * k..p]);
+        many(r, &b[r..r + 3 * k]);
     }
 
     /// Row `i` of [`Sweep::ForwardTop`] (columns `< q`). With `BW == bw` a row
@@ -965,6 +1079,61 @@ where
         if let Some(j) = j {
             g(j, b);
         }
+    }
+}
+
+/// One row of a half-bandwidth-3 substitution with the last three unknowns `x = [oldest, …,
+/// newest]` of its direction: `((b − c₀x₀) − c₁x₁) − c₂x₂` with `c = (a₀, a₁, a₂)` of the band
+/// row `a` for a recurrence upwards in the rows (`UP`, the columns left of the diagonal) and
+/// `c = (a₆, a₅, a₄)` downwards; `x` then shifts in the result. That is [`sub_dot`] over
+/// `a[0..3]` against `[x_{i−3}, x_{i−2}, x_{i−1}]` and [`sub_dot_rev`] over `a[4..7]` against
+/// `[x_{i+1}, x_{i+2}, x_{i+3}]`, term by term.
+#[inline(always)]
+fn row3<const UP: bool>(b: f64, a: &[f64], x: &mut [f64; 3]) -> f64 {
+    let v = if UP {
+        b - a[0] * x[0] - a[1] * x[1] - a[2] * x[2]
+    } else {
+        b - a[6] * x[0] - a[5] * x[1] - a[4] * x[2]
+    };
+    *x = [x[1], x[2], v];
+    v
+}
+
+/// Three consecutive rows of a half-bandwidth-3 substitution ([`row3`]): `b` the three
+/// unknowns in storage order, `a` their band rows (`3·7` entries); upwards (`UP`) the rows are
+/// taken in storage order, downwards from the last. With `INV` each row's result is scaled by
+/// its `inv` entry (a back substitution's `1/u_ii` or `1/l̃_ii`) before it is stored and
+/// shifted in; `solved(first + k, x_k)` then receives the result of row `k` of the three
+/// (`first` the group's first row in storage order).
+#[inline(always)]
+fn rows3<const UP: bool, const INV: bool>(
+    b: &mut [f64],
+    a: &[f64],
+    inv: &[f64],
+    x: &mut [f64; 3],
+    first: usize,
+    solved: &mut impl FnMut(usize, f64),
+) {
+    const W: usize = 7;
+    let (b, a): (&mut [f64; 3], &[f64; 3 * W]) = (
+        b.try_into().expect("three rows"),
+        a.try_into().expect("three band rows"),
+    );
+    let inv: [f64; 3] = if INV {
+        inv.try_into().expect("three pivots")
+    } else {
+        [1.0; 3]
+    };
+    for t in 0..3 {
+        let k = if UP { t } else { 2 - t };
+        let row = &a[k * W..(k + 1) * W];
+        let mut v = row3::<UP>(b[k], row, x);
+        if INV {
+            v *= inv[k];
+            x[2] = v;
+        }
+        b[k] = v;
+        solved(first + k, v);
     }
 }
 
@@ -1449,6 +1618,69 @@ mod tests {
                 f.sweep_fixed::<0>(Sweep::BackwardBoth, p, &mut rows);
                 let bits = |x: &[f64]| x.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
                 assert_eq!(bits(&fused), bits(&rows), "n = {n}, p = {p}");
+            }
+        }
+    }
+
+    /// The paired rows of half-bandwidths 1 and 3 give each row's bits of the plain per-row
+    /// dot (even and odd interior row counts), and a mutation drops the paired copy.
+    #[test]
+    fn paired_products_match_the_per_row_dots_bit_for_bit() {
+        let mut rng = Rng::new(11);
+        for bw in [1, 3] {
+            for n in [2 * bw + 1, 2 * bw + 2, 2 * bw + 3, 20, 21] {
+                let mut a = BandMatrix::zeros(n, bw);
+                for i in 0..n {
+                    for j in i.saturating_sub(bw)..(i + bw + 1).min(n) {
+                        a.set(i, j, rng.sym());
+                    }
+                }
+                for round in 0..2 {
+                    let x = rng.vec(n);
+                    let y0 = rng.vec(n);
+                    let mut y = y0.clone();
+                    a.mul_vec_add(-0.7, &x, &mut y);
+                    for i in 0..n {
+                        let want = y0[i] + -0.7 * a.row_dot(i, &x);
+                        assert_eq!(y[i].to_bits(), want.to_bits(), "bw {bw} n {n} i {i}");
+                    }
+                    // a changed entry must reach the next product (round 1)
+                    a.add(n / 2, n / 2, 1.5 + f64::from(round));
+                }
+            }
+        }
+    }
+
+    /// `solve_with_block_in_place_each` hands every unknown over exactly once, with the bits
+    /// of `solve_with_block_in_place`, at every block position.
+    #[test]
+    fn each_hands_over_every_unknown_once() {
+        let mut rng = Rng::new(12);
+        for (n, bw) in [(4, 3), (9, 3), (17, 3), (40, 3), (12, 1)] {
+            let a = random_dd_spd(n, bw, &mut rng);
+            let f = TwistedFactor::new(&a).expect("factorization");
+            for p in 0..=n - bw - 1 {
+                let e = random_block(bw + 1, 1.0, &mut rng);
+                let b = rng.vec(n);
+                let mut want = b.clone();
+                f.solve_with_block_in_place(p, &e, &mut want)
+                    .expect("solve");
+                let mut got = b.clone();
+                let seen = std::cell::RefCell::new(vec![None; n]);
+                let put = |i: usize, x: f64| {
+                    let mut s = seen.borrow_mut();
+                    assert!(s[i].is_none(), "row {i} twice");
+                    s[i] = Some(x.to_bits());
+                };
+                f.solve_with_block_in_place_each(p, &e, &mut got, put, |i, xs: &[f64]| {
+                    for (k, &x) in xs.iter().enumerate() {
+                        put(i + k, x);
+                    }
+                })
+                .expect("solve");
+                let bits = |x: &[f64]| x.iter().map(|v| Some(v.to_bits())).collect::<Vec<_>>();
+                assert_eq!(bits(&got), bits(&want), "n {n} p {p}");
+                assert_eq!(*seen.borrow(), bits(&want), "n {n} p {p}");
             }
         }
     }
