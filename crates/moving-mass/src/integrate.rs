@@ -647,21 +647,64 @@ impl<'a> Stepper<'a> {
         });
         self.bodies.add_blocks(&mut blocks);
         let (_, f) = self.factor.as_ref().expect("factorized above");
-        match self.payload.as_mut() {
-            None => {
-                let size = terms.first().map_or(4, |t| t.size);
-                solve_blocks(f, &blocks, size, &mut self.rhs, &mut self.work)?;
-            }
-            Some(h) => h.step_solve(f, &blocks, &mut self.rhs, s, c, self.camber.as_deref())?,
-        }
-        self.blocks = blocks;
-        let dva = s.d.iter_mut().zip(s.v.iter_mut()).zip(s.a.iter_mut());
-        for (((d, v), acc), &dn) in dva.zip(&self.rhs) {
+        let size = terms.first().map_or(4, |t| t.size);
+        // d̈_{i+1}, ḋ_{i+1}, d_{i+1} of one DOF from its new displacement dn (module docs)
+        let update = |d: &mut f64, v: &mut f64, acc: &mut f64, dn: f64| {
             let an = a[0] * (dn - *d) - a[2] * *v - a[3] * *acc;
             *v += a[6] * *acc + a[7] * an;
             *acc = an;
             *d = dn;
+        };
+        match (self.payload.as_mut(), blocks.as_slice()) {
+            // One block: every DOF is updated as the back substitution reaches it (the same
+            // operations as the pass below, overlapped with the substitution's chains).
+            (None, [(p, e)]) => {
+                // (a shared borrow of the state for the two callbacks, each entry written once)
+                let (d, v, acc) = (
+                    std::cell::Cell::from_mut(&mut s.d[..]).as_slice_of_cells(),
+                    std::cell::Cell::from_mut(&mut s.v[..]).as_slice_of_cells(),
+                    std::cell::Cell::from_mut(&mut s.a[..]).as_slice_of_cells(),
+                );
+                let [a0, _, a2, a3, _, _, a6, a7] = *a;
+                let one = move |d: &std::cell::Cell<f64>,
+                                v: &std::cell::Cell<f64>,
+                                acc: &std::cell::Cell<f64>,
+                                dn: f64| {
+                    let (dd, vv, aa) = (d.get(), v.get(), acc.get());
+                    let an = a0 * (dn - dd) - a2 * vv - a3 * aa;
+                    v.set(vv + (a6 * aa + a7 * an));
+                    acc.set(an);
+                    d.set(dn);
+                };
+                f.solve_with_block_in_place_each(
+                    *p,
+                    &e[..size * size],
+                    &mut self.rhs,
+                    move |i, dn| one(&d[i], &v[i], &acc[i], dn),
+                    move |i, x| {
+                        let dva = d[i..i + x.len()].iter().zip(&v[i..]).zip(&acc[i..]);
+                        for (((d, v), acc), &dn) in dva.zip(x) {
+                            one(d, v, acc, dn);
+                        }
+                    },
+                )?;
+            }
+            (None, _) => {
+                solve_blocks(f, &blocks, size, &mut self.rhs, &mut self.work)?;
+                let dva = s.d.iter_mut().zip(s.v.iter_mut()).zip(s.a.iter_mut());
+                for (((d, v), acc), &dn) in dva.zip(&self.rhs) {
+                    update(d, v, acc, dn);
+                }
+            }
+            (Some(h), _) => {
+                h.step_solve(f, &blocks, &mut self.rhs, s, c, self.camber.as_deref())?;
+                let dva = s.d.iter_mut().zip(s.v.iter_mut()).zip(s.a.iter_mut());
+                for (((d, v), acc), &dn) in dva.zip(&self.rhs) {
+                    update(d, v, acc, dn);
+                }
+            }
         }
+        self.blocks = blocks;
         self.bodies.recover(a, &s.d, &s.v, self.camber.as_deref());
         Ok(())
     }
