@@ -591,7 +591,15 @@ impl TwistedFactor {
     /// Step 2 of [`reduce_onto_block`](Self::reduce_onto_block), after its sweep: the dense
     /// Schur complement `S` and the reduced right-hand side `b[p..p+m]`.
     fn schur_block(&self, p: usize, e: &[f64], b: &[f64]) -> ReducedBlock {
-        let bw = self.bw;
+        // the bending system's half-bandwidth as a constant (the loops unroll; same operations)
+        match self.bw {
+            3 => self.schur_block_bw(3, p, e, b),
+            bw => self.schur_block_bw(bw, p, e, b),
+        }
+    }
+
+    #[inline(always)]
+    fn schur_block_bw(&self, bw: usize, p: usize, e: &[f64], b: &[f64]) -> ReducedBlock {
         let m = bw + 1;
         let w = 2 * bw + 1;
         // 2. Assemble the dense Schur complement S.
@@ -958,7 +966,7 @@ impl TwistedFactor {
     /// whose band lies inside `0..q` takes a fixed-length dot in the same order (same bits,
     /// no loop over a run-time length); every other row (or every row, `BW ≠ bw`) the
     /// general one. So for the three other rows below.
-    #[inline]
+    #[inline(always)]
     fn forward_top_row<const BW: usize>(&self, q: usize, i: usize, b: &mut [f64]) {
         let bw = self.bw;
         let w = 2 * bw + 1;
@@ -994,7 +1002,7 @@ impl TwistedFactor {
 
     /// Row `i` of the bottom-up forward substitution over columns `≥ q`
     /// ([`Sweep::ForwardBoth`]).
-    #[inline]
+    #[inline(always)]
     fn forward_bottom_row<const BW: usize>(&self, q: usize, i: usize, b: &mut [f64]) {
         let (n, bw) = (self.n, self.bw);
         let w = 2 * bw + 1;
@@ -1301,6 +1309,20 @@ fn dense_solve_general(r: usize, a: &mut [f64], b: &mut [f64]) -> Result<(), usi
 /// Returns the elimination step of the first bad pivot (judged against `scale[k]`, the magnitude
 /// of the terms that were summed into the pivot's row of `s`; rows and scales swap together).
 fn dense_solve(
+    m: usize,
+    s: &mut [f64; MAX_BLOCK * MAX_BLOCK],
+    x: &mut [f64; MAX_BLOCK],
+    scale: &mut [f64; MAX_BLOCK],
+) -> Result<(), usize> {
+    // the bending block's size as a constant (the loops unroll; same operations)
+    match m {
+        4 => dense_solve_m(4, s, x, scale),
+        m => dense_solve_m(m, s, x, scale),
+    }
+}
+
+#[inline(always)]
+fn dense_solve_m(
     m: usize,
     s: &mut [f64; MAX_BLOCK * MAX_BLOCK],
     x: &mut [f64; MAX_BLOCK],
