@@ -525,13 +525,13 @@ impl TwistedFactor {
     }
 
     /// [`solve_with_block_in_place`](Self::solve_with_block_in_place), handing every unknown
-    /// once, in no particular order, either to `solved(i, x_i)` as soon as the back
-    /// substitution has computed it, where the substitution runs one dependency chain (so that
-    /// work on the solution, a time step's update of its state, overlaps the chain's latency
-    /// instead of following in a pass of its own), or to `many(i, &x[i..i + len])` for a run
-    /// of rows after the substitution, where it runs two chains at once and keeps the processor
-    /// busy (so that the caller can treat them in a vectorized pass). `b` holds `x` afterwards
-    /// as well. On an error, neither is called.
+    /// once, in no particular order, to `solved(i, &x[i..i + len])`: in groups of up to three
+    /// as soon as the back substitution has computed them, where it runs one dependency chain
+    /// (so that work on the solution, a time step's update of its state, overlaps the chain's
+    /// latency instead of following in a pass of its own), and as two long runs after the
+    /// substitution for the rows where it runs two chains at once and keeps the processor busy
+    /// (a vectorized pass for the caller). `b` holds `x` afterwards as well. On an error,
+    /// `solved` is not called.
     ///
     /// # Errors
     /// As [`solve_with_block_in_place`](Self::solve_with_block_in_place).
@@ -540,8 +540,7 @@ impl TwistedFactor {
         p: usize,
         e: &[f64],
         b: &mut [f64],
-        solved: impl FnMut(usize, f64),
-        mut many: impl FnMut(usize, &[f64]),
+        mut solved: impl FnMut(usize, &[f64]),
     ) -> Result<(), BandError> {
         let mut red = self.reduce_onto_block(p, e, b)?;
         let m = red.m;
@@ -549,10 +548,10 @@ impl TwistedFactor {
             .map_err(|k| BandError::Singular { row: p + k })?;
         b[p..p + m].copy_from_slice(&red.rhs[..m]);
         if self.bw == 3 {
-            self.backward_both_bw3(p, b, solved, many);
+            self.backward_both_bw3(p, b, solved);
         } else {
             self.back_substitute_from_block(p, b);
-            many(0, b);
+            solved(0, b);
         }
         Ok(())
     }
@@ -792,7 +791,7 @@ impl TwistedFactor {
                 }
             }
             Sweep::BackwardBoth if BW == 3 && bw == 3 => {
-                self.backward_both_bw3(q, b, |_, _| {}, |_, _| {})
+                self.backward_both_bw3(q, b, |_, _: &[f64]| {})
             }
             Sweep::BackwardBoth => in_turn(
                 b,
@@ -853,14 +852,14 @@ impl TwistedFactor {
             let mut top = bt.chunks_exact_mut(3).zip(lt.chunks_exact(3 * W));
             let mut bot = br.rchunks_exact_mut(3).zip(lb.rchunks_exact(3 * W));
             for ((bi, l), (bj, u)) in top.by_ref().take(k).zip(bot.by_ref().take(k)) {
-                rows3::<true, false>(bi, l, &[], &mut ts, 0, &mut |_, _| {});
-                rows3::<false, false>(bj, u, &[], &mut us, 0, &mut |_, _| {});
+                rows3::<true, false>(bi, l, &[], &mut ts, 0, &mut |_, _: &[f64]| {});
+                rows3::<false, false>(bj, u, &[], &mut us, 0, &mut |_, _: &[f64]| {});
             }
             for (bi, l) in top {
-                rows3::<true, false>(bi, l, &[], &mut ts, 0, &mut |_, _| {});
+                rows3::<true, false>(bi, l, &[], &mut ts, 0, &mut |_, _: &[f64]| {});
             }
             for (bj, u) in bot {
-                rows3::<false, false>(bj, u, &[], &mut us, 0, &mut |_, _| {});
+                rows3::<false, false>(bj, u, &[], &mut us, 0, &mut |_, _: &[f64]| {});
             }
             for (bi, l) in bt_rest.iter_mut().zip(lt_rest.chunks_exact(W)) {
                 *bi = row3::<true>(*bi, l, &mut ts);
@@ -883,21 +882,13 @@ impl TwistedFactor {
     /// of three as in [`forward_both_bw3`](Self::forward_both_bw3); every row's band lies
     /// inside the matrix (`i + 3 < p + 4 ≤ n` above, `i ≥ r > 3` below). Same bits as the
     /// per-row path.
-    fn backward_both_bw3(
-        &self,
-        p: usize,
-        b: &mut [f64],
-        mut solved: impl FnMut(usize, f64),
-        mut many: impl FnMut(usize, &[f64]),
-    ) {
+    fn backward_both_bw3(&self, p: usize, b: &mut [f64], mut solved: impl FnMut(usize, &[f64])) {
         const BW: usize = 3;
         const W: usize = 2 * BW + 1;
         let n = self.n;
         let r = p + BW + 1;
         debug_assert!(self.bw == BW && r <= n);
-        for (i, &x) in b.iter().enumerate().take(r).skip(p) {
-            solved(i, x);
-        }
+        solved(p, &b[p..r]);
         // [x_{i+3}, x_{i+2}, x_{i+1}] above, [x_{i−3}, x_{i−2}, x_{i−1}] below: oldest first
         let mut us = [b[p + 2], b[p + 1], b[p]];
         let mut ts = [b[r - 3], b[r - 2], b[r - 1]];
@@ -924,11 +915,11 @@ impl TwistedFactor {
             .chunks_exact_mut(3)
             .zip(lb.chunks_exact(3 * W))
             .zip(ilb.chunks_exact(3));
-        // (the rows of this loop go to `many` afterwards: the two chains keep the processor
-        // busy, so a scalar update per row would only add to them)
+        // (the rows of this loop go to `solved` afterwards, as two runs: the two chains keep
+        // the processor busy, so work on each group would only add to them)
         for (((bi, u), iu), ((bj, l), il)) in top.by_ref().take(k).zip(bot.by_ref().take(k)) {
-            rows3::<false, true>(bi, u, iu, &mut us, 0, &mut |_, _| {});
-            rows3::<true, true>(bj, l, il, &mut ts, 0, &mut |_, _| {});
+            rows3::<false, true>(bi, u, iu, &mut us, 0, &mut |_, _: &[f64]| {});
+            rows3::<true, true>(bj, l, il, &mut ts, 0, &mut |_, _: &[f64]| {});
         }
         it -= 3 * k;
         ib += 3 * k;
@@ -947,7 +938,7 @@ impl TwistedFactor {
         for (i, ((bi, u), &iu)) in top_rest.enumerate().rev() {
             *bi = row3::<false>(*bi, u, &mut us) * iu;
             us[2] = *bi;
-            solved(i, *bi);
+            solved(i, std::slice::from_ref(bi));
         }
         let bot_rest = br_rest
             .iter_mut()
@@ -956,10 +947,10 @@ impl TwistedFactor {
         for (i, ((bj, l), &il)) in bot_rest.enumerate() {
             *bj = row3::<true>(*bj, l, &mut ts) * il;
             ts[2] = *bj;
-            solved(ib + i, *bj);
+            solved(ib + i, std::slice::from_ref(bj));
         }
-        many(p - 3 * k, &b[p - 3 * k..p]);
-        many(r, &b[r..r + 3 * k]);
+        solved(p - 3 * k, &b[p - 3 * k..p]);
+        solved(r, &b[r..r + 3 * k]);
     }
 
     /// Row `i` of [`Sweep::ForwardTop`] (columns `< q`). With `BW == bw` a row
@@ -1111,8 +1102,8 @@ fn row3<const UP: bool>(b: f64, a: &[f64], x: &mut [f64; 3]) -> f64 {
 /// unknowns in storage order, `a` their band rows (`3·7` entries); upwards (`UP`) the rows are
 /// taken in storage order, downwards from the last. With `INV` each row's result is scaled by
 /// its `inv` entry (a back substitution's `1/u_ii` or `1/l̃_ii`) before it is stored and
-/// shifted in; `solved(first + k, x_k)` then receives the result of row `k` of the three
-/// (`first` the group's first row in storage order).
+/// shifted in; `solved(first, &b)` then receives the three results (`first` the group's
+/// first row in storage order).
 #[inline(always)]
 fn rows3<const UP: bool, const INV: bool>(
     b: &mut [f64],
@@ -1120,7 +1111,7 @@ fn rows3<const UP: bool, const INV: bool>(
     inv: &[f64],
     x: &mut [f64; 3],
     first: usize,
-    solved: &mut impl FnMut(usize, f64),
+    solved: &mut impl FnMut(usize, &[f64]),
 ) {
     const W: usize = 7;
     let (b, a): (&mut [f64; 3], &[f64; 3 * W]) = (
@@ -1141,8 +1132,8 @@ fn rows3<const UP: bool, const INV: bool>(
             x[2] = v;
         }
         b[k] = v;
-        solved(first + k, v);
     }
+    solved(first, &b[..]);
 }
 
 /// `acc − Σ a_k b_k`, summed in increasing `k` (so the last entry of `b`, typically the most
@@ -1694,7 +1685,7 @@ mod tests {
                     assert!(s[i].is_none(), "row {i} twice");
                     s[i] = Some(x.to_bits());
                 };
-                f.solve_with_block_in_place_each(p, &e, &mut got, put, |i, xs: &[f64]| {
+                f.solve_with_block_in_place_each(p, &e, &mut got, |i, xs: &[f64]| {
                     for (k, &x) in xs.iter().enumerate() {
                         put(i + k, x);
                     }

@@ -659,35 +659,17 @@ impl<'a> Stepper<'a> {
             // One block: every DOF is updated as the back substitution reaches it (the same
             // operations as the pass below, overlapped with the substitution's chains).
             (None, [(p, e)]) => {
-                // (a shared borrow of the state for the two callbacks, each entry written once)
-                let (d, v, acc) = (
-                    std::cell::Cell::from_mut(&mut s.d[..]).as_slice_of_cells(),
-                    std::cell::Cell::from_mut(&mut s.v[..]).as_slice_of_cells(),
-                    std::cell::Cell::from_mut(&mut s.a[..]).as_slice_of_cells(),
-                );
-                let [a0, _, a2, a3, _, _, a6, a7] = *a;
-                let one = move |d: &std::cell::Cell<f64>,
-                                v: &std::cell::Cell<f64>,
-                                acc: &std::cell::Cell<f64>,
-                                dn: f64| {
-                    let (dd, vv, aa) = (d.get(), v.get(), acc.get());
-                    let an = a0 * (dn - dd) - a2 * vv - a3 * aa;
-                    v.set(vv + (a6 * aa + a7 * an));
-                    acc.set(an);
-                    d.set(dn);
-                };
-                f.solve_with_block_in_place_each(
-                    *p,
-                    &e[..size * size],
-                    &mut self.rhs,
-                    move |i, dn| one(&d[i], &v[i], &acc[i], dn),
-                    move |i, x| {
-                        let dva = d[i..i + x.len()].iter().zip(&v[i..]).zip(&acc[i..]);
-                        for (((d, v), acc), &dn) in dva.zip(x) {
-                            one(d, v, acc, dn);
-                        }
-                    },
-                )?;
+                let (d, v, acc) = (&mut s.d, &mut s.v, &mut s.a);
+                f.solve_with_block_in_place_each(*p, &e[..size * size], &mut self.rhs, |i, x| {
+                    let k = i..i + x.len();
+                    let dva = d[k.clone()]
+                        .iter_mut()
+                        .zip(&mut v[k.clone()])
+                        .zip(&mut acc[k]);
+                    for (((d, v), acc), &dn) in dva.zip(x) {
+                        update(d, v, acc, dn);
+                    }
+                })?;
             }
             (None, _) => {
                 solve_blocks(f, &blocks, size, &mut self.rhs, &mut self.work)?;
