@@ -337,15 +337,63 @@ impl Coupling {
         matrices: &BeamMatrices,
         model: LoadModel,
         placement: Placement,
-        [mass, total]: [f64; 2],
+        masses: [f64; 2],
         gravity: f64,
         kin: Kinematics,
     ) -> Self {
+        let (e, nb, na) = Self::shapes(matrices, placement, kin.position);
+        let bending = Self::bending_terms(matrices, model, placement, masses, gravity, kin, e, &nb);
+        let total = masses[1];
+        let inertial = model != LoadModel::Force;
+        let a = kin.acceleration;
+        let mut axial = BlockTerms {
+            start: e,
+            size: 2,
+            ..Default::default()
+        };
+        if inertial {
+            for i in 0..2 {
+                axial.inertia[i] = -total * a * na[i];
+                for j in 0..2 {
+                    axial.mass[2 * i + j] = total * na[i] * na[j];
+                }
+            }
+        }
+        axial.clear_fixed(&matrices.axial);
+        Self {
+            element: e,
+            bending,
+            axial,
+            body: None,
+        }
+    }
+
+    /// The bending terms of [`Coupling::at_masses`] alone (what a time step of the bending
+    /// subsystem needs), bit for bit.
+    pub fn bending_at_masses(
+        matrices: &BeamMatrices,
+        model: LoadModel,
+        placement: Placement,
+        masses: [f64; 2],
+        gravity: f64,
+        kin: Kinematics,
+    ) -> BlockTerms {
+        let (e, nb, _) = Self::shapes(matrices, placement, kin.position);
+        Self::bending_terms(matrices, model, placement, masses, gravity, kin, e, &nb)
+    }
+
+    /// The element under a mass at `position` and its bending (Hermite) and axial (linear)
+    /// shape functions there, or the node's unit vectors for the nodal placement.
+    fn shapes(
+        matrices: &BeamMatrices,
+        placement: Placement,
+        position: f64,
+    ) -> (usize, Hermite, [f64; 2]) {
         let mesh = &matrices.mesh;
         let (e, xi) = match placement {
-            Placement::Continuous => mesh.locate(kin.position),
+            Placement::Continuous => mesh.locate(position),
             Placement::Nodal => {
-                let j = mesh.nearest_node(kin.position);
+                let j = mesh.nearest_node(position);
                 let e = j.min(mesh.elements - 1);
                 (e, (j - e) as f64)
             }
@@ -365,6 +413,20 @@ impl Coupling {
                 (h, a)
             }
         };
+        (e, nb, na)
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn bending_terms(
+        matrices: &BeamMatrices,
+        model: LoadModel,
+        placement: Placement,
+        [mass, total]: [f64; 2],
+        gravity: f64,
+        kin: Kinematics,
+        e: usize,
+        nb: &Hermite,
+    ) -> BlockTerms {
         let inertial = model != LoadModel::Force;
         let convective = model == LoadModel::Mass && placement == Placement::Continuous;
         let (v, a) = (kin.velocity, kin.acceleration);
@@ -387,27 +449,8 @@ impl Coupling {
                 }
             }
         }
-        let mut axial = BlockTerms {
-            start: e,
-            size: 2,
-            ..Default::default()
-        };
-        if inertial {
-            for i in 0..2 {
-                axial.inertia[i] = -total * a * na[i];
-                for j in 0..2 {
-                    axial.mass[2 * i + j] = total * na[i] * na[j];
-                }
-            }
-        }
         bending.clear_fixed(&matrices.bending);
-        axial.clear_fixed(&matrices.axial);
-        Self {
-            element: e,
-            bending,
-            axial,
-            body: None,
-        }
+        bending
     }
 }
 
@@ -459,6 +502,36 @@ impl Coupling {
                         }
                     });
                     c
+                })
+            })
+            .collect()
+    }
+
+    /// The bending terms of [`Coupling::contacts`] alone, in the same order and bit for bit
+    /// (a time step of the bending subsystem needs nothing else).
+    pub fn bending_contacts(
+        matrices: &BeamMatrices,
+        load: &crate::model::Load,
+        placement: Placement,
+        kin: Kinematics,
+    ) -> Vec<BlockTerms> {
+        load.axles
+            .iter()
+            .filter_map(|axle| {
+                let at = Kinematics {
+                    position: kin.position + axle.offset,
+                    ..kin
+                };
+                on_beam(at.position, &matrices.mesh).then(|| {
+                    let masses = [axle.contact_mass(), axle.total_mass()];
+                    Coupling::bending_at_masses(
+                        matrices,
+                        load.model,
+                        placement,
+                        masses,
+                        load.gravity,
+                        at,
+                    )
                 })
             })
             .collect()

@@ -934,6 +934,7 @@ pub fn run(model: &Model, observer: &mut dyn Observer) -> Result<RunInfo> {
 }
 
 /// The bending terms of every contact on the beam.
+#[cfg(test)]
 fn bending_terms(contacts: &[Coupling]) -> Vec<BlockTerms> {
     contacts.iter().map(|c| c.bending).collect()
 }
@@ -957,8 +958,7 @@ pub fn run_on(
         )
         .into());
     }
-    let contacts =
-        |kin: Kinematics| bending_terms(&Coupling::contacts(matrices, load, placement, kin));
+    let contacts = |kin: Kinematics| Coupling::bending_contacts(matrices, load, placement, kin);
     let k0 = TwistedFactor::new(&matrices.bending.stiffness)?;
     // Static deflection at the sensor by reciprocity: w_s = zᵀ f with K₀ z = g_sensor.
     let (sp, sn) = matrices.sensor_shape(model.sensor());
