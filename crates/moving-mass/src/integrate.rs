@@ -647,21 +647,46 @@ impl<'a> Stepper<'a> {
         });
         self.bodies.add_blocks(&mut blocks);
         let (_, f) = self.factor.as_ref().expect("factorized above");
-        match self.payload.as_mut() {
-            None => {
-                let size = terms.first().map_or(4, |t| t.size);
-                solve_blocks(f, &blocks, size, &mut self.rhs, &mut self.work)?;
-            }
-            Some(h) => h.step_solve(f, &blocks, &mut self.rhs, s, c, self.camber.as_deref())?,
-        }
-        self.blocks = blocks;
-        let dva = s.d.iter_mut().zip(s.v.iter_mut()).zip(s.a.iter_mut());
-        for (((d, v), acc), &dn) in dva.zip(&self.rhs) {
+        let size = terms.first().map_or(4, |t| t.size);
+        // d̈_{i+1}, ḋ_{i+1}, d_{i+1} of one DOF from its new displacement dn (module docs)
+        let update = |d: &mut f64, v: &mut f64, acc: &mut f64, dn: f64| {
             let an = a[0] * (dn - *d) - a[2] * *v - a[3] * *acc;
             *v += a[6] * *acc + a[7] * an;
             *acc = an;
             *d = dn;
+        };
+        match (self.payload.as_mut(), blocks.as_slice()) {
+            // One block: every DOF is updated as the back substitution reaches it (the same
+            // operations as the pass below, overlapped with the substitution's chains).
+            (None, [(p, e)]) => {
+                let (d, v, acc) = (&mut s.d, &mut s.v, &mut s.a);
+                f.solve_with_block_in_place_each(*p, &e[..size * size], &mut self.rhs, |i, x| {
+                    let k = i..i + x.len();
+                    let dva = d[k.clone()]
+                        .iter_mut()
+                        .zip(&mut v[k.clone()])
+                        .zip(&mut acc[k]);
+                    for (((d, v), acc), &dn) in dva.zip(x) {
+                        update(d, v, acc, dn);
+                    }
+                })?;
+            }
+            (None, _) => {
+                solve_blocks(f, &blocks, size, &mut self.rhs, &mut self.work)?;
+                let dva = s.d.iter_mut().zip(s.v.iter_mut()).zip(s.a.iter_mut());
+                for (((d, v), acc), &dn) in dva.zip(&self.rhs) {
+                    update(d, v, acc, dn);
+                }
+            }
+            (Some(h), _) => {
+                h.step_solve(f, &blocks, &mut self.rhs, s, c, self.camber.as_deref())?;
+                let dva = s.d.iter_mut().zip(s.v.iter_mut()).zip(s.a.iter_mut());
+                for (((d, v), acc), &dn) in dva.zip(&self.rhs) {
+                    update(d, v, acc, dn);
+                }
+            }
         }
+        self.blocks = blocks;
         self.bodies.recover(a, &s.d, &s.v, self.camber.as_deref());
         Ok(())
     }
@@ -909,6 +934,7 @@ pub fn run(model: &Model, observer: &mut dyn Observer) -> Result<RunInfo> {
 }
 
 /// The bending terms of every contact on the beam.
+#[cfg(test)]
 fn bending_terms(contacts: &[Coupling]) -> Vec<BlockTerms> {
     contacts.iter().map(|c| c.bending).collect()
 }
@@ -932,8 +958,7 @@ pub fn run_on(
         )
         .into());
     }
-    let contacts =
-        |kin: Kinematics| bending_terms(&Coupling::contacts(matrices, load, placement, kin));
+    let contacts = |kin: Kinematics| Coupling::bending_contacts(matrices, load, placement, kin);
     let k0 = TwistedFactor::new(&matrices.bending.stiffness)?;
     // Static deflection at the sensor by reciprocity: w_s = zᵀ f with K₀ z = g_sensor.
     let (sp, sn) = matrices.sensor_shape(model.sensor());
