@@ -101,7 +101,7 @@ use crate::integrate::{
     NewmarkCoefficients, Observer, RunInfo, Sample, StepClock, TimeGrid, left_limit,
     non_finite_sample,
 };
-use crate::lanes::{LANES, LaneKernel, Lanes, dispatch, lane_sum};
+use crate::lanes::{LANES, LaneKernel, Lanes, Plain, dispatch, lane_sum};
 use crate::modal::{Family, ModalSolver, family_dofs};
 use crate::model::{Initial, LoadModel, Model};
 use crate::profile::Kinematics;
@@ -341,7 +341,8 @@ impl Contact {
     }
 
     /// Places the contact at x (nothing to do if it is already there).
-    fn set(&mut self, basis: &ModalBasis, x: f64, camber: Option<&[f64]>, plain: bool) {
+    #[inline(always)]
+    fn set<L: Lanes>(&mut self, l: L, basis: &ModalBasis, x: f64, camber: Option<&[f64]>) {
         if x.to_bits() == self.position.to_bits() {
             return;
         }
@@ -384,7 +385,7 @@ impl Contact {
                 t: [2.0 / (hl * hl), 6.0 * xi / (hl * hl)],
                 out: [&mut self.phi[..k], &mut self.d1[..k], &mut self.d2[..k]],
             };
-            dispatch(cubic, plain);
+            cubic.run(l);
         }
         if let Some(d) = camber {
             let w = &d[self.start..self.start + 4];
@@ -445,8 +446,6 @@ struct Contacts {
     /// The axle of each active contact.
     axle: Vec<usize>,
     active: usize,
-    /// The mode loops lane by lane ([`ModalRun::plain`]).
-    plain: bool,
 }
 
 impl Contacts {
@@ -461,13 +460,26 @@ impl Contacts {
             list: axles.iter().map(|a| Contact::new(kp, a.mass)).collect(),
             axle: vec![usize::MAX; axles.len()],
             active: 0,
-            plain: false,
         }
     }
 
     /// The contacts with the reference point at `kin`: every axle on the beam
-    /// ([`crate::assembly::on_beam`]), each keeping its slot while the set does not change.
+    /// ([`crate::assembly::on_beam`]), each keeping its slot while the set does not change
+    /// (lane by lane: for the calls outside a run's loop).
     fn set(&mut self, basis: &ModalBasis, model: &Model, kin: Kinematics, camber: Option<&[f64]>) {
+        self.set_with(Plain, basis, model, kin, camber);
+    }
+
+    /// [`Contacts::set`] in the lane arithmetic `l`.
+    #[inline(always)]
+    fn set_with<L: Lanes>(
+        &mut self,
+        l: L,
+        basis: &ModalBasis,
+        model: &Model,
+        kin: Kinematics,
+        camber: Option<&[f64]>,
+    ) {
         self.kin = kin;
         let mut active = 0;
         for (a, axle) in model.load().axles.iter().enumerate() {
@@ -480,7 +492,7 @@ impl Contacts {
                 self.list[active].mass = axle.mass;
                 self.list[active].position = f64::NAN;
             }
-            self.list[active].set(basis, x, camber, self.plain);
+            self.list[active].set(l, basis, x, camber);
             active += 1;
         }
         self.active = active;
@@ -540,9 +552,6 @@ struct ModalRun<'a> {
     /// Work vector: D⁻¹ of the base right side of a step.
     c: Vec<f64>,
     sums: Sums,
-    /// The mode loops lane by lane even where AVX is available ([`crate::lanes`]; for the
-    /// tests that compare the two).
-    plain: bool,
 }
 
 impl<'a> ModalRun<'a> {
@@ -602,7 +611,6 @@ impl<'a> ModalRun<'a> {
             qdd: vec![0.0; kp],
             c: vec![0.0; kp],
             sums: Sums::default(),
-            plain: false,
         })
     }
 
@@ -737,23 +745,22 @@ impl<'a> ModalRun<'a> {
 
     /// One Newmark step to the instant where the contacts are `cs`, with the kinematics
     /// `kin` for the coupling terms (the left limit at a breakpoint), dispatched on the
-    /// number of contacts so that the mode loops are unrolled over them.
-    fn step(&mut self, nc: &NewmarkCoefficients, cs: &Contacts, kin: Kinematics) -> Result<()> {
+    /// number of contacts so that the mode loops are unrolled over them; one contact in the
+    /// lane arithmetic `l`.
+    #[inline(always)]
+    fn step<L: Lanes>(
+        &mut self,
+        l: L,
+        nc: &NewmarkCoefficients,
+        cs: &Contacts,
+        kin: Kinematics,
+    ) -> Result<()> {
         let on = cs.on_beam();
-        let plain = self.plain;
         let (v, acc) = self.convection(kin);
         if v != 0.0 || acc != 0.0 {
             match on.len() {
                 0 => self.step_r::<0, true>(nc, on, kin),
-                1 => dispatch(
-                    StepOne::<true> {
-                        run: self,
-                        nc,
-                        on: &on[0],
-                        kin,
-                    },
-                    plain,
-                ),
+                1 => self.step_one::<L, true>(l, nc, &on[0], kin),
                 2 => self.step_r::<2, true>(nc, on, kin),
                 3 => self.step_r::<3, true>(nc, on, kin),
                 4 => self.step_r::<4, true>(nc, on, kin),
@@ -767,15 +774,7 @@ impl<'a> ModalRun<'a> {
             // at rest (or no convective terms): the terms in φ′ and φ″ vanish
             match on.len() {
                 0 => self.step_r::<0, false>(nc, on, kin),
-                1 => dispatch(
-                    StepOne::<false> {
-                        run: self,
-                        nc,
-                        on: &on[0],
-                        kin,
-                    },
-                    plain,
-                ),
+                1 => self.step_one::<L, false>(l, nc, &on[0], kin),
                 2 => self.step_r::<2, false>(nc, on, kin),
                 3 => self.step_r::<3, false>(nc, on, kin),
                 4 => self.step_r::<4, false>(nc, on, kin),
@@ -1100,23 +1099,6 @@ impl<'a> ModalRun<'a> {
             payload: None,
             body: None,
         }
-    }
-}
-
-/// [`ModalRun::step_one`] as a [`LaneKernel`].
-struct StepOne<'r, 'a, const MOVING: bool> {
-    run: &'r mut ModalRun<'a>,
-    nc: &'r NewmarkCoefficients,
-    on: &'r Contact,
-    kin: Kinematics,
-}
-
-impl<const MOVING: bool> LaneKernel for StepOne<'_, '_, MOVING> {
-    type Output = Result<()>;
-    #[inline(always)]
-    fn run<L: Lanes>(self, lanes: L) -> Result<()> {
-        self.run
-            .step_one::<L, MOVING>(lanes, self.nc, self.on, self.kin)
     }
 }
 
@@ -1618,8 +1600,6 @@ struct Rest {
     psi: Vec<f64>,
     lambda: Vec<f64>,
     p_star: Vec<f64>,
-    /// The mode loop lane by lane ([`ModalRun::plain`]).
-    plain: bool,
 }
 
 impl Rest {
@@ -1660,7 +1640,6 @@ impl Rest {
             p_star: vec![0.0; k],
             psi: Vec::new(),
             lambda: Vec::new(),
-            plain: run.plain,
         };
         let a = &nc.a;
         for i in 0..k {
@@ -1699,10 +1678,11 @@ impl Rest {
         Some(r)
     }
 
-    /// One step; the sample's deflection, velocity and acceleration at its end.
-    fn step(&mut self) -> [f64; 3] {
-        let plain = self.plain;
-        dispatch(RestStep(self), plain)
+    /// One step in the lane arithmetic `l`; the sample's deflection, velocity and
+    /// acceleration at its end.
+    #[inline(always)]
+    fn step<L: Lanes>(&mut self, l: L) -> [f64; 3] {
+        RestStep(self).run(l)
     }
 
     /// The sample of the last step.
@@ -1826,15 +1806,62 @@ fn run_stepping(
     observer: &mut dyn Observer,
     how: Stepping,
 ) -> Result<(RunInfo, usize)> {
+    let run = Run {
+        model,
+        matrices,
+        grid,
+        basis,
+        observer,
+        how,
+    };
+    dispatch(run, how.plain)
+}
+
+/// The arguments of [`run_stepping`], as a [`LaneKernel`]: the whole loop over the steps in
+/// one lane arithmetic (one processor check per run, and the mode loops inlined into it).
+struct Run<'a, 'o> {
+    model: &'a Model,
+    matrices: &'a BeamMatrices,
+    grid: &'a TimeGrid,
+    basis: &'a ModalBasis,
+    observer: &'o mut dyn Observer,
+    how: Stepping,
+}
+
+impl LaneKernel for Run<'_, '_> {
+    type Output = Result<(RunInfo, usize)>;
+    #[inline(always)]
+    fn run<L: Lanes>(self, l: L) -> Self::Output {
+        let Run {
+            model,
+            matrices,
+            grid,
+            basis,
+            observer,
+            how,
+        } = self;
+        run_stepping_in(l, model, matrices, grid, basis, observer, how)
+    }
+}
+
+/// [`run_stepping`]'s loop in the lane arithmetic `l`.
+#[inline(always)]
+fn run_stepping_in<L: Lanes>(
+    l: L,
+    model: &Model,
+    matrices: &BeamMatrices,
+    grid: &TimeGrid,
+    basis: &ModalBasis,
+    observer: &mut dyn Observer,
+    how: Stepping,
+) -> Result<(RunInfo, usize)> {
     let mut recurrence_steps = 0;
     let mut run = ModalRun::new(model, matrices, basis)?;
-    run.plain = how.plain;
     let camber = run.camber.clone();
     let camber = camber.as_deref();
     let motion = model.motion();
     let mut cs = Contacts::new(padded(basis.len()), model);
-    cs.plain = how.plain;
-    cs.set(basis, model, motion.at(0.0), camber);
+    cs.set_with(l, basis, model, motion.at(0.0), camber);
     run.start(model.initial(), &cs)?;
     emit(run.sample(0, 0.0, &cs), observer)?;
     let mut clock = StepClock::for_motion(motion, model.gamma());
@@ -1853,7 +1880,7 @@ fn run_stepping(
         }
         if let Some(r) = &mut rest {
             if still {
-                let out = r.step();
+                let out = r.step(l);
                 emit(r.sample(i, t, kin, out), observer)?;
                 recurrence_steps += 1;
                 continue;
@@ -1864,18 +1891,19 @@ fn run_stepping(
         if tick.new_step {
             run.set_step(&nc);
         }
-        cs.set(basis, model, kin, camber);
+        cs.set_with(l, basis, model, kin, camber);
         let jump = if run.convective && tick.at_breakpoint {
-            let l = left_limit(motion, t);
-            (l.velocity != cs.kin.velocity || l.acceleration != cs.kin.acceleration).then_some(l)
+            let left = left_limit(motion, t);
+            (left.velocity != cs.kin.velocity || left.acceleration != cs.kin.acceleration)
+                .then_some(left)
         } else {
             None
         };
         match jump {
-            None => run.step(&nc, &cs, cs.kin),
+            None => run.step(l, &nc, &cs, cs.kin),
             // the left limit has the same position, so the same contacts and mode values
-            Some(l) => run
-                .step(&nc, &cs, l)
+            Some(left) => run
+                .step(l, &nc, &cs, left)
                 .and_then(|()| run.restart_acceleration(&cs)),
         }
         .map_err(|e| e.at_step(i))?;

@@ -256,11 +256,21 @@ impl Summary {
     }
 }
 
+/// What the trapezoidal rms sums keep of the previous sample (not the whole sample, which
+/// carries the payload and body columns).
+#[derive(Clone, Copy, Debug)]
+struct Previous {
+    time: f64,
+    dynamic_deflection: f64,
+    acceleration: f64,
+    sway_angle: Option<f64>,
+}
+
 /// Accumulates a [`Summary`] from the samples of a run, without storing them.
 #[derive(Clone, Debug)]
 pub struct SummaryObserver {
     stop_index: usize,
-    last: Option<Sample>,
+    last: Option<Previous>,
     r1: (RmsAccumulator, RmsAccumulator),
     r2: (RmsAccumulator, RmsAccumulator),
     initial: f64,
@@ -286,7 +296,7 @@ struct SwayObserver {
 }
 
 impl SwayObserver {
-    fn observe(&mut self, s: &Sample, last: Option<&Sample>, stop_index: usize) {
+    fn observe(&mut self, s: &Sample, last: Option<&Previous>, stop_index: usize) {
         let Some(p) = s.payload else { return };
         self.seen = true;
         self.rope_force = self.rope_force.max(p.rope_force.abs());
@@ -297,14 +307,14 @@ impl SwayObserver {
                 self.residual.1.max(offset),
             );
         }
-        if let Some(q) = last.and_then(|l| l.payload.map(|q| (l.time, q))) {
+        if let Some(q) = last.and_then(|l| l.sway_angle.map(|q| (l.time, q))) {
             let dt = s.time - q.0;
             let acc = if s.index <= stop_index {
                 &mut self.r1
             } else {
                 &mut self.r2
             };
-            acc.add(q.1.sway_angle, p.sway_angle, dt);
+            acc.add(q.1, p.sway_angle, dt);
         }
     }
 }
@@ -435,7 +445,7 @@ impl Observer for SummaryObserver {
         self.sway.observe(s, self.last.as_ref(), self.stop_index);
         if let Some(p) = self.last {
             let dt = s.time - p.time;
-            let (pw, pa) = (p.dynamic_deflection(), p.acceleration);
+            let (pw, pa) = (p.dynamic_deflection, p.acceleration);
             if s.index <= self.stop_index {
                 self.r1.0.add(pw, w, dt);
                 self.r1.1.add(pa, a, dt);
@@ -444,7 +454,12 @@ impl Observer for SummaryObserver {
                 self.r2.1.add(pa, a, dt);
             }
         }
-        self.last = Some(*s);
+        self.last = Some(Previous {
+            time: s.time,
+            dynamic_deflection: w,
+            acceleration: a,
+            sway_angle: s.payload.map(|p| p.sway_angle),
+        });
     }
 }
 
