@@ -2122,6 +2122,21 @@ mod tests {
         assert!((lambda[0] - 1.0 / (1.0 + m * 0.25)).abs() < 1e-15);
     }
 
+    /// A modal model of `load_model` stopping at `stop` with its matrices, grid, step and
+    /// basis, for the tests of [`run_stepping`].
+    fn stepping_case(
+        load_model: &str,
+        stop: f64,
+        modes: Option<usize>,
+    ) -> (Model, BeamMatrices, TimeGrid, f64, Arc<ModalBasis>) {
+        let m = model_stopping_at("modal", load_model, modes, stop);
+        let matrices = BeamMatrices::assemble(m.beam(), m.load().gravity);
+        let grid = TimeGrid::of(&m).unwrap();
+        let (time_step, _) = m.scheme().fixed_step().unwrap();
+        let basis = basis_for(&matrices, modes, time_step).unwrap();
+        (m, matrices, grid, time_step, basis)
+    }
+
     /// Region 2 by the coupled modes' recurrence is the stepped Region 2 up to rounding:
     /// Newmark commutes with the change of coordinates q = Ψ p, so only the order of the
     /// sums differs, and each coupled mode ψ_i is exact only to the 1e-10 its orthonormality
@@ -2148,11 +2163,7 @@ mod tests {
             ("force", 7.0, Some(12)),
         ];
         for (load_model, stop, modes) in cases {
-            let m = model_stopping_at("modal", load_model, modes, stop);
-            let matrices = BeamMatrices::assemble(m.beam(), m.load().gravity);
-            let grid = TimeGrid::of(&m).unwrap();
-            let (time_step, _) = m.scheme().fixed_step().unwrap();
-            let basis = basis_for(&matrices, modes, time_step).unwrap();
+            let (m, matrices, grid, time_step, basis) = stepping_case(load_model, stop, modes);
             let run = |fast: bool| {
                 let mut out = Vec::new();
                 let (_, n) = run_stepping(
@@ -2229,11 +2240,7 @@ mod tests {
             ("force", 7.0, Some(12)),
         ];
         for (load_model, stop, modes) in cases {
-            let m = model_stopping_at("modal", load_model, modes, stop);
-            let matrices = BeamMatrices::assemble(m.beam(), m.load().gravity);
-            let grid = TimeGrid::of(&m).unwrap();
-            let (time_step, _) = m.scheme().fixed_step().unwrap();
-            let basis = basis_for(&matrices, modes, time_step).unwrap();
+            let (m, matrices, grid, _, basis) = stepping_case(load_model, stop, modes);
             for region_two_recurrence in [false, true] {
                 let run = |plain: bool| {
                     let mut out = Vec::new();
