@@ -475,34 +475,21 @@ impl Coupling {
         placement: Placement,
         kin: Kinematics,
     ) -> Vec<Coupling> {
-        load.axles
-            .iter()
-            .filter_map(|axle| {
-                let at = Kinematics {
-                    position: kin.position + axle.offset,
-                    ..kin
-                };
-                on_beam(at.position, &matrices.mesh).then(|| {
-                    let masses = [axle.contact_mass(), axle.total_mass()];
-                    let mut c = Coupling::at_masses(
-                        matrices,
-                        load.model,
-                        placement,
-                        masses,
-                        load.gravity,
-                        at,
-                    );
-                    c.body = axle.suspension.map(|s| {
-                        let (start, shape) = matrices.sensor_shape(at.position);
-                        SprungBody {
-                            start,
-                            shape,
-                            stiffness: s.stiffness,
-                            mass: axle.mass,
-                        }
-                    });
-                    c
-                })
+        axles_on_beam(matrices, load, kin)
+            .map(|(axle, at)| {
+                let masses = [axle.contact_mass(), axle.total_mass()];
+                let mut c =
+                    Coupling::at_masses(matrices, load.model, placement, masses, load.gravity, at);
+                c.body = axle.suspension.map(|s| {
+                    let (start, shape) = matrices.sensor_shape(at.position);
+                    SprungBody {
+                        start,
+                        shape,
+                        stiffness: s.stiffness,
+                        mass: axle.mass,
+                    }
+                });
+                c
             })
             .collect()
     }
@@ -515,27 +502,36 @@ impl Coupling {
         placement: Placement,
         kin: Kinematics,
     ) -> Vec<BlockTerms> {
-        load.axles
-            .iter()
-            .filter_map(|axle| {
-                let at = Kinematics {
-                    position: kin.position + axle.offset,
-                    ..kin
-                };
-                on_beam(at.position, &matrices.mesh).then(|| {
-                    let masses = [axle.contact_mass(), axle.total_mass()];
-                    Coupling::bending_at_masses(
-                        matrices,
-                        load.model,
-                        placement,
-                        masses,
-                        load.gravity,
-                        at,
-                    )
-                })
+        axles_on_beam(matrices, load, kin)
+            .map(|(axle, at)| {
+                let masses = [axle.contact_mass(), axle.total_mass()];
+                Coupling::bending_at_masses(
+                    matrices,
+                    load.model,
+                    placement,
+                    masses,
+                    load.gravity,
+                    at,
+                )
             })
             .collect()
     }
+}
+
+/// Every axle of `load` on the beam when the reference point has kinematics `kin`, in axle
+/// order, with its own kinematics (at s + offset, the same velocity and acceleration).
+fn axles_on_beam<'a>(
+    matrices: &'a BeamMatrices,
+    load: &'a crate::model::Load,
+    kin: Kinematics,
+) -> impl Iterator<Item = (&'a crate::model::Axle, Kinematics)> + 'a {
+    load.axles.iter().filter_map(move |axle| {
+        let at = Kinematics {
+            position: kin.position + axle.offset,
+            ..kin
+        };
+        on_beam(at.position, &matrices.mesh).then_some((axle, at))
+    })
 }
 
 impl BlockTerms {
