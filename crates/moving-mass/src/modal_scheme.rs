@@ -56,7 +56,7 @@
 //! O(K k² + k³) per step. The mode loops run over padded chunks of four modes with four
 //! partial sums combined in a fixed order, so the results do not depend on vectorization: with
 //! one contact, and for the mode shapes and the Region-2 recurrence, each chunk is computed
-//! with AVX where the processor has it ([`crate::lanes`]), with the same bits as lane by lane.
+//! with AVX where the processor has it (the private `lanes` module), with the same bits as lane by lane.
 //!
 //! # Region 2 at rest
 //!
