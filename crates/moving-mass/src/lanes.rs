@@ -170,3 +170,76 @@ impl<K: LaneKernel> pulp::NullaryFnOnce for WithV3<K> {
         self.0.run(self.1)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Which arithmetic [`dispatch`] ran.
+    struct Which;
+
+    impl LaneKernel for Which {
+        type Output = &'static str;
+        #[inline(always)]
+        fn run<L: Lanes>(self, _: L) -> &'static str {
+            std::any::type_name::<L>()
+        }
+    }
+
+    /// `a op b` lane by lane in both arithmetics, for every pair of awkward values: signed
+    /// zeros, subnormals, the extremes, infinities, NaN and ordinary numbers.
+    struct Ops([f64; LANES], [f64; LANES]);
+
+    impl LaneKernel for Ops {
+        type Output = [[u64; LANES]; 3];
+        #[inline(always)]
+        fn run<L: Lanes>(self, l: L) -> [[u64; LANES]; 3] {
+            let (a, b) = (l.ld(&self.0), l.ld(&self.1));
+            [a + b, a - b, a * b].map(|q| q.get().map(f64::to_bits))
+        }
+    }
+
+    #[test]
+    fn dispatch_takes_avx_where_the_processor_has_it() {
+        let name = dispatch(Which, false);
+        #[cfg(target_arch = "x86_64")]
+        if pulp::x86::V3::try_new().is_some() {
+            assert!(name.contains("V3"), "{name}");
+        }
+        println!("dispatch ran {name}");
+        assert!(dispatch(Which, true).contains("Plain"));
+    }
+
+    #[test]
+    fn both_arithmetics_round_every_operation_alike() {
+        let values = [
+            0.0,
+            -0.0,
+            f64::MIN_POSITIVE / 3.0,
+            -f64::MIN_POSITIVE,
+            f64::MAX,
+            -f64::MAX,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+            1.0 / 3.0,
+            -2.5e-300,
+            7.0e300,
+        ];
+        for a in values.chunks_exact(LANES) {
+            for b in values.chunks_exact(LANES) {
+                for shift in 0..LANES {
+                    let a: [f64; LANES] = a.try_into().unwrap();
+                    let b: [f64; LANES] = std::array::from_fn(|i| b[(i + shift) % LANES]);
+                    let want: [[u64; LANES]; 3] = [
+                        std::array::from_fn(|i| (a[i] + b[i]).to_bits()),
+                        std::array::from_fn(|i| (a[i] - b[i]).to_bits()),
+                        std::array::from_fn(|i| (a[i] * b[i]).to_bits()),
+                    ];
+                    assert_eq!(dispatch(Ops(a, b), false), want, "{a:?} {b:?}");
+                    assert_eq!(dispatch(Ops(a, b), true), want, "{a:?} {b:?}");
+                }
+            }
+        }
+    }
+}
