@@ -413,7 +413,12 @@ impl ProfileSpec {
             max_acceleration,
             max_jerk,
             max_deceleration,
-            ..
+            shaper,
+            shaper_frequency,
+            shaper_damping,
+            accel_shaper,
+            accel_shaper_frequency,
+            accel_shaper_damping,
         } = *self
         {
             let plan = limits_plan(
@@ -424,7 +429,11 @@ impl ProfileSpec {
                 start,
                 stop,
             )?;
-            return self.limits_motion(plan, start, stop, design);
+            let phases = PhaseShapers {
+                accel: (accel_shaper, accel_shaper_frequency, accel_shaper_damping),
+                decel: (shaper, shaper_frequency, shaper_damping),
+            };
+            return limits_motion(plan, start, stop, design, phases);
         }
         let tm = positive(
             "profile.move_time",
@@ -713,67 +722,62 @@ fn limits_plan(
     })
 }
 
-impl ProfileSpec {
-    /// The `limits` move `plan`, its phases shaped as the keys say; its move time must land in
-    /// [`PROFILE_MOVE_TIME`].
-    fn limits_motion(
-        &self,
-        plan: Limits,
-        start: f64,
-        stop: f64,
-        design: DesignPoints,
-    ) -> Result<Motion, InputError> {
-        let ProfileSpec::Limits {
+/// The shaper keys of a `limits` move's two phases: (kind, design frequency in Hz, design
+/// damping ratio) each, as `profile.accel_shaper*` and `profile.shaper*` give them.
+struct PhaseShapers {
+    accel: (Option<ShaperKind>, Option<f64>, Option<f64>),
+    decel: (Option<ShaperKind>, Option<f64>, Option<f64>),
+}
+
+/// The `limits` move `plan`, its phases shaped as the keys say; its move time must land in
+/// [`PROFILE_MOVE_TIME`].
+fn limits_motion(
+    plan: Limits,
+    start: f64,
+    stop: f64,
+    design: DesignPoints,
+    phases: PhaseShapers,
+) -> Result<Motion, InputError> {
+    let (shaper, shaper_frequency, shaper_damping) = phases.decel;
+    let (accel_shaper, accel_shaper_frequency, accel_shaper_damping) = phases.accel;
+    let designed = |keys, kind: Option<ShaperKind>, f, z, at| match kind {
+        Some(k) => designed_shaper(keys, Some(k), f, z, at),
+        None => Ok(Shaper::identity()),
+    };
+    let shape: Arc<dyn UnitMotion> = if shaper.is_none() && accel_shaper.is_none() {
+        Arc::new(plan)
+    } else {
+        let decel = designed(
+            &SHAPER_KEYS,
             shaper,
             shaper_frequency,
             shaper_damping,
+            design.stop,
+        )?;
+        let accel = designed(
+            &ACCEL_SHAPER_KEYS,
             accel_shaper,
             accel_shaper_frequency,
             accel_shaper_damping,
-            ..
-        } = *self
-        else {
-            unreachable!("called on a limits profile")
-        };
-        let designed = |keys, kind: Option<ShaperKind>, f, z, at| match kind {
-            Some(k) => designed_shaper(keys, Some(k), f, z, at),
-            None => Ok(Shaper::identity()),
-        };
-        let shape: Arc<dyn UnitMotion> = if shaper.is_none() && accel_shaper.is_none() {
-            Arc::new(plan)
-        } else {
-            let decel = designed(
-                &SHAPER_KEYS,
-                shaper,
-                shaper_frequency,
-                shaper_damping,
-                design.stop,
-            )?;
-            let accel = designed(
-                &ACCEL_SHAPER_KEYS,
-                accel_shaper,
-                accel_shaper_frequency,
-                accel_shaper_damping,
-                design.start,
-            )?;
-            let cruise = plan.cruise();
-            Arc::new(
-                PhaseShaped::new(Arc::new(plan), cruise, accel, decel)
-                    .map_err(|e| InputError::new(ACCEL_SHAPER_KEYS.shaper, e.to_string()))?,
-            )
-        };
-        let tm = shape.move_time();
-        if !PROFILE_MOVE_TIME.contains(tm) {
-            return Err(InputError::new(
-                "profile.max_velocity",
-                format!(
-                    "the limits give a move time of {} s, outside profile.move_time's {PROFILE_MOVE_TIME}: check the units of the limits",
-                    bound(tm)
-                ),
-            ));
-        }
-        Ok(Motion::new(start, stop, shape))
+            design.start,
+        )?;
+        let cruise = plan.cruise();
+        Arc::new(
+            PhaseShaped::new(Arc::new(plan), cruise, accel, decel)
+                .map_err(|e| InputError::new(ACCEL_SHAPER_KEYS.shaper, e.to_string()))?,
+        )
+    };
+    let tm = shape.move_time();
+    if !PROFILE_MOVE_TIME.contains(tm) {
+        return Err(InputError::new(
+            "profile.max_velocity",
+            format!(
+                "the limits give a move time of {} s, outside profile.move_time's {PROFILE_MOVE_TIME}: check the units of the limits",
+                bound(tm)
+            ),
+        ));
     }
+    Ok(Motion::new(start, stop, shape))
 }
 
 /// A profile construction error as an input error on the scenario key it is about.
